@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.25)
+project(mrqp VERSION 0.1.0 LANGUAGES CXX C)
+
+# Release by default: the control tick is benchmarked, and a Debug build would mislead.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MRQP_BUILD_TESTS "Build the tests" ON)
+option(MRQP_BUILD_BENCH "Build the benchmarks" ON)
+option(MRQP_BUILD_SIM "Build the simulation and rendering library (Bullet, ODE, OSMesa)" ON)
+option(MRQP_BUILD_LCM "Build the LCM types and plugins" ON)
+# Tests run in Release with assertions on: optimized code, but Eigen and our own checks alive.
+option(MRQP_ENABLE_ASSERTIONS "Keep assert() and Eigen's checks in optimized builds" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(MRQP_ENABLE_ASSERTIONS)
+  foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
+    string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
+    string(REPLACE "-DNDEBUG" "" CMAKE_C_FLAGS_${cfg} "${CMAKE_C_FLAGS_${cfg}}")
+  endforeach()
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE} -O3")
+
+include(GNUInstallDirs)
+# Build-tree layout mirrors the install layout so the plugin loader finds plugins next to
+# libmrqp_core in both: <prefix>/lib/libmrqp_core.so and <prefix>/lib/mrqp/plugins/*.so.
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(MRQP_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/mrqp/plugins)
+set(MRQP_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${MRQP_PLUGIN_SUBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(mrqp_warnings INTERFACE)
+target_compile_options(mrqp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(MrqpPlugin)
+
+add_subdirectory(core)
+add_subdirectory(tasks)
+add_subdirectory(constraints)
+add_subdirectory(solvers)
+add_subdirectory(plugins)
+if(MRQP_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
+if(MRQP_BUILD_LCM)
+  add_subdirectory(lcmtypes)
+endif()
+add_subdirectory(apps)
+
+if(MRQP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MRQP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# --- installed CMake package: find_package(mrqp) gives mrqp::core and mrqp_add_plugin() ---
+include(CMakePackageConfigHelpers)
+install(EXPORT mrqpTargets NAMESPACE mrqp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+configure_package_config_file(cmake/mrqpConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/mrqpConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/mrqpConfig.cmake ${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
+  cmake/MrqpPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mrqp/models)

@@ -1,0 +1,22 @@
+# mrqp_add_plugin(<name> SOURCES <files...> [LIBRARIES <targets...>])
+#
+# Builds one plugin: a shared module named libmrqp_plugin_<name>.so that exports the single
+# entry point declared by MRQP_PLUGIN() (include <mrqp/plugin/plugin.hpp>). Inside the mrqp
+# tree it lands in the build tree's plugin folder; outside it, install it to
+# ${MRQP_PLUGIN_INSTALL_DIR} or put its folder on MRQP_PLUGIN_PATH.
+function(mrqp_add_plugin name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  set(target mrqp_plugin_${name})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  if(TARGET mrqp_core)
+    target_link_libraries(${target} PRIVATE mrqp_core mrqp_warnings ${ARG_LIBRARIES})
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MRQP_PLUGIN_OUTPUT_DIR})
+    install(TARGETS ${target} LIBRARY DESTINATION ${MRQP_PLUGIN_SUBDIR})
+    set_property(GLOBAL APPEND PROPERTY MRQP_PLUGIN_TARGETS ${target})
+  else()
+    target_link_libraries(${target} PRIVATE mrqp::core ${ARG_LIBRARIES})
+  endif()
+  # Plugins export only their entry point; everything else stays private to the module.
+  set_target_properties(${target} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+                                             VISIBILITY_INLINES_HIDDEN ON)
+endfunction()

@@ -1,0 +1,1 @@
+# constraints: see docs/architecture.md

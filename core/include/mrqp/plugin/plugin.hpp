@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// What a plugin library includes: the registrar it fills and the MRQP_PLUGIN entry macro.
+///
+/// A plugin is a shared library exporting one C function, `mrqp_plugin_entry`, that returns
+/// its ABI version and a function registering named factories:
+/// @code
+///   MRQP_PLUGIN("my_tasks") {
+///     registrar.addTask({"my_task", "What it does", {{"weight", "number", "1", "task weight"}}},
+///                       [](const mrqp::ConfigNode& cfg, const mrqp::TaskContext& ctx) {...});
+///   }
+/// @endcode
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mrqp/config/config.hpp"
+
+namespace mrqp {
+
+/// Bumped whenever an interface a plugin implements, or the registrar, changes layout.
+inline constexpr int kPluginAbiVersion = 1;
+
+/// The kinds of plugin types the registry knows.
+enum class PluginKind { Solver, Task, Constraint, MocapSource, TelemetrySink, EventDetector };
+/// "solver", "task", ...
+const char* toString(PluginKind kind);
+
+/// One parameter a plugin type accepts in YAML, for `mrqp plugins` and key checking.
+struct ParamInfo {
+  std::string name;          ///< YAML key.
+  std::string type;          ///< "number", "string", "bool", "vector", "list", "map".
+  std::string defaultValue;  ///< Empty when required.
+  std::string doc;           ///< One line: meaning and unit.
+  bool required = false;
+};
+
+/// Description of a registered type.
+struct TypeInfo {
+  std::string name;               ///< Name used in YAML `type:` (e.g. "dense-active-set").
+  std::string doc;                ///< One-line description.
+  std::vector<ParamInfo> params;  ///< Accepted keys besides `type`.
+};
+
+class QpSolver;
+class Task;
+class Constraint;
+struct TaskContext;
+
+/// Builds a solver from its YAML node (already checked against TypeInfo::params).
+using SolverFactory = std::function<std::unique_ptr<QpSolver>(const ConfigNode&)>;
+
+/// Handed to a plugin's entry point to register its types. Registration only records
+/// factories; nothing is constructed until a configuration asks for the type by name.
+class PluginRegistrar {
+ public:
+  virtual ~PluginRegistrar() = default;
+  /// Registers a QP solver type.
+  virtual void addSolver(TypeInfo info, SolverFactory factory) = 0;
+};
+
+/// What `mrqp_plugin_entry` returns.
+struct PluginEntry {
+  int abiVersion;                            ///< Must equal kPluginAbiVersion.
+  const char* name;                          ///< Plugin (library) name, for messages.
+  void (*registerTypes)(PluginRegistrar&);   ///< Registers the plugin's types.
+};
+
+}  // namespace mrqp
+
+/// Name of the C entry point every plugin exports.
+#define MRQP_PLUGIN_ENTRY_SYMBOL "mrqp_plugin_entry"
+
+/// Defines the plugin's entry point; the body that follows registers types on `registrar`.
+#define MRQP_PLUGIN(PLUGIN_NAME)                                                          \
+  static void mrqpRegisterPluginTypes(::mrqp::PluginRegistrar& registrar);               \
+  extern "C" __attribute__((visibility("default"))) const ::mrqp::PluginEntry*            \
+  mrqp_plugin_entry() {                                                                   \
+    static const ::mrqp::PluginEntry entry{::mrqp::kPluginAbiVersion, PLUGIN_NAME,        \
+                                           &mrqpRegisterPluginTypes};                     \
+    return &entry;                                                                        \
+  }                                                                                       \
+  static void mrqpRegisterPluginTypes([[maybe_unused]] ::mrqp::PluginRegistrar& registrar)

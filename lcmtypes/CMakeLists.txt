@@ -1,0 +1,1 @@
+# LCM message types (later issue).

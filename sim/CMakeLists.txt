@@ -1,0 +1,1 @@
+# libmrqp_sim: simulator interface, Bullet and ODE backends, OSMesa renderer (later issues).

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# mrqp_add_test(<name> <sources...> [LIBS <targets...>]): one gtest executable, registered
+# test by test so ctest reports each and runs them in parallel.
+function(mrqp_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE mrqp_core mrqp_warnings GTest::gtest_main GTest::gmock
+                                        ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    MRQP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MRQP_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    MRQP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${test_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
