@@ -64,6 +64,10 @@ if(MRQP_BUILD_LCM)
 endif()
 add_subdirectory(apps)
 
+# Test support (random QP generators, model fixtures) is shared by tests and benchmarks.
+if(MRQP_BUILD_TESTS OR MRQP_BUILD_BENCH)
+  add_subdirectory(tests/support)
+endif()
 if(MRQP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

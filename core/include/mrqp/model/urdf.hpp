@@ -1,0 +1,58 @@
+#pragma once
+/// @file
+/// Loading models from URDF (urdfdom) with their contact surfaces (YAML beside the URDF).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mrqp/model/model.hpp"
+
+namespace mrqp {
+
+/// How the loader attaches the root link.
+enum class BaseKind {
+  Auto,      ///< Fixed when the URDF roots at a massless link named "world", else floating.
+  Floating,  ///< Free flyer.
+  Fixed,     ///< Root link fixed to the world.
+};
+
+/// Options of loadUrdf.
+struct UrdfOptions {
+  BaseKind base = BaseKind::Auto;
+  /// Folders searched for `package://NAME/...` URIs: a package NAME is a folder NAME in one
+  /// of them (or the folder itself when its name is NAME). ROS_PACKAGE_PATH is appended.
+  std::vector<std::filesystem::path> packagePaths;
+  /// Surfaces file; when empty, `<urdf stem>.surfaces.yaml` is looked for beside the URDF
+  /// and in its parent folder, and the model has no surfaces when there is none.
+  std::filesystem::path surfacesFile;
+  /// Require every mesh file to exist (a missing mesh is an error when true).
+  bool requireMeshes = true;
+};
+
+/// Loads a URDF file. Throws ModelError naming the file (with the line when known) and the
+/// element: unreadable file, XML syntax, joints without limits, non-positive masses,
+/// inertias violating the triangle inequality, missing meshes, unknown surface links.
+Model loadUrdf(const std::filesystem::path& file, const UrdfOptions& options = {});
+
+/// Reads contact surfaces from a YAML file into `builder` (whose links must exist).
+void loadSurfaces(const std::filesystem::path& file, ModelBuilder& builder);
+
+/// A robot description: a URDF plus its surfaces and named postures, as in
+/// `models/mrqp_humanoid/robot.yaml`.
+struct RobotModule {
+  std::string name;
+  std::filesystem::path urdf;
+  std::filesystem::path surfaces;
+  std::string defaultPosture;
+};
+
+/// Loads a robot module YAML (name, urdf, surfaces, postures, default_posture) and its model.
+Model loadRobotModule(const std::filesystem::path& file, RobotModule* moduleOut = nullptr,
+                      const std::vector<std::filesystem::path>& packagePaths = {});
+
+/// The folder holding the project's models: $MRQP_MODEL_DIR, else the source tree's or the
+/// installed `share/mrqp/models`.
+std::filesystem::path defaultModelDirectory();
+
+}  // namespace mrqp

@@ -1,0 +1,442 @@
+#include "mrqp/model/urdf.hpp"
+
+#include <console_bridge/console.h>
+#include <fmt/format.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "mrqp/config/config.hpp"
+#include "mrqp/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+// urdfdom reports problems through console_bridge; collect them for the exception text.
+class CaptureHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages_.push_back(text);
+  }
+  std::string joined() const {
+    std::string out;
+    for (const auto& m : messages_) out += (out.empty() ? "" : "; ") + m;
+    return out;
+  }
+
+ private:
+  std::vector<std::string> messages_;
+};
+
+std::mutex& consoleMutex() {
+  static std::mutex m;
+  return m;
+}
+
+// Line numbers of <link> and <joint> elements by name, for located messages (urdfdom
+// itself reports none).
+struct XmlIndex {
+  std::map<std::string, int> linkRow, jointRow;
+};
+
+std::string readFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    if (!fs::exists(file)) throw ModelError(fmt::format("{}: no such file", file.string()));
+    throw ModelError(fmt::format("{}: cannot read the file", file.string()));
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string attr(const TiXmlElement* e, const char* name) {
+  const char* v = e->Attribute(name);
+  return v ? v : "";
+}
+
+XmlIndex checkXml(const fs::path& file, const std::string& text) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  if (doc.Error())
+    throw ModelError(fmt::format("{}:{}:{}: XML syntax error: {}", file.string(), doc.ErrorRow(),
+                                 doc.ErrorCol(), doc.ErrorDesc()));
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot)
+    throw ModelError(fmt::format("{}: not a URDF: the root element must be <robot>", file.string()));
+  XmlIndex idx;
+  for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
+    idx.linkRow[attr(e, "name")] = e->Row();
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
+       e = e->NextSiblingElement("joint")) {
+    const std::string name = attr(e, "name"), type = attr(e, "type");
+    idx.jointRow[name] = e->Row();
+    if (type == "revolute" || type == "prismatic") {
+      const TiXmlElement* lim = e->FirstChildElement("limit");
+      if (!lim)
+        throw ModelError(fmt::format(
+            "{}:{}: joint '{}': a {} joint needs a <limit> element (lower, upper, effort, "
+            "velocity)", file.string(), e->Row(), name, type));
+      for (const char* key : {"effort", "velocity"})
+        if (!lim->Attribute(key))
+          throw ModelError(fmt::format("{}:{}: joint '{}': <limit> lacks the '{}' attribute",
+                                       file.string(), lim->Row(), name, key));
+    } else if (type == "floating" || type == "planar") {
+      throw ModelError(fmt::format(
+          "{}:{}: joint '{}': '{}' joints are not supported (the loader chooses the floating "
+          "base itself; remove the joint)", file.string(), e->Row(), name, type));
+    }
+  }
+  return idx;
+}
+
+std::string where(const fs::path& file, const std::map<std::string, int>& rows,
+                  const std::string& name) {
+  auto it = rows.find(name);
+  return it == rows.end() ? file.string() : fmt::format("{}:{}", file.string(), it->second);
+}
+
+SE3 toSE3(const urdf::Pose& p) {
+  Eigen::Quaterniond quat(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  return SE3(quat.normalized().toRotationMatrix(),
+             Eigen::Vector3d(p.position.x, p.position.y, p.position.z));
+}
+
+Inertia toInertia(const fs::path& file, const XmlIndex& idx, const urdf::Link& link) {
+  if (!link.inertial) return Inertia::zero();
+  const urdf::Inertial& in = *link.inertial;
+  const std::string loc = where(file, idx.linkRow, link.name);
+  if (!(in.mass > 0))
+    throw ModelError(fmt::format("{}: link '{}': <inertial> mass must be positive, got {}", loc,
+                                 link.name, in.mass));
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+  Eigen::Vector3d ev = es.eigenvalues();  // ascending
+  const double tol = 1e-9 * std::max(1e-12, ev.cwiseAbs().maxCoeff());
+  if (ev[0] < -tol)
+    throw ModelError(fmt::format(
+        "{}: link '{}': inertia is not positive semi-definite (principal moments {:.6g}, {:.6g}, "
+        "{:.6g})", loc, link.name, ev[0], ev[1], ev[2]));
+  if (ev[0] + ev[1] < ev[2] - tol)
+    throw ModelError(fmt::format(
+        "{}: link '{}': inertia violates the triangle inequality (principal moments {:.6g} + "
+        "{:.6g} < {:.6g}); no rigid body has such an inertia", loc, link.name, ev[0], ev[1], ev[2]));
+  const SE3 o = toSE3(in.origin);
+  return Inertia(in.mass, o.translation(), o.rotation() * I * o.rotation().transpose());
+}
+
+std::vector<fs::path> packageSearchPath(const fs::path& urdf, const UrdfOptions& opt) {
+  std::vector<fs::path> dirs = opt.packagePaths;
+  if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+    std::string s = env;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      std::size_t c = s.find(':', start);
+      std::string part = s.substr(start, c == std::string::npos ? std::string::npos : c - start);
+      if (!part.empty()) dirs.emplace_back(part);
+      if (c == std::string::npos) break;
+      start = c + 1;
+    }
+  }
+  // Last resort: the URDF's ancestors, so a package folder holding its own urdf/ works.
+  for (fs::path p = fs::absolute(urdf).parent_path(); !p.empty() && p != p.root_path();
+       p = p.parent_path())
+    dirs.push_back(p);
+  return dirs;
+}
+
+std::string resolveMesh(const fs::path& urdf, const UrdfOptions& opt, const std::string& uri,
+                        std::vector<fs::path>* searched) {
+  const std::string pkg = "package://", file = "file://";
+  if (uri.rfind(pkg, 0) == 0) {
+    std::string rest = uri.substr(pkg.size());
+    std::size_t slash = rest.find('/');
+    std::string name = rest.substr(0, slash);
+    std::string sub = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    for (const fs::path& d : packageSearchPath(urdf, opt)) {
+      for (const fs::path& cand : {d / name / sub, d.filename() == name ? d / sub : fs::path()}) {
+        if (cand.empty()) continue;
+        if (searched) searched->push_back(cand);
+        if (fs::exists(cand)) return cand.string();
+      }
+    }
+    return "";
+  }
+  fs::path p = uri.rfind(file, 0) == 0 ? fs::path(uri.substr(file.size())) : fs::path(uri);
+  if (p.is_relative()) p = fs::absolute(urdf).parent_path() / p;
+  if (searched) searched->push_back(p);
+  return fs::exists(p) ? p.string() : "";
+}
+
+Geometry toGeometry(const fs::path& file, const XmlIndex& idx, const UrdfOptions& opt,
+                    const urdf::Link& link, const urdf::Geometry& g, const urdf::Pose& origin,
+                    const char* what) {
+  Geometry out;
+  out.link = link.name;
+  out.origin = toSE3(origin);
+  switch (g.type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(g);
+      out.shape = Geometry::Shape::Box;
+      out.size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      out.shape = Geometry::Shape::Cylinder;
+      out.radius = c.radius;
+      out.length = c.length;
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      out.shape = Geometry::Shape::Sphere;
+      out.radius = static_cast<const urdf::Sphere&>(g).radius;
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      out.shape = Geometry::Shape::Mesh;
+      out.meshUri = m.filename;
+      out.scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+      std::vector<fs::path> searched;
+      out.meshFile = resolveMesh(file, opt, m.filename, &searched);
+      if (out.meshFile.empty() && opt.requireMeshes) {
+        std::string list;
+        for (std::size_t i = 0; i < searched.size() && i < 6; ++i)
+          list += (i ? ", " : "") + searched[i].string();
+        throw ModelError(fmt::format("{}: link '{}': {} mesh '{}' not found (looked at: {}{})",
+                                     where(file, idx.linkRow, link.name), link.name, what,
+                                     m.filename, list, searched.size() > 6 ? ", ..." : ""));
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+JointSpec toJointSpec(const urdf::Joint& j) {
+  JointSpec s;
+  s.name = j.name;
+  s.origin = toSE3(j.parent_to_joint_origin_transform);
+  s.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z);
+  switch (j.type) {
+    case urdf::Joint::REVOLUTE: s.kind = JointKind::Revolute; break;
+    case urdf::Joint::CONTINUOUS: s.kind = JointKind::Continuous; break;
+    case urdf::Joint::PRISMATIC: s.kind = JointKind::Prismatic; break;
+    default: s.kind = JointKind::Fixed; break;
+  }
+  if (j.limits) {
+    if (s.kind != JointKind::Continuous) {
+      s.lower = j.limits->lower;
+      s.upper = j.limits->upper;
+    }
+    if (j.limits->velocity > 0) s.velocity = j.limits->velocity;
+    if (j.limits->effort > 0) s.effort = j.limits->effort;
+  }
+  if (j.dynamics) s.damping = j.dynamics->damping;
+  return s;
+}
+
+void addGeometry(const fs::path& file, const XmlIndex& idx, const UrdfOptions& opt,
+                 const urdf::ModelInterface& urdfModel, const urdf::Link& link,
+                 ModelBuilder& builder) {
+  for (const auto& v : link.visual_array) {
+    if (!v || !v->geometry) continue;
+    Geometry g = toGeometry(file, idx, opt, link, *v->geometry, v->origin, "visual");
+    urdf::MaterialSharedPtr mat = v->material;
+    if (!mat && !v->material_name.empty()) mat = urdfModel.getMaterial(v->material_name);
+    if (mat) {
+      g.rgba = Eigen::Vector4d(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
+      g.hasColor = true;
+    }
+    builder.addVisual(std::move(g));
+  }
+  for (const auto& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    builder.addCollision(toGeometry(file, idx, opt, link, *c->geometry, c->origin, "collision"));
+  }
+}
+
+void addSubtree(const fs::path& file, const XmlIndex& idx, const UrdfOptions& opt,
+                const urdf::ModelInterface& urdfModel, const urdf::Link& link,
+                ModelBuilder& builder) {
+  // urdfdom keeps children sorted by name; the file's order is the author's (HRP-4 order).
+  std::vector<urdf::LinkSharedPtr> children = link.child_links;
+  auto row = [&](const urdf::LinkSharedPtr& l) {
+    auto it = idx.jointRow.find(l->parent_joint->name);
+    return it == idx.jointRow.end() ? 0 : it->second;
+  };
+  std::stable_sort(children.begin(), children.end(),
+                   [&](const auto& a, const auto& b) { return row(a) < row(b); });
+  for (const auto& child : children) {
+    const urdf::Joint& j = *child->parent_joint;
+    JointSpec spec = toJointSpec(j);
+    if (spec.kind != JointKind::Fixed && spec.kind != JointKind::Continuous &&
+        !(spec.lower <= spec.upper))
+      throw ModelError(fmt::format("{}: joint '{}': lower limit {} is above upper limit {}",
+                                   where(file, idx.jointRow, j.name), j.name, spec.lower,
+                                   spec.upper));
+    builder.addLink(child->name, link.name, spec, toInertia(file, idx, *child));
+    addGeometry(file, idx, opt, urdfModel, *child, builder);
+    addSubtree(file, idx, opt, urdfModel, *child, builder);
+  }
+}
+
+}  // namespace
+
+Model loadUrdf(const fs::path& file, const UrdfOptions& options) {
+  const std::string text = readFile(file);
+  const XmlIndex idx = checkXml(file, text);
+  urdf::ModelInterfaceSharedPtr urdfModel;
+  {
+    std::lock_guard<std::mutex> lock(consoleMutex());
+    CaptureHandler capture;
+    console_bridge::useOutputHandler(&capture);
+    urdfModel = urdf::parseURDF(text);
+    console_bridge::restorePreviousOutputHandler();
+    if (!urdfModel)
+      throw ModelError(fmt::format("{}: invalid URDF: {}", file.string(),
+                                   capture.joined().empty() ? "urdfdom rejected it" : capture.joined()));
+  }
+  urdf::LinkConstSharedPtr root = urdfModel->getRoot();
+  if (!root) throw ModelError(fmt::format("{}: URDF has no root link", file.string()));
+
+  bool floating = options.base == BaseKind::Floating;
+  if (options.base == BaseKind::Auto) floating = !(root->name == "world" && !root->inertial);
+  ModelBuilder builder(urdfModel->getName());
+  builder.setSourceFile(fs::absolute(file).string());
+  builder.setRoot(root->name, toInertia(file, idx, *root), floating);
+  addGeometry(file, idx, options, *urdfModel, *root, builder);
+  addSubtree(file, idx, options, *urdfModel, *root, builder);
+
+  fs::path surfaces = options.surfacesFile;
+  if (surfaces.empty()) {
+    const std::string name = file.stem().string() + ".surfaces.yaml";
+    const fs::path dir = fs::absolute(file).parent_path();
+    for (const fs::path& cand : {dir / name, dir.parent_path() / name})
+      if (fs::exists(cand)) {
+        surfaces = cand;
+        break;
+      }
+  }
+  if (!surfaces.empty()) loadSurfaces(surfaces, builder);
+  return builder.build();
+}
+
+namespace {
+
+SE3 parseOrigin(const ConfigNode& n) {
+  if (!n.isDefined()) return SE3();
+  n.checkKeys({"xyz", "rpy"});
+  return SE3::fromRpyXyz(n.get<Eigen::Vector3d>("rpy", Eigen::Vector3d::Zero()),
+                         n.get<Eigen::Vector3d>("xyz", Eigen::Vector3d::Zero()));
+}
+
+}  // namespace
+
+void loadSurfaces(const fs::path& file, ModelBuilder& builder) {
+  ConfigNode root;
+  try {
+    root = ConfigNode::loadFile(file);
+  } catch (const ConfigError& e) {
+    throw ModelError(e.what());
+  }
+  try {
+    root.checkKeys({"surfaces"});
+    for (const ConfigNode& s : root.required("surfaces").elements()) {
+      s.checkKeys({"name", "link", "type", "origin", "size", "points"});
+      Surface surf;
+      surf.name = s.get<std::string>("name");
+      surf.link = s.get<std::string>("link");
+      if (!builder.hasLink(surf.link)) {
+        std::string links;
+        for (const auto& l : builder.linkNames()) links += (links.empty() ? "" : ", ") + l;
+        s["link"].fail(fmt::format("surface '{}' is on unknown link '{}' (links: {})", surf.name,
+                                   surf.link, links));
+      }
+      const std::string type = s.getChoice("type", {"planar", "points"});
+      if (type == "planar") {
+        surf.shape = Surface::Shape::Planar;
+        surf.size = s.get<Eigen::Vector2d>("size");
+        if (!(surf.size.x() > 0 && surf.size.y() > 0))
+          s["size"].fail("expected two positive lengths [length, width]");
+      } else {
+        surf.shape = Surface::Shape::Points;
+        for (const ConfigNode& p : s.required("points").elements())
+          surf.points.push_back(p.as<Eigen::Vector3d>());
+        if (surf.points.empty()) s["points"].fail("expected at least one point");
+      }
+      builder.addSurface(std::move(surf), parseOrigin(s["origin"]));
+    }
+  } catch (const ConfigError& e) {
+    throw ModelError(e.what());
+  }
+}
+
+Model loadRobotModule(const fs::path& file, RobotModule* moduleOut,
+                      const std::vector<fs::path>& packagePaths) {
+  ConfigNode root;
+  try {
+    root = ConfigNode::loadFile(file);
+    root.checkKeys({"name", "urdf", "surfaces", "postures", "default_posture"});
+  } catch (const ConfigError& e) {
+    throw ModelError(e.what());
+  }
+  RobotModule mod;
+  try {
+    mod.name = root.get<std::string>("name");
+    mod.urdf = root.resolvePath(root.get<std::string>("urdf"));
+    if (root.has("surfaces")) mod.surfaces = root.resolvePath(root.get<std::string>("surfaces"));
+    mod.defaultPosture = root.get<std::string>("default_posture", "");
+  } catch (const ConfigError& e) {
+    throw ModelError(e.what());
+  }
+  UrdfOptions opt;
+  opt.packagePaths = packagePaths;
+  opt.surfacesFile = mod.surfaces;
+  Model model = loadUrdf(mod.urdf, opt);
+  // Postures are checked against the loaded joints; rebuild through a builder-free path.
+  std::map<std::string, std::map<std::string, double>> postures;
+  try {
+    ConfigNode p = root["postures"];
+    for (const std::string& name : p.keys()) {
+      ConfigNode joints = p[name];
+      for (const std::string& j : joints.keys()) {
+        if (!model.findJoint(j))
+          joints[j].fail(fmt::format("posture '{}' names unknown joint '{}'", name, j));
+        postures[name][j] = joints[j].as<double>();
+      }
+    }
+    if (!mod.defaultPosture.empty() && !postures.count(mod.defaultPosture))
+      root["default_posture"].fail(fmt::format("no posture named '{}'", mod.defaultPosture));
+  } catch (const ConfigError& e) {
+    throw ModelError(e.what());
+  }
+  model = model.withPostures(std::move(postures));
+  if (moduleOut) *moduleOut = mod;
+  return model;
+}
+
+fs::path defaultModelDirectory() {
+  if (const char* env = std::getenv("MRQP_MODEL_DIR")) return env;
+#ifdef MRQP_SOURCE_MODEL_DIR
+  if (fs::exists(MRQP_SOURCE_MODEL_DIR)) return MRQP_SOURCE_MODEL_DIR;
+#endif
+#ifdef MRQP_INSTALL_MODEL_DIR
+  return MRQP_INSTALL_MODEL_DIR;
+#else
+  return "models";
+#endif
+}
+
+}  // namespace mrqp
