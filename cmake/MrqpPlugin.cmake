@@ -1,7 +1,8 @@
 # mrqp_add_plugin(<name> SOURCES <files...> [LIBRARIES <targets...>])
 #
 # Builds one plugin: a shared module named libmrqp_plugin_<name>.so that exports the single
-# entry point declared by MRQP_PLUGIN() (include <mrqp/plugin/plugin.hpp>). Inside the mrqp
+# entry point declared by MRQP_PLUGIN() (include <mrqp/plugin/plugin.hpp>). Symbols keep
+# default visibility: plugins are loaded RTLD_LOCAL, so they cannot clash with each other. Inside the mrqp
 # tree it lands in the build tree's plugin folder; outside it, install it to
 # ${MRQP_PLUGIN_INSTALL_DIR} or put its folder on MRQP_PLUGIN_PATH.
 function(mrqp_add_plugin name)
@@ -16,7 +17,6 @@ function(mrqp_add_plugin name)
   else()
     target_link_libraries(${target} PRIVATE mrqp::core ${ARG_LIBRARIES})
   endif()
-  # Plugins export only their entry point; everything else stays private to the module.
-  set_target_properties(${target} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
-                                             VISIBILITY_INLINES_HIDDEN ON)
+  # Installed plugins find libmrqp_core two folders up (<prefix>/lib/mrqp/plugins).
+  set_target_properties(${target} PROPERTIES PREFIX "lib" INSTALL_RPATH "$ORIGIN/../..")
 endfunction()

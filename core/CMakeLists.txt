@@ -4,6 +4,8 @@ set(MRQP_CORE_SOURCES
   src/error.cpp
   src/config/config.cpp
   src/qp/qp_problem.cpp
+  src/plugin/plugin.cpp
+  src/plugin/registry.cpp
   src/model/spatial.cpp
   src/model/model.cpp
   src/model/data.cpp

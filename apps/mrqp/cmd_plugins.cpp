@@ -1,0 +1,74 @@
+// `mrqp plugins`: every plugin type on the search path, with its library and parameters.
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "mrqp/plugin/registry.hpp"
+
+namespace mrqp::app {
+namespace {
+
+struct PluginsOptions {
+  std::vector<std::string> paths;
+  bool json = false;
+};
+
+int run(const PluginsOptions& o) {
+  PluginRegistry registry;
+  for (const auto& p : o.paths) registry.addSearchPath(p);
+  registry.loadAll();
+  const auto types = registry.types();
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& t : types) {
+      nlohmann::json params = nlohmann::json::array();
+      for (const auto& p : t.info.params)
+        params.push_back({{"name", p.name}, {"type", p.type}, {"default", p.defaultValue},
+                          {"required", p.required}, {"doc", p.doc}});
+      j.push_back({{"kind", toString(t.kind)}, {"name", t.info.name}, {"doc", t.info.doc},
+                   {"library", t.library}, {"parameters", params}});
+    }
+    std::cout << nlohmann::json{{"search_path", [&] {
+                                   std::vector<std::string> v;
+                                   for (const auto& d : registry.searchPath()) v.push_back(d.string());
+                                   return v;
+                                 }()},
+                                {"types", j}}
+                     .dump(2)
+              << "\n";
+    return kExitSuccess;
+  }
+  std::cout << "plugin search path:\n";
+  for (const auto& d : registry.searchPath()) std::cout << "  " << d.string() << "\n";
+  PluginKind last{};
+  bool first = true;
+  for (const auto& t : types) {
+    if (first || t.kind != last) std::cout << fmt::format("\n{} types:\n", toString(t.kind));
+    first = false;
+    last = t.kind;
+    std::cout << fmt::format("  {:<20} {}\n  {:<20} from {}\n", t.info.name, t.info.doc, "", t.library);
+    for (const auto& p : t.info.params)
+      std::cout << fmt::format("  {:<20}   {:<24} {:<7} {}{}\n", "", p.name, p.type, p.doc,
+                               p.required ? " (required)"
+                               : p.defaultValue.empty() ? ""
+                                                        : fmt::format(" (default {})", p.defaultValue));
+  }
+  if (types.empty()) std::cout << "\nno plugin types found\n";
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void addPluginsCommand(CLI::App& app, Action& action) {
+  auto o = std::make_shared<PluginsOptions>();
+  CLI::App* cmd = app.add_subcommand("plugins", "List every plugin type (solvers, tasks, constraints, "
+                                                "mocap sources, ...) with its library and parameters");
+  cmd->add_option("--plugin-path", o->paths, "Extra folder to search (repeatable)");
+  cmd->add_flag("--json", o->json, "Print JSON instead of text");
+  cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+}
+
+}  // namespace mrqp::app

@@ -1,0 +1,36 @@
+// mrqp: human demonstrations to humanoid whole-body manipulation, one multi-robot QP per tick.
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "command.hpp"
+#include "mrqp/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mrqp::app;
+  CLI::App app{"mrqp: retarget human whole-body manipulation onto humanoid robots with a "
+               "multi-robot QP.\nRun 'mrqp COMMAND --help' for a command's options."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("mrqp 0.1.0"));
+  Action action;
+  addModelCommand(app, action);
+  addPluginsCommand(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints help and version as "errors" with status 0.
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitBadInput;
+  }
+  try {
+    return action ? action() : kExitSuccess;
+  } catch (const mrqp::Error& e) {
+    std::cerr << "mrqp: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "mrqp: internal error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}

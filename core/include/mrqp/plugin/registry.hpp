@@ -1,0 +1,88 @@
+#pragma once
+/// @file
+/// Finding, loading and instantiating plugins by type name.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mrqp/plugin/plugin.hpp"
+#include "mrqp/qp/qp_solver.hpp"
+
+namespace mrqp {
+
+/// A registered type, for listings (`mrqp plugins`).
+struct RegisteredType {
+  PluginKind kind;
+  TypeInfo info;
+  std::string library;  ///< File of the plugin that registered it.
+};
+
+/// Loads plugin libraries from a search path and creates instances of their types by name.
+///
+/// The search path is, in order: the plugin folder beside libmrqp_core (the build tree or
+/// the install prefix), the configured install prefix, each folder of `MRQP_PLUGIN_PATH`
+/// (colon separated), then folders added with addSearchPath (a config's `plugin_paths:`).
+/// A plugin file name found in several folders is loaded from the first only. Libraries
+/// stay loaded for the life of the process, so instances may outlive the registry.
+class PluginRegistry final : public PluginRegistrar {
+ public:
+  /// A registry with the default search path and nothing loaded.
+  PluginRegistry();
+  ~PluginRegistry() override;
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+
+  /// The default search path (see the class comment), without config folders.
+  static std::vector<std::filesystem::path> defaultSearchPath();
+  /// Appends a folder to the search path.
+  void addSearchPath(const std::filesystem::path& dir);
+  /// Replaces the whole search path (tests, embedding applications).
+  void setSearchPath(std::vector<std::filesystem::path> dirs);
+  const std::vector<std::filesystem::path>& searchPath() const { return searchPath_; }
+
+  /// Loads every `libmrqp_plugin_*.so` on the search path that is not loaded yet.
+  void loadAll();
+  /// Loads one plugin: a file path, or a name NAME found as `libmrqp_plugin_NAME.so` on the
+  /// search path. Throws PluginError: not found (listing the folders searched), not a plugin
+  /// (no entry point), ABI mismatch, or a type name another library already registered.
+  void load(const std::string& nameOrPath);
+
+  /// Every registered type, by kind then name.
+  std::vector<RegisteredType> types() const;
+  /// Names of the registered types of one kind, sorted.
+  std::vector<std::string> typeNames(PluginKind kind) const;
+
+  /// Creates the solver described by `node` (`type:` plus its parameters). Throws
+  /// ConfigError naming the file, line and key for an unknown type (listing the known ones),
+  /// an unknown parameter, or a bad value.
+  std::unique_ptr<QpSolver> createSolver(const ConfigNode& node) const;
+
+  void addSolver(TypeInfo info, SolverFactory factory) override;
+
+ private:
+  template <class Factory>
+  struct Entry {
+    TypeInfo info;
+    Factory factory;
+    std::string library;
+  };
+  // Looks a type up for `node`, checking its parameter keys; fails naming the known types.
+  template <class Factory>
+  const Entry<Factory>& lookup(const std::map<std::string, Entry<Factory>>& table,
+                               PluginKind kind, const ConfigNode& node) const;
+  template <class Factory>
+  void add(std::map<std::string, Entry<Factory>>& table, PluginKind kind, TypeInfo info,
+           Factory factory);
+  void loadFile(const std::filesystem::path& file);
+
+  std::vector<std::filesystem::path> searchPath_;
+  std::set<std::string> loadedNames_;  // file names already loaded
+  std::string registeringLibrary_;     // set while a plugin's entry point runs
+  std::map<std::string, Entry<SolverFactory>> solvers_;
+};
+
+}  // namespace mrqp

@@ -1,0 +1,214 @@
+#include "mrqp/plugin/registry.hpp"
+
+#include <dlfcn.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "mrqp/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+constexpr const char* kPrefix = "libmrqp_plugin_";
+constexpr const char* kSuffix = ".so";
+
+std::string joinPaths(const std::vector<fs::path>& dirs) {
+  std::string out;
+  for (const auto& d : dirs) out += (out.empty() ? "" : ", ") + d.string();
+  return out.empty() ? "(empty search path)" : out;
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+
+bool isPluginFileName(const std::string& name) {
+  return name.rfind(kPrefix, 0) == 0 && name.size() > std::string(kSuffix).size() &&
+         name.compare(name.size() - 3, 3, kSuffix) == 0;
+}
+
+// The folder holding libmrqp_core itself, found from the address of one of its functions.
+fs::path coreLibraryDirectory() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&coreLibraryDirectory), &info) && info.dli_fname)
+    return fs::absolute(info.dli_fname).parent_path();
+  return {};
+}
+
+}  // namespace
+
+PluginRegistry::PluginRegistry() : searchPath_(defaultSearchPath()) {}
+PluginRegistry::~PluginRegistry() = default;
+
+std::vector<fs::path> PluginRegistry::defaultSearchPath() {
+  std::vector<fs::path> dirs;
+  auto push = [&](const fs::path& p) {
+    if (p.empty()) return;
+    const fs::path n = p.lexically_normal();
+    if (std::find(dirs.begin(), dirs.end(), n) == dirs.end()) dirs.push_back(n);
+  };
+  const fs::path core = coreLibraryDirectory();
+  if (!core.empty()) push(core / MRQP_PLUGIN_SUBDIR);
+  push(MRQP_INSTALL_PLUGIN_DIR);
+  if (const char* env = std::getenv("MRQP_PLUGIN_PATH")) {
+    std::string s = env;
+    std::size_t start = 0;
+    while (true) {
+      std::size_t c = s.find(':', start);
+      push(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
+      if (c == std::string::npos) break;
+      start = c + 1;
+    }
+  }
+  return dirs;
+}
+
+void PluginRegistry::addSearchPath(const fs::path& dir) {
+  const fs::path n = dir.lexically_normal();
+  if (std::find(searchPath_.begin(), searchPath_.end(), n) == searchPath_.end())
+    searchPath_.push_back(n);
+}
+
+void PluginRegistry::setSearchPath(std::vector<fs::path> dirs) { searchPath_ = std::move(dirs); }
+
+void PluginRegistry::loadAll() {
+  for (const fs::path& dir : searchPath_) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (entry.is_regular_file() && isPluginFileName(entry.path().filename().string()))
+        files.push_back(entry.path());
+    // Directory order is arbitrary; a sorted order makes duplicate reports reproducible.
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files)
+      if (!loadedNames_.count(f.filename().string())) loadFile(f);
+  }
+}
+
+void PluginRegistry::load(const std::string& nameOrPath) {
+  if (nameOrPath.find('/') != std::string::npos) {
+    if (!fs::exists(nameOrPath))
+      throw PluginError(fmt::format("plugin library {}: no such file", nameOrPath));
+    if (!loadedNames_.count(fs::path(nameOrPath).filename().string())) loadFile(nameOrPath);
+    return;
+  }
+  const std::string file = kPrefix + nameOrPath + kSuffix;
+  if (loadedNames_.count(file)) return;
+  for (const fs::path& dir : searchPath_) {
+    const fs::path cand = dir / file;
+    if (fs::exists(cand)) {
+      loadFile(cand);
+      return;
+    }
+  }
+  throw PluginError(fmt::format(
+      "plugin '{}': no {} in the plugin search path (searched: {}); add its folder to "
+      "MRQP_PLUGIN_PATH or to plugin_paths: in the configuration",
+      nameOrPath, file, joinPaths(searchPath_)));
+}
+
+void PluginRegistry::loadFile(const fs::path& file) {
+  const std::string path = fs::absolute(file).lexically_normal().string();
+  // RTLD_LOCAL keeps each plugin's symbols to itself, so two plugins may use the same
+  // internal names without clashing.
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    const char* err = dlerror();
+    throw PluginError(fmt::format("plugin library {}: cannot be loaded: {}", path, err ? err : "unknown error"));
+  }
+  using EntryFn = const PluginEntry* (*)();
+  auto entryFn = reinterpret_cast<EntryFn>(dlsym(handle, MRQP_PLUGIN_ENTRY_SYMBOL));
+  if (!entryFn) {
+    dlclose(handle);
+    throw PluginError(fmt::format(
+        "plugin library {}: not an mrqp plugin (it does not export '{}'; define it with "
+        "MRQP_PLUGIN(...) from <mrqp/plugin/plugin.hpp>)", path, MRQP_PLUGIN_ENTRY_SYMBOL));
+  }
+  const PluginEntry* entry = entryFn();
+  if (!entry || entry->abiVersion != kPluginAbiVersion) {
+    const int abi = entry ? entry->abiVersion : -1;
+    const std::string name = entry && entry->name ? entry->name : "?";
+    dlclose(handle);
+    throw PluginError(fmt::format(
+        "plugin library {}: plugin '{}' was built for plugin ABI version {}, but this mrqp "
+        "uses ABI version {}; rebuild the plugin against this mrqp", path, name, abi,
+        kPluginAbiVersion));
+  }
+  registeringLibrary_ = path;
+  try {
+    entry->registerTypes(*this);
+  } catch (...) {
+    registeringLibrary_.clear();
+    throw;
+  }
+  registeringLibrary_.clear();
+  loadedNames_.insert(file.filename().string());
+  // Never dlclose: factories and the objects they made live in the library's code.
+}
+
+template <class Factory>
+void PluginRegistry::add(std::map<std::string, Entry<Factory>>& table, PluginKind kind,
+                         TypeInfo info, Factory factory) {
+  auto it = table.find(info.name);
+  if (it != table.end())
+    throw PluginError(fmt::format("{} type '{}' is registered twice: by {} and by {}",
+                                  toString(kind), info.name, it->second.library,
+                                  registeringLibrary_.empty() ? "the application" : registeringLibrary_));
+  std::string name = info.name;
+  table.emplace(name, Entry<Factory>{std::move(info), std::move(factory),
+                                     registeringLibrary_.empty() ? "(built in)" : registeringLibrary_});
+}
+
+template <class Factory>
+const PluginRegistry::Entry<Factory>& PluginRegistry::lookup(
+    const std::map<std::string, Entry<Factory>>& table, PluginKind kind,
+    const ConfigNode& node) const {
+  const ConfigNode typeNode = node.required("type");
+  const std::string type = typeNode.as<std::string>();
+  auto it = table.find(type);
+  if (it == table.end()) {
+    std::vector<std::string> names;
+    for (const auto& [n, _] : table) names.push_back(n);
+    typeNode.fail(fmt::format("unknown {} type '{}' (known {} types: {})", toString(kind), type,
+                              toString(kind), joinNames(names)));
+  }
+  std::vector<std::string> keys{"type"};
+  for (const ParamInfo& p : it->second.info.params) keys.push_back(p.name);
+  node.checkKeys(keys);
+  for (const ParamInfo& p : it->second.info.params)
+    if (p.required && !node.has(p.name)) node[p.name].fail("missing required key");
+  return it->second;
+}
+
+std::unique_ptr<QpSolver> PluginRegistry::createSolver(const ConfigNode& node) const {
+  const auto& e = lookup(solvers_, PluginKind::Solver, node);
+  auto solver = e.factory(node);
+  if (!solver) node.fail(fmt::format("solver type '{}' failed to build", e.info.name));
+  return solver;
+}
+
+void PluginRegistry::addSolver(TypeInfo info, SolverFactory factory) {
+  add(solvers_, PluginKind::Solver, std::move(info), std::move(factory));
+}
+
+std::vector<RegisteredType> PluginRegistry::types() const {
+  std::vector<RegisteredType> out;
+  for (const auto& [n, e] : solvers_) out.push_back({PluginKind::Solver, e.info, e.library});
+  return out;
+}
+
+std::vector<std::string> PluginRegistry::typeNames(PluginKind kind) const {
+  std::vector<std::string> out;
+  for (const RegisteredType& t : types())
+    if (t.kind == kind) out.push_back(t.info.name);
+  return out;
+}
+
+}  // namespace mrqp
