@@ -162,6 +162,48 @@ void frameJacobian(const Model& model, const Data& data, int frame, ReferenceFra
   }
 }
 
+void pointJacobian(const Model& model, const Data& data, int body, const Eigen::Vector3d& p,
+                   Eigen::Ref<Matrix6Xd> J) {
+  assert(J.cols() == model.nv());
+  const Matrix6Xd& Jw = data.jointJacobians();
+  J.setZero();
+  for (int k : model.supportDofs(body)) {
+    J.col(k).head<3>() = Jw.col(k).head<3>() + Jw.col(k).tail<3>().cross(p);
+    J.col(k).tail<3>() = Jw.col(k).tail<3>();
+  }
+}
+
+namespace {
+// Body twist and spatial acceleration in world axes at the world origin.
+void worldMotion(const Data& data, int body, Vector6d* v, Vector6d* a) {
+  const SE3& M = data.bodyPlacement(body);
+  if (v) *v = M.actMotion(data.bodyVelocity(body));
+  if (a) *a = M.actMotion(data.bodyAcceleration(body));
+}
+}  // namespace
+
+Vector6d pointVelocity(const Model&, const Data& data, int body, const Eigen::Vector3d& p) {
+  Vector6d out = Vector6d::Zero();
+  if (body == 0) return out;
+  Vector6d v;
+  worldMotion(data, body, &v, nullptr);
+  out.head<3>() = v.head<3>() + v.tail<3>().cross(p);
+  out.tail<3>() = v.tail<3>();
+  return out;
+}
+
+Vector6d pointClassicalAcceleration(const Model&, const Data& data, int body,
+                                    const Eigen::Vector3d& p) {
+  Vector6d out = Vector6d::Zero();
+  if (body == 0) return out;
+  Vector6d v, a;
+  worldMotion(data, body, &v, &a);
+  const Eigen::Vector3d vp = v.head<3>() + v.tail<3>().cross(p);
+  out.head<3>() = a.head<3>() + a.tail<3>().cross(p) + v.tail<3>().cross(vp);
+  out.tail<3>() = a.tail<3>();
+  return out;
+}
+
 Vector6d frameVelocity(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
   const Frame& fr = model.frame(frame);
   Vector6d vf = fr.placement.actInvMotion(data.bodyVelocity(fr.body));

@@ -194,13 +194,52 @@ std::unique_ptr<QpSolver> PluginRegistry::createSolver(const ConfigNode& node) c
   return solver;
 }
 
+std::unique_ptr<MocapSource> PluginRegistry::createMocapSource(const ConfigNode& node) const {
+  const auto& e = lookup(mocapSources_, PluginKind::MocapSource, node);
+  auto source = e.factory(node);
+  if (!source) node.fail(fmt::format("mocap source type '{}' failed to build", e.info.name));
+  return source;
+}
+
+std::unique_ptr<Task> PluginRegistry::createTask(const ConfigNode& node,
+                                                const ControlContext& context) const {
+  const auto& e = lookup(tasks_, PluginKind::Task, node);
+  auto task = e.factory(node, context);
+  if (!task) node.fail(fmt::format("task type '{}' failed to build", e.info.name));
+  return task;
+}
+
+std::unique_ptr<Constraint> PluginRegistry::createConstraint(const ConfigNode& node,
+                                                            const ControlContext& context) const {
+  const auto& e = lookup(constraints_, PluginKind::Constraint, node);
+  auto c = e.factory(node, context);
+  if (!c) node.fail(fmt::format("constraint type '{}' failed to build", e.info.name));
+  return c;
+}
+
+void PluginRegistry::addTask(TypeInfo info, TaskFactory factory) {
+  add(tasks_, PluginKind::Task, std::move(info), std::move(factory));
+}
+
+void PluginRegistry::addConstraint(TypeInfo info, ConstraintFactory factory) {
+  add(constraints_, PluginKind::Constraint, std::move(info), std::move(factory));
+}
+
 void PluginRegistry::addSolver(TypeInfo info, SolverFactory factory) {
   add(solvers_, PluginKind::Solver, std::move(info), std::move(factory));
+}
+
+void PluginRegistry::addMocapSource(TypeInfo info, MocapSourceFactory factory) {
+  add(mocapSources_, PluginKind::MocapSource, std::move(info), std::move(factory));
 }
 
 std::vector<RegisteredType> PluginRegistry::types() const {
   std::vector<RegisteredType> out;
   for (const auto& [n, e] : solvers_) out.push_back({PluginKind::Solver, e.info, e.library});
+  for (const auto& [n, e] : tasks_) out.push_back({PluginKind::Task, e.info, e.library});
+  for (const auto& [n, e] : constraints_) out.push_back({PluginKind::Constraint, e.info, e.library});
+  for (const auto& [n, e] : mocapSources_)
+    out.push_back({PluginKind::MocapSource, e.info, e.library});
   return out;
 }
 

@@ -52,6 +52,19 @@ Vector6d frameVelocity(const Model& model, const Data& data, int frame, Referenc
 Vector6d frameClassicalAcceleration(const Model& model, const Data& data, int frame,
                                     ReferenceFrame rf);
 
+/// 6 × nv world-aligned Jacobian of a point moving with body `body`, at world position
+/// `point` (after computeJointJacobians): linear velocity of that material point, angular
+/// velocity of the body. Columns outside the body's support are zero.
+void pointJacobian(const Model& model, const Data& data, int body, const Eigen::Vector3d& point,
+                   Eigen::Ref<Matrix6Xd> J);
+/// Classical acceleration (world axes) of the material point of body `body` at world
+/// position `point`, and the body's angular acceleration, after forwardKinematics with v, a;
+/// with a = 0 it is the bias `Jdot qdot` of pointJacobian.
+Vector6d pointClassicalAcceleration(const Model& model, const Data& data, int body,
+                                    const Eigen::Vector3d& point);
+/// Twist (world axes) of the material point of body `body` at world position `point`.
+Vector6d pointVelocity(const Model& model, const Data& data, int body, const Eigen::Vector3d& point);
+
 /// Joint-space inertia matrix M(q) by the composite-rigid-body algorithm (full, symmetric).
 const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::VectorXd& q);
 /// Inverse dynamics τ = M(q) a + N(q, v) by the recursive Newton–Euler algorithm.

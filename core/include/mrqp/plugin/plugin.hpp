@@ -45,12 +45,20 @@ struct TypeInfo {
 };
 
 class QpSolver;
+class MocapSource;
 class Task;
 class Constraint;
-struct TaskContext;
+struct ControlContext;
 
 /// Builds a solver from its YAML node (already checked against TypeInfo::params).
 using SolverFactory = std::function<std::unique_ptr<QpSolver>(const ConfigNode&)>;
+/// Builds a task from its YAML node and the world it acts on.
+using TaskFactory = std::function<std::unique_ptr<Task>(const ConfigNode&, const ControlContext&)>;
+/// Builds a constraint from its YAML node and the world it acts on.
+using ConstraintFactory =
+    std::function<std::unique_ptr<Constraint>(const ConfigNode&, const ControlContext&)>;
+/// Builds a mocap source from its YAML node (already checked against TypeInfo::params).
+using MocapSourceFactory = std::function<std::unique_ptr<MocapSource>(const ConfigNode&)>;
 
 /// Handed to a plugin's entry point to register its types. Registration only records
 /// factories; nothing is constructed until a configuration asks for the type by name.
@@ -59,6 +67,12 @@ class PluginRegistrar {
   virtual ~PluginRegistrar() = default;
   /// Registers a QP solver type.
   virtual void addSolver(TypeInfo info, SolverFactory factory) = 0;
+  /// Registers a task type.
+  virtual void addTask(TypeInfo info, TaskFactory factory) = 0;
+  /// Registers a constraint type.
+  virtual void addConstraint(TypeInfo info, ConstraintFactory factory) = 0;
+  /// Registers a mocap source type.
+  virtual void addMocapSource(TypeInfo info, MocapSourceFactory factory) = 0;
 };
 
 /// What `mrqp_plugin_entry` returns.

@@ -10,6 +10,10 @@
 #include <vector>
 
 #include "mrqp/plugin/plugin.hpp"
+#include "mrqp/control/context.hpp"
+#include "mrqp/mocap/mocap_source.hpp"
+#include "mrqp/qp/constraint.hpp"
+#include "mrqp/qp/task.hpp"
 #include "mrqp/qp/qp_solver.hpp"
 
 namespace mrqp {
@@ -61,7 +65,19 @@ class PluginRegistry final : public PluginRegistrar {
   /// an unknown parameter, or a bad value.
   std::unique_ptr<QpSolver> createSolver(const ConfigNode& node) const;
 
+  /// Creates the task described by `node` for the world in `context`; errors as for
+  /// createSolver, plus the task's own (unknown entity, missing link, bad stiffness...).
+  std::unique_ptr<Task> createTask(const ConfigNode& node, const ControlContext& context) const;
+  /// Creates the constraint described by `node`; errors as for createTask.
+  std::unique_ptr<Constraint> createConstraint(const ConfigNode& node, const ControlContext& context) const;
+  /// Creates the mocap source described by `node` (`type:` plus parameters); errors as
+  /// for createSolver.
+  std::unique_ptr<MocapSource> createMocapSource(const ConfigNode& node) const;
+
   void addSolver(TypeInfo info, SolverFactory factory) override;
+  void addMocapSource(TypeInfo info, MocapSourceFactory factory) override;
+  void addTask(TypeInfo info, TaskFactory factory) override;
+  void addConstraint(TypeInfo info, ConstraintFactory factory) override;
 
  private:
   template <class Factory>
@@ -83,6 +99,9 @@ class PluginRegistry final : public PluginRegistrar {
   std::set<std::string> loadedNames_;  // file names already loaded
   std::string registeringLibrary_;     // set while a plugin's entry point runs
   std::map<std::string, Entry<SolverFactory>> solvers_;
+  std::map<std::string, Entry<MocapSourceFactory>> mocapSources_;
+  std::map<std::string, Entry<TaskFactory>> tasks_;
+  std::map<std::string, Entry<ConstraintFactory>> constraints_;
 };
 
 }  // namespace mrqp

@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// Support polygons: the convex hull of the ground projections of support contact points.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "mrqp/control/world.hpp"
+
+namespace mrqp {
+
+/// Convex hull (counter-clockwise) of `points` into `hull`; collinear points dropped.
+/// Allocation-free when `hull` has capacity for points.size() + 1 entries.
+void convexHull(std::vector<Eigen::Vector2d>& points, std::vector<Eigen::Vector2d>& hull);
+/// Area centroid of a convex polygon (vertex mean for degenerate ones).
+Eigen::Vector2d polygonCentroid(const std::vector<Eigen::Vector2d>& hull);
+/// Signed distance from `p` to the polygon's boundary: positive inside, negative outside.
+double polygonMargin(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p);
+
+/// Support polygon of entity `entity`: its contacts with environment entities (E1), after
+/// World::updateDynamics. `points` is a scratch buffer.
+void supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>& points,
+                    std::vector<Eigen::Vector2d>& hull);
+
+}  // namespace mrqp

@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// The world of the multi-robot QP: entities and the contacts between them.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mrqp/control/contact.hpp"
+#include "mrqp/control/entity.hpp"
+
+namespace mrqp {
+
+/// Entities and contacts. Adding or removing either (or moving an entity in or out of the
+/// QP) changes the topology version, which makes the controller rebuild its layout.
+class World {
+ public:
+  /// Adds an entity; throws Error when the name is taken.
+  int addEntity(Entity entity);
+  int numEntities() const { return static_cast<int>(entities_.size()); }
+  Entity& entity(int i) { return entities_[static_cast<std::size_t>(i)]; }
+  const Entity& entity(int i) const { return entities_[static_cast<std::size_t>(i)]; }
+  std::optional<int> findEntity(std::string_view name) const;
+  /// Index of entity `name`; throws Error listing the entities when absent.
+  int entityId(std::string_view name) const;
+
+  /// Adds a contact (names resolved now; throws Error naming what is unknown) with its
+  /// anchor latched from the current state; returns its index.
+  int addContact(const ContactSpec& spec);
+  /// Removes a contact by index (later indices shift down).
+  void removeContact(int index);
+  /// Removes a contact by name; false when there is none.
+  bool removeContact(std::string_view name);
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  const Contact& contact(int i) const { return contacts_[static_cast<std::size_t>(i)]; }
+  std::optional<int> findContact(std::string_view name) const;
+  /// Whether a contact takes part in the QP (both entities in it, or fixed).
+  bool contactInQp(int i) const;
+
+  /// Marks the topology changed (e.g. after Entity::setInQp).
+  void touch() { ++version_; }
+  unsigned long topologyVersion() const { return version_; }
+
+  /// Recomputes every entity's dynamics (computeAllTerms) and every contact's kinematics
+  /// at the current states. No allocation.
+  void updateDynamics();
+  const ContactKinematics& contactKinematics(int i) const {
+    return kinematics_[static_cast<std::size_t>(i)];
+  }
+
+  /// Combined CoM of `entities`, its velocity and bias acceleration (after updateDynamics).
+  void combinedCom(const std::vector<int>& entities, Eigen::Vector3d& com, Eigen::Vector3d* vel = nullptr,
+                   Eigen::Vector3d* bias = nullptr) const;
+  /// World placement of surface `surface` of entity `entity` (after updateDynamics).
+  const SE3& surfacePlacement(int entity, int surface) const;
+
+  double time() const { return time_; }
+  void setTime(double t) { time_ = t; }
+
+ private:
+  void updateContact(int i);
+
+  std::vector<Entity> entities_;
+  std::vector<Contact> contacts_;
+  std::vector<ContactKinematics> kinematics_;
+  unsigned long version_ = 0;
+  double time_ = 0;
+};
+
+}  // namespace mrqp

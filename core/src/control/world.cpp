@@ -1,0 +1,211 @@
+#include "mrqp/control/world.hpp"
+
+#include <fmt/format.h>
+
+#include "mrqp/error.hpp"
+#include "mrqp/model/algorithms.hpp"
+
+namespace mrqp {
+namespace {
+
+std::string names(const std::vector<Entity>& entities) {
+  std::string out;
+  for (const Entity& e : entities) out += (out.empty() ? "" : ", ") + e.name();
+  return out.empty() ? "none" : out;
+}
+
+std::string surfaceNames(const Model& m) {
+  std::string out;
+  for (const Surface& s : m.surfaces()) out += (out.empty() ? "" : ", ") + s.name;
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
+int World::addEntity(Entity entity) {
+  if (findEntity(entity.name()))
+    throw Error(fmt::format("an entity named '{}' already exists", entity.name()));
+  entities_.push_back(std::move(entity));
+  ++version_;
+  return numEntities() - 1;
+}
+
+std::optional<int> World::findEntity(std::string_view name) const {
+  for (std::size_t i = 0; i < entities_.size(); ++i)
+    if (entities_[i].name() == name) return static_cast<int>(i);
+  return std::nullopt;
+}
+
+int World::entityId(std::string_view name) const {
+  if (auto i = findEntity(name)) return *i;
+  throw Error(fmt::format("no entity named '{}' (entities: {})", name, names(entities_)));
+}
+
+int World::addContact(const ContactSpec& spec) {
+  Contact c;
+  c.entityA = entityId(spec.entityA);
+  c.entityB = entityId(spec.entityB);
+  if (c.entityA == c.entityB)
+    throw Error(fmt::format("contact '{}': both sides are entity '{}'", spec.name, spec.entityA));
+  const Model& ma = entity(c.entityA).model();
+  const Model& mb = entity(c.entityB).model();
+  auto sa = ma.findSurface(spec.surfaceA);
+  if (!sa)
+    throw Error(fmt::format("contact: entity '{}' has no surface '{}' (surfaces: {})", spec.entityA,
+                            spec.surfaceA, surfaceNames(ma)));
+  auto sb = mb.findSurface(spec.surfaceB);
+  if (!sb)
+    throw Error(fmt::format("contact: entity '{}' has no surface '{}' (surfaces: {})", spec.entityB,
+                            spec.surfaceB, surfaceNames(mb)));
+  if (!(spec.friction > 0))
+    throw Error(fmt::format("contact '{}': friction must be positive, got {}", spec.name, spec.friction));
+  if (spec.minNormalForce < 0)
+    throw Error(fmt::format("contact '{}': min_normal_force must be non-negative", spec.name));
+  c.surfaceA = *sa;
+  c.surfaceB = *sb;
+  c.friction = spec.friction;
+  c.minNormalForce = spec.minNormalForce;
+  c.points = static_cast<int>(ma.surface(*sa).points.size());
+  c.kind = spec.kind != ContactKind::Auto ? spec.kind
+           : ma.surface(*sa).shape == Surface::Shape::Points ? ContactKind::Grasp
+                                                             : ContactKind::Unilateral;
+  c.bodyB = mb.frame(mb.surface(*sb).frame).body;
+  c.name = spec.name.empty() ? fmt::format("{}/{}", spec.surfaceA, spec.entityB) : spec.name;
+  if (findContact(c.name)) throw Error(fmt::format("a contact named '{}' already exists", c.name));
+
+  // Latch the anchor from the current state: the contact holds A where it is now.
+  Entity& A = entity(c.entityA);
+  Entity& B = entity(c.entityB);
+  forwardKinematics(A.model(), A.data(), A.q());
+  forwardKinematics(B.model(), B.data(), B.q());
+  const SE3 oMa = A.data().bodyPlacement(ma.frame(ma.surface(*sa).frame).body) *
+                  ma.frame(ma.surface(*sa).frame).placement;
+  c.anchor = B.data().bodyPlacement(c.bodyB).inverse() * oMa;
+
+  ContactKinematics k;
+  const int ng = c.numGenerators();
+  k.JA.setZero(6, A.nv());
+  k.JB.setZero(6, B.nv());
+  k.Gw.setZero(6, ng);
+  k.points.setZero(3, c.points);
+  k.generators.setZero(3, ng);
+  k.JAtG.setZero(A.nv(), ng);
+  k.JBtG.setZero(B.nv(), ng);
+  k.biasA.setZero();
+  k.biasB.setZero();
+  k.velocityA.setZero();
+  k.velocityB.setZero();
+  k.drift.setZero();
+  contacts_.push_back(c);
+  kinematics_.push_back(std::move(k));
+  ++version_;
+  return static_cast<int>(contacts_.size()) - 1;
+}
+
+void World::removeContact(int index) {
+  contacts_.erase(contacts_.begin() + index);
+  kinematics_.erase(kinematics_.begin() + index);
+  ++version_;
+}
+
+bool World::removeContact(std::string_view name) {
+  auto i = findContact(name);
+  if (!i) return false;
+  removeContact(*i);
+  return true;
+}
+
+std::optional<int> World::findContact(std::string_view name) const {
+  for (std::size_t i = 0; i < contacts_.size(); ++i)
+    if (contacts_[i].name == name) return static_cast<int>(i);
+  return std::nullopt;
+}
+
+bool World::contactInQp(int i) const {
+  const Contact& c = contact(i);
+  auto in = [&](int e) { return entity(e).inQp() || entity(e).nv() == 0; };
+  return in(c.entityA) && in(c.entityB);
+}
+
+void World::updateDynamics() {
+  for (Entity& e : entities_)
+    if (e.nv() > 0) computeAllTerms(e.model(), e.data(), e.q(), e.v());
+  for (int i = 0; i < static_cast<int>(contacts_.size()); ++i) updateContact(i);
+}
+
+const SE3& World::surfacePlacement(int entityIndex, int surface) const {
+  const Entity& e = entity(entityIndex);
+  return e.data().framePlacement(e.model().surface(surface).frame);
+}
+
+void World::updateContact(int i) {
+  const Contact& c = contacts_[static_cast<std::size_t>(i)];
+  ContactKinematics& k = kinematics_[static_cast<std::size_t>(i)];
+  const Entity& A = entity(c.entityA);
+  const Entity& B = entity(c.entityB);
+  const Model& ma = A.model();
+  const int fa = ma.surface(c.surfaceA).frame;
+  k.frameA = A.data().framePlacement(fa);
+  const Eigen::Vector3d o = k.frameA.translation();
+  if (A.nv() > 0) {
+    frameJacobian(ma, A.data(), fa, ReferenceFrame::LocalWorldAligned, k.JA);
+    k.biasA = frameClassicalAcceleration(ma, A.data(), fa, ReferenceFrame::LocalWorldAligned);
+    k.velocityA = frameVelocity(ma, A.data(), fa, ReferenceFrame::LocalWorldAligned);
+  }
+  if (B.nv() > 0) {
+    pointJacobian(B.model(), B.data(), c.bodyB, o, k.JB);
+    k.biasB = pointClassicalAcceleration(B.model(), B.data(), c.bodyB, o);
+    k.velocityB = pointVelocity(B.model(), B.data(), c.bodyB, o);
+  }
+  const SE3 expected = B.data().bodyPlacement(c.bodyB) * c.anchor;
+  k.drift.head<3>() = k.frameA.translation() - expected.translation();
+  k.drift.tail<3>() = log3(k.frameA.rotation() * expected.rotation().transpose());
+
+  const Eigen::Matrix3d& R = k.frameA.rotation();
+  const Eigen::Vector3d n = -R.col(2), tx = R.col(0), ty = R.col(1);
+  const auto& pts = ma.surface(c.surfaceA).points;
+  const double mu = c.friction;
+  const double scale = 1.0 / std::sqrt(1.0 + mu * mu);
+  const int per = c.generatorsPerPoint();
+  const bool grasp = c.kind == ContactKind::Grasp;
+  for (int p = 0; p < c.points; ++p) {
+    k.points.col(p) = k.frameA.actPoint(pts[static_cast<std::size_t>(p)]);
+    const Eigen::Vector3d r = k.points.col(p) - o;
+    const Eigen::Vector3d cone[4] = {(n + mu * tx) * scale, (n - mu * tx) * scale, (n + mu * ty) * scale,
+                                     (n - mu * ty) * scale};
+    const Eigen::Vector3d axes[6] = {n, -n, tx, -tx, ty, -ty};
+    for (int g = 0; g < per; ++g) {
+      const int col = per * p + g;
+      // Unit generators, so a weight is the force magnitude along that direction.
+      const Eigen::Vector3d d = grasp ? axes[g] : cone[g];
+      k.generators.col(col) = d;
+      k.Gw.col(col).head<3>() = d;
+      k.Gw.col(col).tail<3>() = r.cross(d);
+    }
+  }
+  if (A.nv() > 0) k.JAtG.noalias() = k.JA.transpose() * k.Gw;
+  if (B.nv() > 0) k.JBtG.noalias() = k.JB.transpose() * k.Gw;
+}
+
+void World::combinedCom(const std::vector<int>& ids, Eigen::Vector3d& com, Eigen::Vector3d* vel,
+                        Eigen::Vector3d* bias) const {
+  double m = 0;
+  com.setZero();
+  if (vel) vel->setZero();
+  if (bias) bias->setZero();
+  for (int id : ids) {
+    const Entity& e = entity(id);
+    const double me = e.mass();
+    m += me;
+    com += me * e.data().com();
+    if (vel) *vel += me * e.data().comVelocity();
+    if (bias) *bias += me * e.data().comAcceleration();
+  }
+  if (m > 0) {
+    com /= m;
+    if (vel) *vel /= m;
+    if (bias) *bias /= m;
+  }
+}
+
+}  // namespace mrqp

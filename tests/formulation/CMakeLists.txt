@@ -1,0 +1,1 @@
+mrqp_add_test(test_formulation test_formulation.cpp LIBS mrqp_test_support)

@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// Worlds for formulation tests and benchmarks: the humanoid standing on the ground with the
+/// default tasks and constraints, plus objects.
+
+#include <memory>
+#include <string>
+
+#include "mrqp/control/controller.hpp"
+#include "mrqp/control/world.hpp"
+#include "mrqp/plugin/registry.hpp"
+
+namespace mrqp::testing {
+
+/// A world, the plugins, and a controller over them.
+struct Scene {
+  World world;
+  PluginRegistry registry;
+  std::unique_ptr<MultiRobotQp> qp;
+  int robot = -1;
+  int ground = -1;
+  ControlContext context() { return ControlContext{&world, qp ? qp->options() : ControllerOptions{}}; }
+  /// Adds a task / constraint from YAML text (through the registry, as a run would).
+  Task& addTask(const std::string& yaml);
+  Constraint& addConstraint(const std::string& yaml);
+};
+
+/// Height to give the base so that the humanoid's soles touch z = 0 at configuration q.
+double baseHeightOnGround(const Model& robot, const Eigen::VectorXd& q);
+
+/// The humanoid at half-sitting, both feet in contact with the ground (friction 0.8),
+/// constraints dynamics, torque_limits, contact, friction_cone, joint_limits, and tasks
+/// com (current, weight 1000) and posture (half_sitting, weight 1).
+std::unique_ptr<Scene> standingScene(double dt, const std::string& solver = "dense-active-set");
+
+}  // namespace mrqp::testing
