@@ -1,1 +1,1 @@
-# plugins: see docs/architecture.md
+add_subdirectory(mocap)

@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// The interface of mocap source plugins (BVH, Xsens MVNX, synthetic, LCM live).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mrqp/mocap/human_motion.hpp"
+
+namespace mrqp {
+
+/// What a source says about its stream before the first frame.
+struct MocapInfo {
+  std::string name;      ///< Recording or stream name.
+  double frameRate = 0;  ///< Nominal frames per second (0 when unknown).
+  std::string origin;    ///< File path or URL, for messages.
+  /// Frame times are `(source time - sourceStart) / speed`: map demonstration times (contact
+  /// events) with streamTime() to compare them with frame times.
+  double sourceStart = 0;
+  double speed = 1;  ///< Playback speed factor (0.5 = half speed).
+};
+
+/// A demonstration (source) time in the stream's time: `(t - sourceStart) / speed`.
+inline double streamTime(const MocapInfo& info, double sourceTime) {
+  return (sourceTime - info.sourceStart) / info.speed;
+}
+
+/// A stream of human motion frames. File sources are finite; live sources may block.
+class MocapSource {
+ public:
+  virtual ~MocapSource() = default;
+  /// Stream information (valid after construction).
+  virtual const MocapInfo& info() const = 0;
+  /// Whether frames arrive in real time (live) rather than from a finite recording.
+  virtual bool isLive() const = 0;
+  /// The next frame, or nullopt at the end of a recording (or, for live sources, when no
+  /// frame arrived within `timeoutSeconds`). Throws DataError on malformed data.
+  virtual std::optional<HumanFrame> next(double timeoutSeconds = 0.0) = 0;
+};
+
+/// Reads every frame of a finite source into a HumanMotion.
+HumanMotion readAll(MocapSource& source);
+
+/// Which part of a recording a file source plays, and how fast.
+struct PlaybackWindow {
+  double start = 0;           ///< Source time of the first frame played (s).
+  std::optional<double> end;  ///< Source time of the last (default: the end).
+  double speed = 1;           ///< Speed factor, > 0.
+};
+
+/// Plays a recorded HumanMotion as a finite source: the frames whose time (relative to the
+/// first frame) lies in the window, re-timed as MocapInfo says. Every frame is checked for
+/// non-finite values before it is returned.
+class MotionPlayback final : public MocapSource {
+ public:
+  /// Throws Error when the window is empty or the speed not positive (callers with a
+  /// ConfigNode check first, to name the key).
+  MotionPlayback(HumanMotion motion, std::string origin, const PlaybackWindow& window);
+  const MocapInfo& info() const override { return info_; }
+  bool isLive() const override { return false; }
+  std::optional<HumanFrame> next(double timeoutSeconds = 0.0) override;
+  /// The whole recording (before windowing), for tools.
+  const HumanMotion& motion() const { return motion_; }
+
+ private:
+  HumanMotion motion_;
+  MocapInfo info_;
+  double end_ = 0;
+  std::size_t cursor_ = 0;
+};
+
+}  // namespace mrqp
