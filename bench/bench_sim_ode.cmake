@@ -1,0 +1,2 @@
+# ODE simulator benchmarks (included by bench/CMakeLists.txt with ${src} set).
+mrqp_add_bench(bench_sim_ode ${src} LIBS mrqp_sim mrqp_test_support)
