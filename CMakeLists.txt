@@ -46,7 +46,9 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(mrqp_warnings INTERFACE)
-target_compile_options(mrqp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# GCC 12 reports a false -Wstringop-overflow inside fmt 9's own headers at -O3.
+target_compile_options(mrqp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers
+                                               -Wno-stringop-overflow)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(MrqpPlugin)

@@ -9,3 +9,6 @@ if(TARGET mrqp_sim)
   target_compile_definitions(mrqp PRIVATE MRQP_HAVE_SIM=1)
 endif()
 install(TARGETS mrqp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The demonstration generator (writes demos/ from the kinematic human model).
+add_subdirectory(mrqp-demo-gen)

@@ -12,6 +12,10 @@ endfunction()
 file(GLOB bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
+  # Simulation and rendering benchmarks need libmrqp_sim (MRQP_BUILD_SIM).
+  if(name MATCHES "^bench_(sim|render|run)" AND NOT TARGET mrqp_sim)
+    continue()
+  endif()
   # A bench_<x>.cmake beside the source may add libraries; otherwise core alone.
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake)

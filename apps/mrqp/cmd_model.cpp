@@ -304,6 +304,8 @@ int run(const ModelOptions& o) {
 
 }  // namespace
 
+namespace {
+
 void addModelCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<ModelOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -322,5 +324,9 @@ void addModelCommand(CLI::App& app, Action& action) {
   cmd->add_option("--states", o->states, "Random states for --self-check")->check(CLI::PositiveNumber);
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
+
+}  // namespace
+
+MRQP_COMMAND(10, addModelCommand);
 
 }  // namespace mrqp::app

@@ -62,6 +62,8 @@ int run(const PluginsOptions& o) {
 
 }  // namespace
 
+namespace {
+
 void addPluginsCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<PluginsOptions>();
   CLI::App* cmd = app.add_subcommand("plugins", "List every plugin type (solvers, tasks, constraints, "
@@ -70,5 +72,9 @@ void addPluginsCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--json", o->json, "Print JSON instead of text");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
+
+}  // namespace
+
+MRQP_COMMAND(90, addPluginsCommand);
 
 }  // namespace mrqp::app

@@ -1,9 +1,11 @@
 #pragma once
-// Subcommands of the `mrqp` command. Each registers itself on the CLI11 app and sets the
-// function main() runs once the command line is parsed.
+// Subcommands of the `mrqp` command. Each cmd_*.cpp registers itself with MRQP_COMMAND, so
+// adding a subcommand is adding one file: main() asks every registered one to add itself
+// to the CLI11 app, and runs the Action the parsed one set.
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <vector>
 
 namespace mrqp::app {
 
@@ -17,7 +19,27 @@ enum ExitStatus : int {
   kExitBadInput = 2,  ///< Bad input: configuration, model, files, command line.
 };
 
-void addModelCommand(CLI::App& app, Action& action);
-void addPluginsCommand(CLI::App& app, Action& action);
+/// Adds one subcommand to `app`; its callback stores what to run in `action`.
+using AddCommand = void (*)(CLI::App& app, Action& action);
+
+/// A registered subcommand; `order` sorts `mrqp --help`.
+struct CommandEntry {
+  int order;
+  AddCommand add;
+};
+/// Every registered subcommand.
+std::vector<CommandEntry>& commandRegistry();
+
+/// Registers a subcommand at static-initialization time.
+struct CommandRegistration {
+  CommandRegistration(int order, AddCommand add) { commandRegistry().push_back({order, add}); }
+};
 
 }  // namespace mrqp::app
+
+#define MRQP_COMMAND_CAT2(a, b) a##b
+#define MRQP_COMMAND_CAT(a, b) MRQP_COMMAND_CAT2(a, b)
+/// Registers `addFunction` (void(CLI::App&, Action&)) as a subcommand sorted by `order`.
+#define MRQP_COMMAND(order, addFunction)                                                  \
+  static const ::mrqp::app::CommandRegistration MRQP_COMMAND_CAT(mrqpCommand_, __LINE__)( \
+      order, addFunction)

@@ -3,10 +3,18 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 
 #include "command.hpp"
 #include "mrqp/error.hpp"
+
+namespace mrqp::app {
+std::vector<CommandEntry>& commandRegistry() {
+  static std::vector<CommandEntry> entries;
+  return entries;
+}
+}  // namespace mrqp::app
 
 int main(int argc, char** argv) {
   using namespace mrqp::app;
@@ -15,8 +23,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("mrqp 0.1.0"));
   Action action;
-  addModelCommand(app, action);
-  addPluginsCommand(app, action);
+  auto commands = commandRegistry();
+  std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
+  for (const CommandEntry& c : commands) c.add(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
