@@ -217,6 +217,18 @@ std::unique_ptr<Constraint> PluginRegistry::createConstraint(const ConfigNode& n
   return c;
 }
 
+std::unique_ptr<TelemetrySink> PluginRegistry::createTelemetrySink(const ConfigNode& node,
+                                                                  const TelemetryContext& context) const {
+  const auto& e = lookup(sinks_, PluginKind::TelemetrySink, node);
+  auto sink = e.factory(node, context);
+  if (!sink) node.fail(fmt::format("telemetry sink type '{}' failed to build", e.info.name));
+  return sink;
+}
+
+void PluginRegistry::addTelemetrySink(TypeInfo info, TelemetrySinkFactory factory) {
+  add(sinks_, PluginKind::TelemetrySink, std::move(info), std::move(factory));
+}
+
 void PluginRegistry::addTask(TypeInfo info, TaskFactory factory) {
   add(tasks_, PluginKind::Task, std::move(info), std::move(factory));
 }
@@ -240,6 +252,7 @@ std::vector<RegisteredType> PluginRegistry::types() const {
   for (const auto& [n, e] : constraints_) out.push_back({PluginKind::Constraint, e.info, e.library});
   for (const auto& [n, e] : mocapSources_)
     out.push_back({PluginKind::MocapSource, e.info, e.library});
+  for (const auto& [n, e] : sinks_) out.push_back({PluginKind::TelemetrySink, e.info, e.library});
   return out;
 }
 

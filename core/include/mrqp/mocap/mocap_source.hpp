@@ -26,6 +26,17 @@ inline double streamTime(const MocapInfo& info, double sourceTime) {
   return (sourceTime - info.sourceStart) / info.speed;
 }
 
+/// What a live stream did so far (file sources report only `delivered`).
+struct MocapStreamStats {
+  long received = 0;     ///< Frames that arrived.
+  long delivered = 0;    ///< Frames handed to the consumer, in order.
+  long duplicates = 0;   ///< Repeated frame indices, dropped.
+  long reordered = 0;    ///< Frames that arrived out of order and were put back in order.
+  long late = 0;         ///< Frames older than one already delivered, dropped.
+  long missing = 0;      ///< Frame indices never received (gaps).
+  long malformed = 0;    ///< Truncated, foreign (wrong fingerprint) or NaN messages, dropped.
+};
+
 /// A stream of human motion frames. File sources are finite; live sources may block.
 class MocapSource {
  public:
@@ -37,6 +48,8 @@ class MocapSource {
   /// The next frame, or nullopt at the end of a recording (or, for live sources, when no
   /// frame arrived within `timeoutSeconds`). Throws DataError on malformed data.
   virtual std::optional<HumanFrame> next(double timeoutSeconds = 0.0) = 0;
+  /// Counts of what the stream did (live sources fill all of them).
+  virtual MocapStreamStats stats() const { return {}; }
 };
 
 /// Reads every frame of a finite source into a HumanMotion.

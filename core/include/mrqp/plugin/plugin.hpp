@@ -49,6 +49,8 @@ class MocapSource;
 class Task;
 class Constraint;
 struct ControlContext;
+class TelemetrySink;
+struct TelemetryContext;
 
 /// Builds a solver from its YAML node (already checked against TypeInfo::params).
 using SolverFactory = std::function<std::unique_ptr<QpSolver>(const ConfigNode&)>;
@@ -57,6 +59,9 @@ using TaskFactory = std::function<std::unique_ptr<Task>(const ConfigNode&, const
 /// Builds a constraint from its YAML node and the world it acts on.
 using ConstraintFactory =
     std::function<std::unique_ptr<Constraint>(const ConfigNode&, const ControlContext&)>;
+/// Builds a telemetry sink from its YAML node and the run's output folder.
+using TelemetrySinkFactory =
+    std::function<std::unique_ptr<TelemetrySink>(const ConfigNode&, const TelemetryContext&)>;
 /// Builds a mocap source from its YAML node (already checked against TypeInfo::params).
 using MocapSourceFactory = std::function<std::unique_ptr<MocapSource>(const ConfigNode&)>;
 
@@ -73,6 +78,8 @@ class PluginRegistrar {
   virtual void addConstraint(TypeInfo info, ConstraintFactory factory) = 0;
   /// Registers a mocap source type.
   virtual void addMocapSource(TypeInfo info, MocapSourceFactory factory) = 0;
+  /// Registers a telemetry sink type.
+  virtual void addTelemetrySink(TypeInfo info, TelemetrySinkFactory factory) = 0;
 };
 
 /// What `mrqp_plugin_entry` returns.

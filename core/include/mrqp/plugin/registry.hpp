@@ -11,6 +11,7 @@
 
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/control/context.hpp"
+#include "mrqp/control/telemetry.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
 #include "mrqp/qp/constraint.hpp"
 #include "mrqp/qp/task.hpp"
@@ -76,6 +77,9 @@ class PluginRegistry final : public PluginRegistrar {
 
   void addSolver(TypeInfo info, SolverFactory factory) override;
   void addMocapSource(TypeInfo info, MocapSourceFactory factory) override;
+  void addTelemetrySink(TypeInfo info, TelemetrySinkFactory factory) override;
+  /// Creates the telemetry sink described by `node`; errors as for createSolver.
+  std::unique_ptr<TelemetrySink> createTelemetrySink(const ConfigNode& node, const TelemetryContext& context) const;
   void addTask(TypeInfo info, TaskFactory factory) override;
   void addConstraint(TypeInfo info, ConstraintFactory factory) override;
 
@@ -102,6 +106,7 @@ class PluginRegistry final : public PluginRegistrar {
   std::map<std::string, Entry<MocapSourceFactory>> mocapSources_;
   std::map<std::string, Entry<TaskFactory>> tasks_;
   std::map<std::string, Entry<ConstraintFactory>> constraints_;
+  std::map<std::string, Entry<TelemetrySinkFactory>> sinks_;
 };
 
 }  // namespace mrqp
