@@ -1,0 +1,78 @@
+// The whole control tick of the multi-robot QP on the humanoid holding a box with four
+// surface contacts (38 + 6 accelerations, 64 generator weights): dynamics, assembly, solve.
+// Reports median and 99th percentile of each phase, as a control loop experiences them.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "mrqp/model/objects.hpp"
+#include "scenes.hpp"
+
+namespace {
+
+using namespace mrqp;
+
+std::unique_ptr<testing::Scene> boxHoldScene(const std::string& solver) {
+  auto s = testing::standingScene(0.005, solver);
+  BoxParams bp;
+  bp.size = Eigen::Vector3d(0.22, 0.30, 0.22);
+  bp.mass = 3.0;
+  Entity box("box", std::make_shared<const Model>(makeBox("box", bp)), EntityKind::Object);
+  Eigen::VectorXd qb = box.model().neutralConfiguration();
+  qb.head<3>() << 0.28, 0.0, 0.84;
+  box.setState(qb, Eigen::VectorXd::Zero(6));
+  s->world.addEntity(std::move(box));
+  for (const char* side : {"Left", "Right"})
+    s->world.addContact({"robot", std::string(side) + "Hand", "box", side, 0.8, 0.0, ""});
+  s->qp->setMode(ControllerMode::MultiRobot);
+  s->qp->removeTask("com");
+  s->addTask("type: com\nentities: [robot, box]\nweight: 1000\nstiffness: 50\n");
+  s->addTask("type: transform\nname: sway\nentity: robot\nframe: RightHand\ncomponents: position\nweight: 10\n");
+  return s;
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+void BM_Tick(benchmark::State& state, const std::string& solver) {
+  auto s = boxHoldScene(solver);
+  s->qp->tick();
+  Task* sway = s->qp->findTask("sway");
+  std::vector<double> dyn, asmb, solve, total;
+  long tick = 0;
+  for (auto _ : state) {
+    // A slowly moving hand target keeps the problem changing like a control loop.
+    const double t = 0.005 * static_cast<double>(tick++);
+    sway->setTargetPose(SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.25, -0.15 + 0.02 * std::sin(t), 0.85)),
+                        Vector6d::Zero(), Vector6d::Zero());
+    const auto t0 = std::chrono::steady_clock::now();
+    const TickReport& r = s->qp->tick();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (r.status != QpStatus::Optimal) state.SkipWithError(r.failure.c_str());
+    s->qp->integrate(0.005);
+    dyn.push_back(r.dynamicsSeconds * 1e6);
+    asmb.push_back(r.assemblySeconds * 1e6);
+    solve.push_back(r.solveSeconds * 1e6);
+    total.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  state.counters["dynamics_med_us"] = percentile(dyn, 0.5);
+  state.counters["assembly_med_us"] = percentile(asmb, 0.5);
+  state.counters["assembly_p99_us"] = percentile(asmb, 0.99);
+  state.counters["solve_med_us"] = percentile(solve, 0.5);
+  state.counters["solve_p99_us"] = percentile(solve, 0.99);
+  state.counters["tick_med_us"] = percentile(total, 0.5);
+  state.counters["tick_p99_us"] = percentile(total, 0.99);
+  state.counters["variables"] = s->qp->layout().size();
+  state.SetLabel(solver);
+}
+
+BENCHMARK_CAPTURE(BM_Tick, dense, std::string("dense-active-set"))->Unit(benchmark::kMicrosecond)->Iterations(3000);
+BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))->Unit(benchmark::kMicrosecond)->Iterations(3000);
+
+}  // namespace
+
+BENCHMARK_MAIN();
