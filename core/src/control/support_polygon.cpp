@@ -19,6 +19,9 @@ void convexHull(std::vector<Eigen::Vector2d>& pts, std::vector<Eigen::Vector2d>&
     hull.assign(pts.begin(), pts.end());
     return;
   }
+  // Coordinates equal up to rounding (the corners of two coplanar feet) must compare equal,
+  // or the monotone chain walks collinear points in a scrambled order: snap to 1 nm.
+  for (auto& p : pts) p = (p * 1e9).array().round().matrix() / 1e9;
   std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });

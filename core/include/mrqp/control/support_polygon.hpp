@@ -9,8 +9,9 @@
 
 namespace mrqp {
 
-/// Convex hull (counter-clockwise) of `points` into `hull`; collinear points dropped.
-/// Allocation-free when `hull` has capacity for points.size() + 1 entries.
+/// Convex hull (counter-clockwise) of `points` into `hull`; collinear points dropped and
+/// `points` snapped to a 1 nm grid and sorted in place. Allocation-free when `hull` has
+/// capacity for points.size() + 1 entries.
 void convexHull(std::vector<Eigen::Vector2d>& points, std::vector<Eigen::Vector2d>& hull);
 /// Area centroid of a convex polygon (vertex mean for degenerate ones).
 Eigen::Vector2d polygonCentroid(const std::vector<Eigen::Vector2d>& hull);

@@ -1,0 +1,1 @@
+mrqp_add_test(test_support_polygon test_support_polygon.cpp)
