@@ -1,0 +1,61 @@
+// `mrqp run CONFIG`: a scenario in closed loop with a physics simulator, with progress, a
+// summary, snapshots and summary.json in --out. Exit 0 on success, 1 on failure, 2 on bad input.
+
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "command.hpp"
+#include "mrqp/run/runner.hpp"
+
+namespace mrqp::app {
+namespace {
+
+struct RunCommandOptions {
+  std::string config;
+  std::vector<std::string> set;
+  std::string out;
+  std::string backend;
+  bool quiet = false, noSnapshots = false;
+  double dumpQpAt = -1;
+};
+
+int run(const RunCommandOptions& o) {
+  std::vector<std::string> set = o.set;
+  if (!o.backend.empty()) set.push_back("sim.backend=" + o.backend);
+  auto scenario = loadScenario(o.config, set);
+  const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario->name() : std::filesystem::path(o.out);
+  RunOptions ro;
+  ro.out = out;
+  ro.log = o.quiet ? nullptr : &std::cout;
+  ro.snapshots = !o.noSnapshots;
+  if (o.dumpQpAt >= 0) ro.dumpQpAt = o.dumpQpAt;
+  if (!o.quiet)
+    std::cout << fmt::format("running '{}' for {:.2f} s with {} (controller {:.1f} ms, physics {:.1f} ms), output in {}\n",
+                             scenario->name(), scenario->duration(), scenario->sim().backend,
+                             1000 * scenario->controller().options().dt, 1000 * scenario->sim().dt, out.string());
+  const RunSummary summary = runScenario(*scenario, ro);
+  writeSummary(out / "summary.json", summary);
+  printSummary(std::cout, summary);
+  std::cout << "  summary: " << (out / "summary.json").string() << "\n";
+  return summary.success ? kExitSuccess : kExitFailure;
+}
+
+void addRunCommand(CLI::App& app, Action& action) {
+  auto o = std::make_shared<RunCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario (configs/*.yaml) in closed loop with a physics simulator");
+  cmd->add_option("config", o->config, "Scenario YAML (e.g. configs/stand.yaml)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--set", o->set, "Override a config key, e.g. --set sim.backend=ode --set objects.box.mass=8 (repeatable)");
+  cmd->add_option("--out", o->out, "Output folder (default out/<scenario>)");
+  cmd->add_option("--backend", o->backend, "Shorthand for --set sim.backend=...")->check(CLI::IsMember({"bullet", "ode"}));
+  cmd->add_option("--dump-qp", o->dumpQpAt, "Also write the QP of the tick at this time (s) to --out (a failing QP is always written)");
+  cmd->add_flag("--quiet", o->quiet, "No progress or summary text");
+  cmd->add_flag("--no-snapshots", o->noSnapshots, "Skip rendering PNG snapshots");
+  cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+}
+
+}  // namespace
+
+MRQP_COMMAND(20, addRunCommand);
+
+}  // namespace mrqp::app

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// Running a scenario: the controller in closed loop with a physics simulator, checked for
+/// falls, dropped objects and QP failures, with snapshots and a summary.
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mrqp/run/scenario.hpp"
+
+namespace mrqp {
+
+/// How to run.
+struct RunOptions {
+  std::filesystem::path out;               ///< Output folder (snapshots, summary.json, logs); empty: none.
+  std::ostream* log = nullptr;             ///< Progress and summary text; null: silent.
+  std::optional<double> stopAt;            ///< Stop early at this simulated time (s).
+  bool snapshots = true;                   ///< Render the configured snapshots.
+  std::vector<double> extraSnapshots;      ///< Additional snapshot times (s).
+  bool dumpQpOnFailure = true;             ///< Write the first failing QP to out/failed_qp.json.
+  std::optional<double> dumpQpAt;          ///< Also write the QP of the tick at this time.
+};
+
+/// Peak torque of one joint against its limit.
+struct TorquePeak {
+  std::string joint;
+  double peak = 0, limit = 0;
+};
+
+/// Per-task tracking statistics over the run.
+struct TaskTracking {
+  std::string name;
+  double rms = 0, max = 0, final = 0;
+};
+
+/// What happened.
+struct RunSummary {
+  std::string scenario, backend;
+  bool success = false;
+  std::string reason;                        ///< Why not, or "completed".
+  double simulatedTime = 0, wallSeconds = 0;
+  double baseHeightStart = 0, baseHeightEnd = 0, maxTilt = 0;
+  double minSupportMargin = 0;               ///< Of the simulated robot's CoM (m; negative outside).
+  int qpFailures = 0;
+  std::vector<TaskTracking> tracking;
+  std::vector<TorquePeak> torques;           ///< Sorted by peak / limit, largest first.
+  double solveP50 = 0, solveP90 = 0, solveP99 = 0, solveMax = 0;  ///< Seconds.
+  double tickP50 = 0, tickP99 = 0;
+  struct GoalResult {
+    std::string text;
+    bool met = false;
+    double value = 0;
+  };
+  std::vector<GoalResult> goals;
+  std::vector<std::string> snapshots;        ///< PNG files written.
+  std::vector<std::string> events;           ///< Timeline (setup, disturbances, failures, FSM).
+  std::string firstFailure;                  ///< First QP failure message.
+};
+
+/// Runs `scenario` in its simulator. Never throws for a failing scenario (the summary says);
+/// throws Error for bad input found late (e.g. a snapshot that cannot be written).
+RunSummary runScenario(Scenario& scenario, const RunOptions& options);
+
+/// Writes `summary` as JSON.
+void writeSummary(const std::filesystem::path& file, const RunSummary& summary);
+/// Prints the human-readable summary.
+void printSummary(std::ostream& out, const RunSummary& summary);
+
+}  // namespace mrqp

@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// A scenario: the world (robot, objects, ground), its initial contacts and the controller,
+/// built from a YAML file (configs/*.yaml; every key in docs/configuration.md).
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mrqp/config/config.hpp"
+#include "mrqp/control/controller.hpp"
+#include "mrqp/control/world.hpp"
+#include "mrqp/plugin/registry.hpp"
+
+namespace mrqp {
+
+/// Simulator settings (YAML `sim:`).
+struct SimSettings {
+  std::string backend = "bullet";  ///< bullet or ode.
+  double dt = 0.001;               ///< Physics step (s); the controller period is a multiple.
+  double groundFriction = 0.8;
+  bool feedforward = true;         ///< Send the QP's torques as feed-forward to the servos.
+  int solverIterations = 50;
+};
+
+/// A force pushed on a body during the run (YAML `disturbances:`), to test falls.
+struct Disturbance {
+  double time = 0, duration = 0;
+  std::string entity, body;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+};
+
+/// A condition checked at the end of the run (YAML `goals:`).
+struct Goal {
+  enum class Kind { Reach, Holding, ObjectOn };
+  Kind kind = Kind::Reach;
+  std::string entity, frame;               ///< Reach: entity and frame; Holding/ObjectOn: object.
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  std::string surfaceEntity, surface;      ///< ObjectOn: where the object must rest.
+  double tolerance = 0.01;
+  std::string text;                        ///< For the summary.
+};
+
+/// Snapshot settings (YAML `snapshots:`).
+struct SnapshotSettings {
+  std::vector<double> times;               ///< Simulated times (s) to render.
+  Eigen::Vector3d eye{2.6, -2.0, 1.5}, target{0.3, 0.0, 0.75};
+  int width = 640, height = 480;
+  double fovY = 40;
+  bool forces = true, com = true;
+};
+
+/// A loaded scenario, ready to run.
+class Scenario {
+ public:
+  /// Builds everything from `root` (already with --set overrides applied); throws
+  /// ConfigError naming the file, line and key for anything wrong.
+  static std::unique_ptr<Scenario> load(const ConfigNode& root);
+
+  const std::string& name() const { return name_; }
+  const ConfigNode& config() const { return root_; }
+  World& world() { return world_; }
+  MultiRobotQp& controller() { return *controller_; }
+  PluginRegistry& registry() { return registry_; }
+  ControlContext context() { return ControlContext{&world_, controller_->options()}; }
+  int robot() const { return robot_; }
+  int ground() const { return ground_; }
+  double duration() const { return duration_; }
+  const SimSettings& sim() const { return sim_; }
+  const std::vector<Disturbance>& disturbances() const { return disturbances_; }
+  const std::vector<Goal>& goals() const { return goals_; }
+  const SnapshotSettings& snapshots() const { return snapshots_; }
+  /// Objects that must not be dropped (free objects in contact with the robot at the start).
+  const std::vector<int>& heldObjects() const { return held_; }
+  /// The setup phase: QP-only settling before physics starts (hands onto a box...).
+  void runSetup(std::ostream* log);
+  /// Telemetry sink configurations (YAML `telemetry:`).
+  const std::vector<ConfigNode>& telemetry() const { return telemetry_; }
+  /// Fall thresholds: base drop (m) and tilt (rad).
+  double fallDrop() const { return fallDrop_; }
+  double fallTilt() const { return fallTilt_; }
+
+ private:
+  Scenario() = default;
+  void loadRobot(const ConfigNode& node);
+  void loadObject(const std::string& name, const ConfigNode& node);
+  void addContact(const ConfigNode& node);
+  void loadController(const ConfigNode& node);
+
+  ConfigNode root_;
+  std::string name_;
+  World world_;
+  PluginRegistry registry_;
+  std::unique_ptr<MultiRobotQp> controller_;
+  int robot_ = -1, ground_ = -1;
+  double duration_ = 10;
+  SimSettings sim_;
+  std::vector<Disturbance> disturbances_;
+  std::vector<Goal> goals_;
+  SnapshotSettings snapshots_;
+  std::vector<int> held_;
+  std::vector<ConfigNode> telemetry_;
+  double fallDrop_ = 0.2, fallTilt_ = 0.6;
+};
+
+/// Loads a scenario file with `key=value` overrides (each checked like the file).
+std::unique_ptr<Scenario> loadScenario(const std::filesystem::path& file,
+                                       const std::vector<std::string>& overrides);
+
+}  // namespace mrqp

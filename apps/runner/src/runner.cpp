@@ -1,0 +1,409 @@
+#include "mrqp/run/runner.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "mrqp/control/support_polygon.hpp"
+#include "mrqp/error.hpp"
+#include "mrqp/model/algorithms.hpp"
+#include "mrqp/qp/qp_file.hpp"
+#include "mrqp/sim/renderer.hpp"
+#include "mrqp/sim/simulator.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+double tiltOf(const Eigen::VectorXd& q) {
+  const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
+  return std::acos(std::clamp(quat.normalized().toRotationMatrix()(2, 2), -1.0, 1.0));
+}
+
+// The simulator's mirror of the world: one sim entity per world entity except the ground.
+struct SimMirror {
+  std::unique_ptr<Simulator> sim;
+  std::vector<int> index;  // world entity -> sim entity (-1 for the ground)
+};
+
+SimMirror buildSimulator(Scenario& sc) {
+  SimOptions so;
+  so.timeStep = sc.sim().dt;
+  so.groundFriction = sc.sim().groundFriction;
+  so.solverIterations = sc.sim().solverIterations;
+  SimMirror m;
+  m.sim = makeSimulator(sc.sim().backend, so);
+  World& w = sc.world();
+  m.index.assign(static_cast<std::size_t>(w.numEntities()), -1);
+  for (int i = 0; i < w.numEntities(); ++i) {
+    if (i == sc.ground()) continue;
+    const Entity& e = w.entity(i);
+    SimEntityOptions eo;
+    switch (e.kind()) {
+      case EntityKind::Robot: eo.control = JointControl::Position; break;
+      case EntityKind::Object: eo.control = JointControl::Passive; break;
+      case EntityKind::Articulated: {
+        eo.control = JointControl::Passive;
+        const int first = e.model().firstActuatedDof(), nj = e.nv() - first;
+        eo.springStiffness = Eigen::VectorXd::Zero(nj);
+        eo.springDamping = Eigen::VectorXd::Zero(nj);
+        eo.springRest = Eigen::VectorXd::Zero(nj);
+        for (const JointSpring& s : e.springs()) {
+          eo.springStiffness[s.dof - first] = s.stiffness;
+          eo.springDamping[s.dof - first] = s.damping;
+          eo.springRest[s.dof - first] = s.rest;
+        }
+        break;
+      }
+      case EntityKind::Environment: eo.isStatic = true; break;
+    }
+    // Contacts the scenario declares carry their friction into the simulator too.
+    for (const Contact& c : w.contacts())
+      if (c.entityA == i || c.entityB == i) eo.friction = std::max(eo.friction, c.friction);
+    m.index[static_cast<std::size_t>(i)] = m.sim->addEntity(e.name(), e.modelPointer(), e.q(), e.v(), eo);
+  }
+  return m;
+}
+
+// Distance from an object to the nearest surface of the robot (for "dropped").
+double distanceToRobot(const Model& robot, Data& rd, const Eigen::VectorXd& qr, const Eigen::Vector3d& p) {
+  forwardKinematics(robot, rd, qr);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Surface& s : robot.surfaces())
+    best = std::min(best, (updateFramePlacement(robot, rd, s.frame).translation() - p).norm());
+  return best;
+}
+
+}  // namespace
+
+RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall0 = Clock::now();
+  RunSummary sum;
+  sum.scenario = sc.name();
+  sum.backend = sc.sim().backend;
+  std::ostream* log = opt.log;
+  if (!opt.out.empty()) fs::create_directories(opt.out);
+
+  try {
+    sc.runSetup(log);
+  } catch (const Error& e) {
+    sum.reason = e.what();
+    sum.events.push_back(sum.reason);
+    return sum;
+  }
+
+  World& w = sc.world();
+  MultiRobotQp& qp = sc.controller();
+  SimMirror mirror = buildSimulator(sc);
+  Simulator& sim = *mirror.sim;
+  const int robot = sc.robot();
+  const int simRobot = mirror.index[static_cast<std::size_t>(robot)];
+  const Model& rm = w.entity(robot).model();
+  const int first = rm.firstActuatedDof(), nj = rm.nv() - first;
+  Data simData(rm);
+  const double dtc = qp.options().dt;
+  const int ratio = static_cast<int>(std::lround(dtc / sc.sim().dt));
+  double duration = sc.duration();
+  if (opt.stopAt) duration = std::min(duration, *opt.stopAt);
+  const int steps = static_cast<int>(std::lround(duration / dtc));
+
+  Eigen::VectorXd qs, vs, targets(nj), velocities(nj), ff(nj);
+  sim.state(simRobot, qs, vs);
+  sum.baseHeightStart = rm.hasFloatingBase() ? qs[2] : 0;
+  std::vector<Eigen::Vector3d> heldStart;
+  for (int h : sc.heldObjects()) {
+    Eigen::VectorXd qo, vo;
+    sim.state(mirror.index[static_cast<std::size_t>(h)], qo, vo);
+    heldStart.push_back(qo.head<3>());
+  }
+
+  std::vector<double> solveTimes, tickTimes;
+  solveTimes.reserve(static_cast<std::size_t>(steps));
+  tickTimes.reserve(static_cast<std::size_t>(steps));
+  std::vector<double> peak(static_cast<std::size_t>(nj), 0.0);
+  std::map<std::string, std::pair<double, double>> trackSumMax;  // sum of squares, max
+  std::map<std::string, int> trackCount;
+  std::vector<Eigen::Vector2d> pts, hull;
+  pts.reserve(256);
+  hull.reserve(257);
+  sum.minSupportMargin = std::numeric_limits<double>::infinity();
+
+  std::vector<double> snapTimes = sc.snapshots().times;
+  snapTimes.insert(snapTimes.end(), opt.extraSnapshots.begin(), opt.extraSnapshots.end());
+  std::sort(snapTimes.begin(), snapTimes.end());
+  std::size_t nextSnap = 0;
+  std::unique_ptr<Renderer> renderer;
+
+  auto render = [&](double t) {
+    if (!opt.snapshots || opt.out.empty()) return;
+    if (!renderer) renderer = std::make_unique<Renderer>();
+    Scene scene;
+    for (int i = 0; i < w.numEntities(); ++i) {
+      const int si = mirror.index[static_cast<std::size_t>(i)];
+      if (si < 0 || w.entity(i).model().visuals().empty()) continue;
+      Eigen::VectorXd q, v;
+      sim.state(si, q, v);
+      scene.entities.push_back({w.entity(i).modelPointer(), q, std::nullopt});
+    }
+    if (sc.snapshots().forces)
+      for (const ContactReport& c : sim.contacts())
+        if (c.force.norm() > 1.0) scene.arrows.push_back({c.point, c.force * 0.002, Eigen::Vector4d(1.0, 0.35, 0.1, 1.0)});
+    if (sc.snapshots().com) {
+      scene.com = centerOfMass(rm, simData, qs);
+      for (const auto& p : hull) scene.supportPolygon.emplace_back(p.x(), p.y(), 0.0);
+    }
+    Camera cam;
+    cam.eye = sc.snapshots().eye;
+    cam.target = sc.snapshots().target;
+    cam.fovYDegrees = sc.snapshots().fovY;
+    cam.width = sc.snapshots().width;
+    cam.height = sc.snapshots().height;
+    const fs::path file = opt.out / fmt::format("snapshot_{:06.2f}s.png", t);
+    writePng(file, renderer->render(scene, cam));
+    sum.snapshots.push_back(file.string());
+  };
+
+  int consecutiveFailures = 0;
+  bool failed = false;
+  double lastProgress = -1;
+  for (int k = 0; k < steps && !failed; ++k) {
+    const double t = k * dtc;
+    w.setTime(t);
+    for (const Disturbance& d : sc.disturbances()) {
+      const int e = w.entityId(d.entity);
+      const int body = *w.entity(e).model().findBodyOfLink(d.body);
+      if (std::abs(t - d.time) < 0.5 * dtc) {
+        Vector6d wr;
+        wr << d.force, d.moment;
+        sim.setExternalWrench(mirror.index[static_cast<std::size_t>(e)], body, wr);
+        sum.events.push_back(fmt::format("t = {:.2f} s: push of {:.0f} N on {}/{} for {} s", t, d.force.norm(), d.entity, d.body, d.duration));
+      }
+      if (std::abs(t - (d.time + d.duration)) < 0.5 * dtc)
+        sim.setExternalWrench(mirror.index[static_cast<std::size_t>(e)], body, Vector6d::Zero());
+    }
+
+    const auto t0 = Clock::now();
+    const TickReport& r = qp.tick();
+    const bool ok = r.status == QpStatus::Optimal;
+    if (ok) {
+      consecutiveFailures = 0;
+      qp.integrate(dtc);
+    } else {
+      ++sum.qpFailures;
+      ++consecutiveFailures;
+      if (sum.firstFailure.empty()) {
+        sum.firstFailure = r.failure;
+        sum.events.push_back(fmt::format("t = {:.3f} s: {} (holding the last setpoints)", t, r.failure));
+        if (opt.dumpQpOnFailure && !opt.out.empty()) {
+          QpFile f{qp.assembler().problem(), qp.assembler().description(), qp.solution(),
+                   fmt::format("{}: failing tick at t = {:.3f} s", sc.name(), t)};
+          writeQpFile(opt.out / "failed_qp.json", f);
+        }
+      }
+      if (consecutiveFailures >= 20) {
+        sum.reason = fmt::format("QP failure: {} consecutive failed ticks from t = {:.3f} s: {}", consecutiveFailures,
+                                 t - (consecutiveFailures - 1) * dtc, r.failure);
+        failed = true;
+      }
+    }
+    if (opt.dumpQpAt && std::abs(t - *opt.dumpQpAt) < 0.5 * dtc && !opt.out.empty()) {
+      QpFile f{qp.assembler().problem(), qp.assembler().description(), qp.solution(),
+               fmt::format("{}: tick at t = {:.3f} s", sc.name(), t)};
+      writeQpFile(opt.out / fmt::format("qp_{:.3f}s.json", t), f);
+    }
+    const auto t1 = Clock::now();
+    tickTimes.push_back(std::chrono::duration<double>(t1 - t0).count());
+    solveTimes.push_back(r.solveSeconds);
+
+    // Setpoints: the controller's own integrated joint state (HRP-style position control),
+    // with the QP torques as feed-forward.
+    const Entity& re = w.entity(robot);
+    for (int j = 0; j < nj; ++j) {
+      targets[j] = re.q()[rm.body(rm.dofBody(first + j)).idxQ];
+      velocities[j] = re.v()[first + j];
+      ff[j] = sc.sim().feedforward && ok ? re.tau()[first + j] : 0.0;
+    }
+    sim.setJointTargets(simRobot, targets, velocities);
+    sim.setJointTorques(simRobot, ff);
+    for (int s = 0; s < ratio; ++s) sim.step();
+
+    sim.state(simRobot, qs, vs);
+    const Eigen::VectorXd applied = sim.appliedTorques(simRobot);
+    for (int j = 0; j < nj && j < applied.size(); ++j) peak[static_cast<std::size_t>(j)] = std::max(peak[static_cast<std::size_t>(j)], std::abs(applied[j]));
+    for (const auto& task : qp.tasks()) {
+      const double e = task->error().size() >= 3 ? task->error().head<3>().norm() : task->error().norm();
+      auto& [ss, mx] = trackSumMax[task->name()];
+      ss += e * e;
+      mx = std::max(mx, e);
+      ++trackCount[task->name()];
+    }
+    supportPolygon(w, robot, pts, hull);
+    const Eigen::Vector3d com = centerOfMass(rm, simData, qs);
+    if (!hull.empty()) sum.minSupportMargin = std::min(sum.minSupportMargin, polygonMargin(hull, com.head<2>()));
+    const double time = (k + 1) * dtc;
+    if (rm.hasFloatingBase()) {
+      const double tilt = tiltOf(qs);
+      sum.maxTilt = std::max(sum.maxTilt, tilt);
+      if (qs[2] < sum.baseHeightStart - sc.fallDrop() || tilt > sc.fallTilt()) {
+        sum.reason = fmt::format("fell at t = {:.2f} s: base height {:.3f} m (start {:.3f} m), tilt {:.1f} deg",
+                                 time, qs[2], sum.baseHeightStart, tilt * 180 / std::numbers::pi);
+        failed = true;
+      }
+    }
+    for (std::size_t h = 0; h < sc.heldObjects().size() && !failed; ++h) {
+      Eigen::VectorXd qo, vo;
+      sim.state(mirror.index[static_cast<std::size_t>(sc.heldObjects()[h])], qo, vo);
+      const double d = distanceToRobot(rm, simData, qs, qo.head<3>());
+      if (qo[2] < heldStart[h].z() - 0.25 || d > 0.5) {
+        sum.reason = fmt::format("dropped {} at t = {:.2f} s (height {:.3f} m, {:.2f} m from the robot)",
+                                 w.entity(sc.heldObjects()[h]).name(), time, qo[2], d);
+        failed = true;
+      }
+    }
+    while (nextSnap < snapTimes.size() && time + 1e-9 >= snapTimes[nextSnap]) render(snapTimes[nextSnap++]);
+    if (log && time - lastProgress >= 1.0 - 1e-9) {
+      lastProgress = time;
+      *log << fmt::format("  t = {:5.2f} / {:.2f} s   base {:.3f} m   CoM margin {:6.1f} mm   solve p50 {:5.0f} us{}\n", time,
+                          duration, rm.hasFloatingBase() ? qs[2] : 0.0,
+                          hull.empty() ? 0.0 : 1000 * polygonMargin(hull, com.head<2>()),
+                          1e6 * percentile(std::vector<double>(solveTimes.end() - std::min<std::size_t>(solveTimes.size(), 200), solveTimes.end()), 0.5),
+                          sum.qpFailures ? fmt::format("   QP failures {}", sum.qpFailures) : "");
+    }
+    sum.simulatedTime = time;
+  }
+  sum.baseHeightEnd = rm.hasFloatingBase() ? qs[2] : 0;
+  if (!failed) render(sum.simulatedTime);
+
+  // Goals, judged on the simulated state.
+  bool goalsMet = true;
+  for (const Goal& g : sc.goals()) {
+    RunSummary::GoalResult gr{g.text, false, 0};
+    const int e = w.entityId(g.entity);
+    Eigen::VectorXd qe, ve;
+    sim.state(mirror.index[static_cast<std::size_t>(e)], qe, ve);
+    if (g.kind == Goal::Kind::Reach) {
+      const Model& m = w.entity(e).model();
+      Data d(m);
+      forwardKinematics(m, d, qe);
+      gr.value = (updateFramePlacement(m, d, m.frameId(g.frame)).translation() - g.target).norm();
+      gr.met = gr.value <= g.tolerance;
+    } else if (g.kind == Goal::Kind::Holding) {
+      gr.value = distanceToRobot(rm, simData, qs, qe.head<3>());
+      gr.met = !failed || sum.reason.find("dropped") == std::string::npos;
+      gr.met = gr.met && gr.value < 0.5;
+    } else {
+      const int se = w.entityId(g.surfaceEntity);
+      const Model& sm = w.entity(se).model();
+      Eigen::VectorXd qsurf, vsurf;
+      const int ssi = mirror.index[static_cast<std::size_t>(se)];
+      if (ssi >= 0) sim.state(ssi, qsurf, vsurf);
+      else qsurf = w.entity(se).q();
+      Data d(sm);
+      forwardKinematics(sm, d, qsurf);
+      const SE3 top = updateFramePlacement(sm, d, sm.surface(sm.surfaceId(g.surface)).frame);
+      const Model& om = w.entity(e).model();
+      Data od(om);
+      forwardKinematics(om, od, qe);
+      const SE3 bottom = updateFramePlacement(om, od, om.frameId("Bottom"));
+      const Eigen::Vector3d rel = top.actInvPoint(bottom.translation());
+      const Surface& ts = sm.surface(sm.surfaceId(g.surface));
+      gr.value = std::abs(rel.z());
+      gr.met = gr.value <= g.tolerance && std::abs(rel.x()) <= ts.size.x() / 2 && std::abs(rel.y()) <= ts.size.y() / 2 &&
+               ve.head<3>().norm() < 0.1;
+    }
+    goalsMet = goalsMet && gr.met;
+    sum.goals.push_back(gr);
+  }
+
+  sum.solveP50 = percentile(solveTimes, 0.5);
+  sum.solveP90 = percentile(solveTimes, 0.9);
+  sum.solveP99 = percentile(solveTimes, 0.99);
+  sum.solveMax = solveTimes.empty() ? 0 : *std::max_element(solveTimes.begin(), solveTimes.end());
+  sum.tickP50 = percentile(tickTimes, 0.5);
+  sum.tickP99 = percentile(tickTimes, 0.99);
+  for (int j = 0; j < nj; ++j)
+    sum.torques.push_back({rm.dofName(first + j), peak[static_cast<std::size_t>(j)], rm.effortLimit()[first + j]});
+  std::sort(sum.torques.begin(), sum.torques.end(),
+            [](const TorquePeak& a, const TorquePeak& b) { return a.peak / a.limit > b.peak / b.limit; });
+  for (const auto& [name, sm] : trackSumMax) {
+    const Task* t = qp.findTask(name);
+    const double fin = t ? (t->error().size() >= 3 ? t->error().head<3>().norm() : t->error().norm()) : 0.0;
+    sum.tracking.push_back({name, std::sqrt(sm.first / std::max(1, trackCount[name])), sm.second, fin});
+  }
+  if (!failed) {
+    sum.success = goalsMet;
+    sum.reason = goalsMet ? "completed" : "goals not met";
+  }
+  sum.wallSeconds = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return sum;
+}
+
+void writeSummary(const fs::path& file, const RunSummary& s) {
+  using nlohmann::json;
+  json j;
+  j["scenario"] = s.scenario;
+  j["backend"] = s.backend;
+  j["success"] = s.success;
+  j["reason"] = s.reason;
+  j["simulated_time_s"] = s.simulatedTime;
+  j["wall_time_s"] = s.wallSeconds;
+  j["base_height_start_m"] = s.baseHeightStart;
+  j["base_height_end_m"] = s.baseHeightEnd;
+  j["max_tilt_rad"] = s.maxTilt;
+  j["min_support_margin_m"] = std::isfinite(s.minSupportMargin) ? json(s.minSupportMargin) : json(nullptr);
+  j["qp_failures"] = s.qpFailures;
+  j["first_qp_failure"] = s.firstFailure;
+  j["solve_time_s"] = {{"p50", s.solveP50}, {"p90", s.solveP90}, {"p99", s.solveP99}, {"max", s.solveMax}};
+  j["tick_time_s"] = {{"p50", s.tickP50}, {"p99", s.tickP99}};
+  json tr = json::array();
+  for (const auto& t : s.tracking) tr.push_back({{"task", t.name}, {"rms", t.rms}, {"max", t.max}, {"final", t.final}});
+  j["tracking"] = tr;
+  json tq = json::array();
+  for (const auto& t : s.torques) tq.push_back({{"joint", t.joint}, {"peak_Nm", t.peak}, {"limit_Nm", t.limit}});
+  j["peak_torques"] = tq;
+  json goals = json::array();
+  for (const auto& g : s.goals) goals.push_back({{"goal", g.text}, {"met", g.met}, {"value", g.value}});
+  j["goals"] = goals;
+  j["snapshots"] = s.snapshots;
+  j["events"] = s.events;
+  std::ofstream out(file);
+  if (!out) throw DataError(fmt::format("{}: cannot write the summary", file.string()));
+  out << j.dump(2) << "\n";
+}
+
+void printSummary(std::ostream& out, const RunSummary& s) {
+  out << fmt::format("\n{}: {} ({})\n", s.scenario, s.success ? "SUCCESS" : "FAILURE", s.reason);
+  out << fmt::format("  simulated {:.2f} s with {} in {:.1f} s of wall time\n", s.simulatedTime, s.backend, s.wallSeconds);
+  out << fmt::format("  base height {:.3f} -> {:.3f} m, max tilt {:.1f} deg, min CoM support margin {:.1f} mm\n",
+                     s.baseHeightStart, s.baseHeightEnd, s.maxTilt * 180 / std::numbers::pi,
+                     std::isfinite(s.minSupportMargin) ? 1000 * s.minSupportMargin : 0.0);
+  out << fmt::format("  QP solve time p50 {:.0f} us, p90 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} failed ticks\n",
+                     1e6 * s.solveP50, 1e6 * s.solveP90, 1e6 * s.solveP99, 1e6 * s.solveMax, s.qpFailures);
+  if (!s.tracking.empty()) {
+    out << "  tracking (task: rms / max / final error):\n";
+    for (const auto& t : s.tracking)
+      out << fmt::format("    {:<24} {:.4f} / {:.4f} / {:.4f}\n", t.name, t.rms, t.max, t.final);
+  }
+  out << "  peak torques against limits:\n";
+  for (std::size_t i = 0; i < s.torques.size() && i < 6; ++i)
+    out << fmt::format("    {:<14} {:7.2f} / {:6.1f} N m ({:.0f} %)\n", s.torques[i].joint, s.torques[i].peak,
+                       s.torques[i].limit, 100 * s.torques[i].peak / s.torques[i].limit);
+  for (const auto& g : s.goals) out << fmt::format("  goal: {} -> {} ({:.4f})\n", g.text, g.met ? "met" : "NOT met", g.value);
+  for (const auto& e : s.events) out << "  event: " << e << "\n";
+  for (const auto& f : s.snapshots) out << "  snapshot: " << f << "\n";
+}
+
+}  // namespace mrqp

@@ -1,0 +1,137 @@
+// Scenarios in closed loop with Bullet and ODE: they succeed, a push is reported as a fall,
+// bad input exits 2, the same config gives bit-identical results.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "mrqp/error.hpp"
+#include "mrqp/run/runner.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+using ::testing::HasSubstr;
+
+const fs::path kConfigs = fs::path(MRQP_SOURCE_DIR) / "configs";
+
+RunSummary runConfig(const std::string& name, std::vector<std::string> set, std::unique_ptr<Scenario>* keep = nullptr) {
+  auto s = loadScenario(kConfigs / (name + ".yaml"), set);
+  RunOptions o;
+  o.snapshots = false;
+  RunSummary r = runScenario(*s, o);
+  if (keep) *keep = std::move(s);
+  return r;
+}
+
+struct Case {
+  std::string config, backend;
+};
+class Runs : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Runs, SucceedsForThreeSimulatedSeconds) {
+  const Case c = GetParam();
+  const RunSummary r = runConfig(c.config, {"sim.backend=" + c.backend, "duration=3"});
+  EXPECT_TRUE(r.success) << r.reason << "\n" << r.firstFailure;
+  EXPECT_NEAR(r.simulatedTime, 3.0, 1e-9);
+  EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
+  EXPECT_GT(r.minSupportMargin, 0.0);
+  EXPECT_NEAR(r.baseHeightEnd, r.baseHeightStart, 0.01);
+  for (const auto& g : r.goals) {
+    EXPECT_TRUE(g.met) << g.text << " (" << g.value << ")";
+    if (c.config == "reach") EXPECT_LT(g.value, 0.01);
+  }
+  if (c.config == "box_hold") ASSERT_EQ(r.goals.size(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, Runs,
+                         ::testing::Values(Case{"stand", "bullet"}, Case{"stand", "ode"}, Case{"reach", "bullet"},
+                                           Case{"reach", "ode"}, Case{"box_hold", "bullet"}, Case{"box_hold", "ode"}),
+                         [](const auto& info) { return info.param.config + "_" + info.param.backend; });
+
+TEST(Runs, AHardPushIsReportedAsAFall) {
+  for (const char* backend : {"bullet", "ode"}) {
+    const RunSummary r = runConfig("stand", {std::string("sim.backend=") + backend, "duration=3",
+                                             "disturbances=[{time: 0.5, duration: 0.3, force: [450, 0, 0]}]"});
+    EXPECT_FALSE(r.success) << backend;
+    EXPECT_THAT(r.reason, HasSubstr("fell at t = ")) << backend;
+  }
+}
+
+TEST(Runs, AMildPushIsSurvived) {
+  // The same check passes a push the robot can take: it tells the two apart.
+  const RunSummary r = runConfig("stand", {"duration=3", "disturbances=[{time: 0.5, duration: 0.3, force: [60, 0, 0]}]"});
+  EXPECT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.events.size(), 1u);
+}
+
+TEST(Runs, SameConfigGivesBitIdenticalResults) {
+  std::unique_ptr<Scenario> a, b;
+  const RunSummary ra = runConfig("reach", {"duration=1"}, &a);
+  const RunSummary rb = runConfig("reach", {"duration=1"}, &b);
+  ASSERT_EQ(ra.tracking.size(), rb.tracking.size());
+  for (std::size_t i = 0; i < ra.tracking.size(); ++i) {
+    EXPECT_EQ(ra.tracking[i].rms, rb.tracking[i].rms);
+    EXPECT_EQ(ra.tracking[i].final, rb.tracking[i].final);
+  }
+  EXPECT_EQ(ra.baseHeightEnd, rb.baseHeightEnd);
+  EXPECT_EQ(ra.minSupportMargin, rb.minSupportMargin);
+  const Entity& ea = a->world().entity(a->robot());
+  const Entity& eb = b->world().entity(b->robot());
+  EXPECT_EQ(ea.q(), eb.q());
+  EXPECT_EQ(ea.tau(), eb.tau());
+}
+
+TEST(Runs, SetOverridesAreAppliedAndChecked) {
+  auto s = loadScenario(kConfigs / "box_hold.yaml", {"objects.box.mass=8"});
+  EXPECT_DOUBLE_EQ(s->world().entity(s->world().entityId("box")).mass(), 8.0);
+  try {
+    loadScenario(kConfigs / "box_hold.yaml", {"objects.box.mas=8"});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("objects.box.mas: unknown key 'mas'"));
+  }
+  EXPECT_THROW(loadScenario(kConfigs / "stand.yaml", {"sim.backend=mujoco"}), ConfigError);
+  EXPECT_THROW(loadScenario(kConfigs / "stand.yaml", {"nonsense"}), ConfigError);
+}
+
+// Runs the mrqp command; returns its exit status and output.
+std::pair<int, std::string> mrqp(const std::string& args) {
+  const std::string cmd = std::string(MRQP_BIN) + " " + args + " 2>&1";
+  std::array<char, 4096> buf{};
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  while (p && fgets(buf.data(), static_cast<int>(buf.size()), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(RunCommand, ExitStatusSaysSuccessFailureOrBadInput) {
+  const fs::path tmp = fs::temp_directory_path() / ("mrqp_runcmd_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  auto [ok, okOut] = mrqp("run " + (kConfigs / "stand.yaml").string() + " --out " + (tmp / "ok").string() +
+                          " --no-snapshots --set duration=0.5");
+  EXPECT_EQ(ok, 0) << okOut;
+  EXPECT_TRUE(fs::exists(tmp / "ok/summary.json"));
+  auto [fell, fellOut] = mrqp("run " + (kConfigs / "stand.yaml").string() + " --out " + (tmp / "fell").string() +
+                              " --no-snapshots --set duration=2 --set 'disturbances=[{time: 0.2, duration: 0.4, force: [500, 0, 0]}]'");
+  EXPECT_EQ(fell, 1) << fellOut;
+  EXPECT_THAT(fellOut, HasSubstr("FAILURE (fell at t = "));
+  const fs::path bad = tmp / "bad.yaml";
+  std::ofstream(bad) << "scenario: bad\nrobot:\n  module: " << (kConfigs / "../models/mrqp_humanoid/robot.yaml").string()
+                     << "\n  postur: half_sitting\n";
+  auto [badRc, badOut] = mrqp("run " + bad.string());
+  EXPECT_EQ(badRc, 2) << badOut;
+  EXPECT_THAT(badOut, HasSubstr(bad.string() + ":4:3: robot.postur: unknown key 'postur'"));
+  fs::remove_all(tmp);
+}
+
+}  // namespace
+}  // namespace mrqp
