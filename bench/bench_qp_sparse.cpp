@@ -1,0 +1,143 @@
+// The sparse QP solver on block-sparse problems (2–4 entities, n = 150–400) and on
+// warm-started WBC sequences (n = 70, 130), beside the dense active-set solver when built.
+//
+// BlockSparse cycles through 4 random instances of each shape; their coupling rows differ,
+// so every solve also analyzes a new sparsity pattern. BlockSparseSamePattern cycles through
+// 4 cost vectors of one instance, so the pattern stays cached as in a control loop. Both
+// reset the warm start before every solve (cold solves). WbcSequence solves a slowly
+// varying sequence in order with warm starts. Medians over 5 repetitions are reported.
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "random_qp.hpp"
+#include "sparse_qp.hpp"
+#ifdef MRQP_BENCH_WITH_DENSE
+#include "dense_active_set.hpp"
+#endif
+
+namespace {
+
+using namespace mrqp;
+
+constexpr int kInstances = 4;
+
+const std::vector<QpProblem>& blockProblems(int entities, int n) {
+  static std::map<std::pair<int, int>, std::vector<QpProblem>> cache;
+  auto& v = cache[{entities, n}];
+  if (v.empty()) {
+    std::mt19937 rng(static_cast<unsigned>(1000 * entities + n));
+    for (int i = 0; i < kInstances; ++i)
+      v.push_back(testing::blockSparseQp(rng, entities, n / entities));
+  }
+  return v;
+}
+
+// One instance per shape with 4 perturbed cost vectors: every solve is cold but the
+// sparsity pattern is the same, as for a controller whose structure does not change.
+const std::vector<QpProblem>& blockProblemsSamePattern(int entities, int n) {
+  static std::map<std::pair<int, int>, std::vector<QpProblem>> cache;
+  auto& v = cache[{entities, n}];
+  if (v.empty()) {
+    std::mt19937 rng(static_cast<unsigned>(1000 * entities + n));
+    QpProblem base = testing::blockSparseQp(rng, entities, n / entities);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    const double scale = 1e-2 * base.g.lpNorm<Eigen::Infinity>();
+    for (int i = 0; i < kInstances; ++i) {
+      QpProblem qp = base;
+      for (Eigen::Index j = 0; j < qp.g.size(); ++j) qp.g[j] += scale * noise(rng);
+      v.push_back(std::move(qp));
+    }
+  }
+  return v;
+}
+
+const std::vector<QpProblem>& wbcProblems(int n) {
+  static std::map<int, std::vector<QpProblem>> cache;
+  auto& v = cache[n];
+  if (v.empty()) {
+    std::mt19937 rng(static_cast<unsigned>(n));
+    if (n <= 70)
+      v = testing::wbcSequence(rng, 70, 8, 100, 25, 200);
+    else
+      v = testing::wbcSequence(rng, 130, 16, 180, 45, 200);
+  }
+  return v;
+}
+
+template <class Solver, bool samePattern>
+void solveBlock(benchmark::State& state) {
+  const int entities = static_cast<int>(state.range(0));
+  const int n = static_cast<int>(state.range(1));
+  const auto& problems =
+      samePattern ? blockProblemsSamePattern(entities, n) : blockProblems(entities, n);
+  Solver solver;
+  QpSolution sol;
+  for (const QpProblem& qp : problems) solver.solve(qp, sol);  // sizes the workspace
+  std::size_t k = 0;
+  int failures = 0;
+  for (auto _ : state) {
+    solver.reset();
+    solver.solve(problems[k++ % problems.size()], sol);
+    failures += sol.status != QpStatus::Optimal;
+    benchmark::DoNotOptimize(sol.x.data());
+  }
+  state.counters["failures"] = failures;
+}
+
+template <class Solver>
+void solveWbc(benchmark::State& state) {
+  const auto& seq = wbcProblems(static_cast<int>(state.range(0)));
+  Solver solver;
+  QpSolution sol;
+  std::size_t k = 0;
+  int failures = 0;
+  for (auto _ : state) {
+    solver.solve(seq[k++ % seq.size()], sol);
+    failures += sol.status != QpStatus::Optimal;
+    benchmark::DoNotOptimize(sol.x.data());
+  }
+  state.counters["failures"] = failures;
+}
+
+void blockArgs(benchmark::internal::Benchmark* b) {
+  for (int entities : {2, 3, 4}) {
+    for (int n : {150, 200, 300, 400}) b->Args({entities, n});
+  }
+  b->ArgNames({"entities", "n"})
+      ->Unit(benchmark::kMillisecond)
+      ->Repetitions(5)
+      ->ReportAggregatesOnly(true);
+}
+
+void wbcArgs(benchmark::internal::Benchmark* b) {
+  b->Arg(70)
+      ->Arg(130)
+      ->ArgName("n")
+      ->Unit(benchmark::kMicrosecond)
+      ->Repetitions(5)
+      ->ReportAggregatesOnly(true);
+}
+
+}  // namespace
+
+BENCHMARK(solveBlock<SparseQpSolver, false>)->Name("BlockSparse/sparse")->Apply(blockArgs);
+BENCHMARK(solveBlock<SparseQpSolver, true>)
+    ->Name("BlockSparseSamePattern/sparse")
+    ->Apply(blockArgs);
+BENCHMARK(solveWbc<SparseQpSolver>)->Name("WbcSequence/sparse")->Apply(wbcArgs);
+#ifdef MRQP_BENCH_WITH_DENSE
+BENCHMARK(solveBlock<DenseActiveSetSolver, false>)
+    ->Name("BlockSparse/dense-active-set")
+    ->Apply(blockArgs);
+BENCHMARK(solveBlock<DenseActiveSetSolver, true>)
+    ->Name("BlockSparseSamePattern/dense-active-set")
+    ->Apply(blockArgs);
+BENCHMARK(solveWbc<DenseActiveSetSolver>)->Name("WbcSequence/dense-active-set")->Apply(wbcArgs);
+#endif
+
+BENCHMARK_MAIN();
