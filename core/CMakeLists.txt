@@ -22,6 +22,7 @@ set(MRQP_CORE_SOURCES
   src/model/configuration.cpp
   src/model/urdf.cpp
   src/model/objects.cpp
+  src/model/convex_distance.cpp
   src/control/entity.cpp
   src/control/world.cpp
   src/control/controller.cpp
