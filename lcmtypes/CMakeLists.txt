@@ -1,1 +1,61 @@
-# LCM message types (later issue).
+# LCM message types (package mrqp_lcm, docs/lcm.md) and the code that speaks them.
+#   mrqp_lcmtypes        INTERFACE: the C++ headers lcm-gen writes into the build tree, and -llcm
+#   mrqp_lcmtypes_java   ${PROJECT_BINARY_DIR}/share/java/mrqp_lcmtypes.jar, for lcm-spy and Java tools
+#   mrqp_lcm             STATIC: telemetry encoding, the sinks, the mocap source and log reading,
+#                        shared by the plugins, the mrqp command, tests and benchmarks
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_library(LCM_LIBRARY lcm REQUIRED)
+find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
+find_program(JAVAC javac REQUIRED)
+find_program(JAR jar REQUIRED)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java REQUIRED)
+
+file(GLOB MRQP_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
+set(cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/cpp)
+set(java_dir ${CMAKE_CURRENT_BINARY_DIR}/java)
+set(class_dir ${CMAKE_CURRENT_BINARY_DIR}/classes)
+set(MRQP_LCMTYPES_JAR ${PROJECT_BINARY_DIR}/share/java/mrqp_lcmtypes.jar)
+set(MRQP_LCMTYPES_JAR ${MRQP_LCMTYPES_JAR} PARENT_SCOPE)
+set(MRQP_LCM_JAR ${LCM_JAR} PARENT_SCOPE)
+
+# Each file declares one struct named after the file: that gives the generated file names.
+set(cpp_headers)
+set(java_sources)
+foreach(lcm_file ${MRQP_LCM_FILES})
+  get_filename_component(type ${lcm_file} NAME_WE)
+  list(APPEND cpp_headers ${cpp_dir}/mrqp_lcm/${type}.hpp)
+  list(APPEND java_sources ${java_dir}/mrqp_lcm/${type}.java)
+endforeach()
+
+add_custom_command(
+  OUTPUT ${cpp_headers}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir}
+  COMMAND ${LCM_GEN} -x --cpp-std c++11 --cpp-hpath ${cpp_dir} ${MRQP_LCM_FILES}
+  DEPENDS ${MRQP_LCM_FILES}
+  COMMENT "lcm-gen -x: C++ headers of the mrqp_lcm types"
+  VERBATIM)
+add_custom_target(mrqp_lcmtypes_cpp DEPENDS ${cpp_headers})
+
+add_library(mrqp_lcmtypes INTERFACE)
+# SYSTEM: the generated headers are not warning-clean under -Wall -Wextra -Wpedantic.
+target_include_directories(mrqp_lcmtypes SYSTEM INTERFACE ${cpp_dir} ${LCM_INCLUDE_DIR})
+target_link_libraries(mrqp_lcmtypes INTERFACE ${LCM_LIBRARY})
+add_dependencies(mrqp_lcmtypes mrqp_lcmtypes_cpp)
+
+add_custom_command(
+  OUTPUT ${MRQP_LCMTYPES_JAR}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${java_dir} ${class_dir}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${java_dir} ${class_dir} ${PROJECT_BINARY_DIR}/share/java
+  COMMAND ${LCM_GEN} -j --jpath ${java_dir} ${MRQP_LCM_FILES}
+  COMMAND ${JAVAC} -nowarn -cp ${LCM_JAR} -d ${class_dir} ${java_sources}
+  COMMAND ${JAR} cf ${MRQP_LCMTYPES_JAR} -C ${class_dir} .
+  DEPENDS ${MRQP_LCM_FILES}
+  COMMENT "lcm-gen -j, javac, jar: share/java/mrqp_lcmtypes.jar"
+  VERBATIM)
+add_custom_target(mrqp_lcmtypes_java ALL DEPENDS ${MRQP_LCMTYPES_JAR})
+install(FILES ${MRQP_LCMTYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
+
+file(GLOB mrqp_lcm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(mrqp_lcm STATIC ${mrqp_lcm_sources})
+target_include_directories(mrqp_lcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mrqp_lcm PUBLIC mrqp_core mrqp_lcmtypes Threads::Threads PRIVATE mrqp_warnings)

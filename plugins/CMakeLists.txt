@@ -1,1 +1,5 @@
 add_subdirectory(mocap)
+if(MRQP_BUILD_LCM)
+  add_subdirectory(telemetry)
+  add_subdirectory(mocap_lcm)
+endif()

@@ -15,31 +15,31 @@ namespace mrqp {
 
 /// Sent once when a run starts: names and sizes that frames refer to by index.
 struct TelemetryInfo {
-  std::string scenario;                      ///< Config file or scenario name.
-  double dt = 0;                             ///< Control period (s).
+  std::string scenario;  ///< Config file or scenario name.
+  double dt = 0;         ///< Control period (s).
   struct EntityInfo {
     std::string name;
-    std::string kind;                        ///< robot, object, articulated, environment.
+    std::string kind;  ///< robot, object, articulated, environment.
     int nq = 0, nv = 0;
-    std::vector<std::string> dofNames;       ///< One per velocity index.
+    std::vector<std::string> dofNames;  ///< One per velocity index.
   };
   std::vector<EntityInfo> entities;
-  int robot = 0;                             ///< Index of the controlled robot in entities.
+  int robot = 0;  ///< Index of the controlled robot in entities.
 };
 
 /// One control tick. Sizes follow TelemetryInfo; contact and task lists may change at
 /// contact events (they carry their names).
 struct TelemetryFrame {
   long tick = 0;
-  double time = 0;            ///< Controller time (s).
-  double demoTime = 0;        ///< Demonstration time being tracked (s); paused at contact events.
+  double time = 0;      ///< Controller time (s).
+  double demoTime = 0;  ///< Demonstration time being tracked (s); paused at contact events.
   struct EntityState {
     Eigen::VectorXd q, v, qdd, tau;
   };
   std::vector<EntityState> entities;
   struct ContactState {
     std::string name;
-    Vector6d wrench = Vector6d::Zero();      ///< On A, world axes, about A's surface origin.
+    Vector6d wrench = Vector6d::Zero();  ///< On A, world axes, about A's surface origin.
     Eigen::Vector3d point = Eigen::Vector3d::Zero();
   };
   std::vector<ContactState> contacts;
@@ -52,8 +52,8 @@ struct TelemetryFrame {
     Eigen::VectorXd error, errorSpeed;
   };
   std::vector<TaskState> tasks;
-  std::string fsmState;                       ///< e.g. "tracking", "adding LeftHand/box".
-  std::vector<std::string> transitions;       ///< FSM transitions during this tick.
+  std::string fsmState;                  ///< e.g. "tracking", "adding LeftHand/box".
+  std::vector<std::string> transitions;  ///< FSM transitions during this tick.
   QpStatus solverStatus = QpStatus::Optimal;
   int solverIterations = 0;
   double solveSeconds = 0, tickSeconds = 0;
@@ -75,5 +75,21 @@ class TelemetrySink {
   /// One line for the run's summary (e.g. "lcm udpm://239.255.76.67:7667 prefix MRQP_").
   virtual std::string describe() const = 0;
 };
+
+class World;
+class MultiRobotQp;
+
+/// The description of a run over `world`: every entity with its kind, sizes and DoF names
+/// (in world order), `robot` as the controlled one.
+TelemetryInfo describeRun(const World& world, int robot, double dt, std::string scenario);
+
+/// Fills `frame` from the controller's last tick: tick, controller time, every entity's
+/// state and solution, every contact's wrench and surface origin, the robot's CoM, the CoM
+/// of the robot and the objects it touches, the CoM task's reference (the robot's CoM when
+/// there is no CoM task), the robot's support polygon, every task's error and the solver
+/// report. Call it after tick() and before integrate() so that states and kinematics are
+/// those the QP solved for. Leaves demoTime, fsmState, transitions and the commands to the
+/// caller. Reuses the frame's storage: no allocation once sizes are stable.
+void captureTelemetry(const MultiRobotQp& qp, int robot, long tick, TelemetryFrame& frame);
 
 }  // namespace mrqp

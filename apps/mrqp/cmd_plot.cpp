@@ -1,0 +1,468 @@
+// `mrqp plot LOG --signal SIGNAL[,...] [--log LOG2 ...] --out PNG`: signals of one or more
+// telemetry logs over controller time, one panel per signal with the runs overlaid (the
+// paper's joint-torque figures). The logs are decoded here; scripts/plot_signals.py draws
+// them with matplotlib from CSV files in a temporary folder.
+
+#ifdef MRQP_HAVE_LCM
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mrqp_lcm/com_t.hpp>
+#include <mrqp_lcm/contact_wrenches_t.hpp>
+#include <mrqp_lcm/entity_state_t.hpp>
+#include <mrqp_lcm/robot_command_t.hpp>
+#include <mrqp_lcm/run_info_t.hpp>
+#include <mrqp_lcm/solver_stats_t.hpp>
+#include <mrqp_lcm/task_errors_t.hpp>
+#include <optional>
+#include <random>
+
+#include "command.hpp"
+#include "mrqp/error.hpp"
+#include "mrqp/lcm/lcm_log.hpp"
+
+namespace mrqp::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PlotOptions {
+  std::string file;
+  std::vector<std::string> logs;
+  std::vector<std::string> signals;
+  std::vector<std::string> labels;
+  std::string out;
+  std::string title;
+  bool keepCsv = false;
+};
+
+// What one signal reads from which messages.
+struct Signal {
+  std::string text;  // as the user wrote it
+  enum class Kind { State, Command, Com, Contact, Task, Solver } kind = Kind::State;
+  std::string entity;  // State: "" = the robot
+  std::string field;   // q, qdot, qdd, tau; com, com_reference, multi_com, support_margin; ...
+  std::string name;    // DoF, contact or task name
+  int component = 0;
+  std::string unit;
+};
+
+const char* dofUnit(const std::string& field, bool linear) {
+  if (field == "q") return linear ? "m" : "rad";
+  if (field == "qdot") return linear ? "m/s" : "rad/s";
+  if (field == "qdd") return linear ? "m/s²" : "rad/s²";
+  return linear ? "N" : "N m";
+}
+
+int axis(const std::string& s, const std::string& signal) {
+  if (s == "x") return 0;
+  if (s == "y") return 1;
+  if (s == "z") return 2;
+  throw ConfigError(
+      fmt::format("--signal {}: expected a component x, y or z, got '{}'", signal, s));
+}
+
+Signal parseSignal(const std::string& text) {
+  Signal s;
+  s.text = text;
+  auto colon = text.find(':');
+  const std::string head = colon == std::string::npos ? text : text.substr(0, colon);
+  const std::string tail = colon == std::string::npos ? std::string() : text.substr(colon + 1);
+  auto dot = text.rfind('.');
+  if (colon == std::string::npos && dot != std::string::npos) {
+    const std::string base = text.substr(0, dot), comp = text.substr(dot + 1);
+    if (base == "com" || base == "com_reference" || base == "multi_com") {
+      s.kind = Signal::Kind::Com;
+      s.field = base;
+      s.component = axis(comp, text);
+      s.unit = "m";
+      return s;
+    }
+    if (base == "solver") {
+      if (comp != "solve_time" && comp != "tick_time" && comp != "iterations")
+        throw ConfigError(
+            fmt::format("--signal {}: expected solver.solve_time, solver.tick_time or "
+                        "solver.iterations",
+                        text));
+      s.kind = Signal::Kind::Solver;
+      s.field = comp;
+      s.unit = comp == "iterations" ? "" : "s";
+      return s;
+    }
+  }
+  if (text == "support_margin") {
+    s.kind = Signal::Kind::Com;
+    s.field = text;
+    s.unit = "m";
+    return s;
+  }
+  if (colon == std::string::npos) {  // a bare DoF name: the robot's torque
+    s.field = "tau";
+    s.name = text;
+    return s;
+  }
+  if (head == "task") {
+    s.kind = Signal::Kind::Task;
+    s.name = tail;
+    s.unit = "";
+    return s;
+  }
+  if (head == "contact") {  // contact:LeftFoot/ground.fz
+    auto d = tail.rfind('.');
+    if (d == std::string::npos)
+      throw ConfigError(fmt::format("--signal {}: expected contact:NAME.fx|fy|fz|tx|ty|tz", text));
+    s.kind = Signal::Kind::Contact;
+    s.name = tail.substr(0, d);
+    const std::string c = tail.substr(d + 1);
+    static const std::vector<std::string> comps{"fx", "fy", "fz", "tx", "ty", "tz"};
+    auto it = std::find(comps.begin(), comps.end(), c);
+    if (it == comps.end())
+      throw ConfigError(fmt::format(
+          "--signal {}: expected fx, fy, fz, tx, ty or tz after the contact name", text));
+    s.component = static_cast<int>(it - comps.begin());
+    s.unit = s.component < 3 ? "N" : "N m";
+    return s;
+  }
+  if (head == "command" || head == "command_velocity" || head == "command_torque") {
+    s.kind = Signal::Kind::Command;
+    s.field = head;
+    s.name = tail;
+    return s;
+  }
+  // [ENTITY/]FIELD:DOF
+  std::string field = head;
+  if (auto slash = head.find('/'); slash != std::string::npos) {
+    s.entity = head.substr(0, slash);
+    field = head.substr(slash + 1);
+  }
+  if (field != "q" && field != "qdot" && field != "qdd" && field != "tau")
+    throw ConfigError(
+        fmt::format("--signal {}: unknown signal; expected DOF, [ENTITY/]q|qdot|qdd|tau:DOF, "
+                    "command:DOF, com.x, com_reference.z, multi_com.y, support_margin, "
+                    "contact:NAME.fz, task:NAME or solver.solve_time",
+                    text));
+  s.field = field;
+  s.name = tail;
+  return s;
+}
+
+struct Series {
+  std::vector<double> t, v;
+};
+
+// The samples of every signal in one log.
+std::vector<Series> readSignals(const std::string& file, std::vector<Signal>& signals) {
+  LcmLogReader reader(file);
+  std::vector<Series> out(signals.size());
+  std::optional<mrqp_lcm::run_info_t> info;
+  std::string prefix;
+  // Per signal: the STATE channel it reads and the DoF index (resolved once run_info is known).
+  std::vector<std::string> channel(signals.size());
+  std::vector<int> dof(signals.size(), -1);
+  auto resolve = [&] {
+    for (std::size_t i = 0; i < signals.size(); ++i) {
+      Signal& s = signals[i];
+      if (s.kind != Signal::Kind::State && s.kind != Signal::Kind::Command) continue;
+      const int robot = info->robot;
+      int entity = robot;
+      if (!s.entity.empty()) {
+        entity = -1;
+        for (int k = 0; k < info->num_entities; ++k)
+          if (info->entities[static_cast<std::size_t>(k)].name == s.entity) entity = k;
+        if (entity < 0)
+          throw ConfigError(
+              fmt::format("--signal {}: {} has no entity '{}'", s.text, file, s.entity));
+      }
+      const auto& en = info->entities[static_cast<std::size_t>(entity)];
+      auto it = std::find(en.dof_names.begin(), en.dof_names.end(), s.name);
+      if (it == en.dof_names.end()) {
+        std::string names;
+        for (const auto& n : en.dof_names) names += (names.empty() ? "" : ", ") + n;
+        throw ConfigError(fmt::format("--signal {}: entity '{}' in {} has no DoF '{}' (it has: {})",
+                                      s.text, en.name, file, s.name, names));
+      }
+      dof[i] = static_cast<int>(it - en.dof_names.begin());
+      channel[i] = prefix + "STATE_" + en.name;
+      const bool linear = s.name.rfind("root.v", 0) == 0;
+      if (s.kind == Signal::Kind::Command)
+        s.unit = s.field == "command" ? "rad" : s.field == "command_velocity" ? "rad/s" : "N m";
+      else
+        s.unit = dofUnit(s.field, linear);
+    }
+  };
+  LcmLogEvent e;
+  mrqp_lcm::run_info_t ri;
+  mrqp_lcm::entity_state_t state;
+  mrqp_lcm::com_t com;
+  mrqp_lcm::contact_wrenches_t contacts;
+  mrqp_lcm::task_errors_t tasks;
+  mrqp_lcm::solver_stats_t solver;
+  mrqp_lcm::robot_command_t command;
+  while (reader.next(e)) {
+    const LcmMessageCheck check = checkLcmMessage(e.data, e.size);
+    if (check.result != LcmMessageCheck::Result::Ok) continue;
+    const std::string_view type = check.type;
+    if (type == "run_info_t") {
+      if (!info && decodeLcm(e.data, e.size, ri)) {
+        info = ri;
+        prefix = ri.channel_prefix;
+        resolve();
+      }
+      continue;
+    }
+    if (!info) continue;
+    if (type == "entity_state_t") {
+      if (!decodeLcm(e.data, e.size, state)) continue;
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        if (signals[i].kind != Signal::Kind::State || e.channel != channel[i]) continue;
+        const auto& f = signals[i].field;
+        const std::vector<double>& v = f == "q"      ? state.q
+                                       : f == "qdot" ? state.qdot
+                                       : f == "qdd"  ? state.qdd
+                                                     : state.tau;
+        // q has the base quaternion's extra coordinate: joints sit one index later (and
+        // q:root.wx reads the quaternion's x).
+        const bool floating = state.nq > state.nv;
+        const int k = f == "q" && floating && dof[i] >= 6 ? dof[i] + (state.nq - state.nv) : dof[i];
+        if (k < 0 || k >= static_cast<int>(v.size())) continue;
+        out[i].t.push_back(state.time);
+        out[i].v.push_back(v[static_cast<std::size_t>(k)]);
+      }
+    } else if (type == "robot_command_t") {
+      if (!decodeLcm(e.data, e.size, command)) continue;
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        if (signals[i].kind != Signal::Kind::Command) continue;
+        const auto& f = signals[i].field;
+        const std::vector<double>& v = f == "command"            ? command.position
+                                       : f == "command_velocity" ? command.velocity
+                                                                 : command.torque;
+        const int k = dof[i] - command.first_dof;
+        if (k < 0 || k >= static_cast<int>(v.size())) continue;
+        out[i].t.push_back(command.time);
+        out[i].v.push_back(v[static_cast<std::size_t>(k)]);
+      }
+    } else if (type == "com_t") {
+      if (!decodeLcm(e.data, e.size, com)) continue;
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        const Signal& s = signals[i];
+        if (s.kind != Signal::Kind::Com) continue;
+        const double value = s.field == "com"             ? com.com[s.component]
+                             : s.field == "com_reference" ? com.com_reference[s.component]
+                             : s.field == "multi_com"     ? com.multi_com[s.component]
+                                                          : com.support_margin;
+        out[i].t.push_back(com.time);
+        out[i].v.push_back(value);
+      }
+    } else if (type == "contact_wrenches_t") {
+      if (!decodeLcm(e.data, e.size, contacts)) continue;
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        const Signal& s = signals[i];
+        if (s.kind != Signal::Kind::Contact) continue;
+        // A contact absent this tick (not made yet, or broken) carries no force.
+        double value = 0;
+        for (const auto& c : contacts.contacts)
+          if (c.name == s.name)
+            value = s.component < 3 ? c.force[s.component] : c.torque[s.component - 3];
+        out[i].t.push_back(contacts.time);
+        out[i].v.push_back(value);
+      }
+    } else if (type == "task_errors_t") {
+      if (!decodeLcm(e.data, e.size, tasks)) continue;
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        const Signal& s = signals[i];
+        if (s.kind != Signal::Kind::Task) continue;
+        for (const auto& t : tasks.tasks)
+          if (t.name == s.name) {
+            out[i].t.push_back(tasks.time);
+            out[i].v.push_back(t.error_norm);
+          }
+      }
+    } else if (type == "solver_stats_t") {
+      if (!decodeLcm(e.data, e.size, solver)) continue;
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        const Signal& s = signals[i];
+        if (s.kind != Signal::Kind::Solver) continue;
+        out[i].t.push_back(solver.time);
+        out[i].v.push_back(s.field == "solve_time"  ? solver.solve_time
+                           : s.field == "tick_time" ? solver.tick_time
+                                                    : static_cast<double>(solver.iterations));
+      }
+    }
+  }
+  if (!info)
+    throw DataError(fmt::format("{}: no run_info message: not an mrqp telemetry log", file));
+  for (std::size_t i = 0; i < signals.size(); ++i)
+    if (out[i].t.empty())
+      throw DataError(
+          fmt::format("{}: no sample of signal '{}' (task or contact name misspelt, or "
+                      "the channel is absent)",
+                      file, signals[i].text));
+  return out;
+}
+
+// Runs argv, returning its exit status (127 when it cannot be started).
+int runProcess(const std::vector<std::string>& args, bool quiet) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return 127;
+  if (pid == 0) {
+    if (quiet) {
+      if (FILE* f = std::freopen("/dev/null", "w", stderr)) (void)f;
+      if (FILE* f = std::freopen("/dev/null", "w", stdout)) (void)f;
+    }
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return 127;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+// A python3 that can import matplotlib: MRQP_PYTHON, python3 on PATH, then the system's
+// (a pyenv or venv python3 first on PATH often lacks Debian's python3-matplotlib).
+std::string findPython() {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("MRQP_PYTHON"); env && *env) candidates.emplace_back(env);
+  candidates.emplace_back("python3");
+  candidates.emplace_back("/usr/bin/python3");
+  std::string tried;
+  for (const auto& py : candidates) {
+    const int rc = runProcess({py, "-c", "import matplotlib"}, true);
+    if (rc == 0) return py;
+    tried += fmt::format("{}{} ({})", tried.empty() ? "" : ", ", py,
+                         rc == 127 ? "not found" : "no matplotlib");
+  }
+  throw Error(
+      fmt::format("mrqp plot needs python3 with matplotlib (Debian: apt-get install "
+                  "python3-matplotlib, which scripts/deps installs); tried {}",
+                  tried));
+}
+
+fs::path findScript() {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("MRQP_PLOT_SCRIPT"); env && *env) candidates.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path().parent_path() /
+                         "share/mrqp/plot_signals.py");  // installed
+    candidates.push_back(exe.parent_path().parent_path().parent_path() /
+                         "scripts/plot_signals.py");  // build/x/bin
+  }
+  candidates.push_back(fs::path(MRQP_SCRIPTS_DIR) / "plot_signals.py");
+  for (const auto& c : candidates)
+    if (fs::is_regular_file(c, ec)) return c;
+  std::string tried;
+  for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c.string();
+  throw Error(fmt::format(
+      "mrqp plot: cannot find plot_signals.py (set MRQP_PLOT_SCRIPT); looked at {}", tried));
+}
+
+int run(const PlotOptions& o) {
+  std::vector<std::string> logs{o.file};
+  logs.insert(logs.end(), o.logs.begin(), o.logs.end());
+  if (!o.labels.empty() && o.labels.size() != logs.size())
+    throw ConfigError(fmt::format("--label: {} labels for {} logs", o.labels.size(), logs.size()));
+  std::vector<Signal> signals;
+  for (const auto& list : o.signals) {
+    std::size_t start = 0;
+    while (start <= list.size()) {
+      const auto comma = list.find(',', start);
+      const std::string item =
+          list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      if (!item.empty()) signals.push_back(parseSignal(item));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  if (signals.empty()) throw ConfigError("--signal: no signal given");
+
+  const std::string python = findPython();
+  const fs::path script = findScript();
+  std::mt19937_64 rng(std::random_device{}());
+  const fs::path dir = fs::temp_directory_path() / fmt::format("mrqp-plot-{:016x}", rng());
+  fs::create_directories(dir);
+  struct Cleanup {
+    fs::path dir;
+    bool keep;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!keep) fs::remove_all(dir, ec);
+    }
+  } cleanup{dir, o.keepCsv};
+
+  std::vector<std::string> args{python, script.string(), "--out", o.out};
+  if (!o.title.empty()) args.insert(args.end(), {"--title", o.title});
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    std::vector<Signal> sigs = signals;
+    const std::vector<Series> series = readSignals(logs[l], sigs);
+    const std::string label = o.labels.empty()
+                                  ? fs::path(logs[l]).parent_path().filename().string() + "/" +
+                                        fs::path(logs[l]).filename().string()
+                                  : o.labels[l];
+    for (std::size_t i = 0; i < sigs.size(); ++i) {
+      const fs::path csv = dir / fmt::format("log{}_signal{}.csv", l, i);
+      std::ofstream f(csv);
+      f << "time," << sigs[i].text << "\n";
+      for (std::size_t k = 0; k < series[i].t.size(); ++k)
+        f << fmt::format("{:.9g},{:.12g}\n", series[i].t[k], series[i].v[k]);
+      if (!f) throw Error(fmt::format("mrqp plot: cannot write {}", csv.string()));
+      args.insert(args.end(), {"--series", csv.string(), label, sigs[i].text, sigs[i].unit});
+    }
+  }
+  if (const fs::path parent = fs::path(o.out).parent_path(); !parent.empty())
+    fs::create_directories(parent);
+  const int rc = runProcess(args, false);
+  if (rc != 0)
+    throw Error(
+        fmt::format("mrqp plot: {} {} failed (exit status {})", python, script.string(), rc));
+  std::error_code ec;
+  if (!fs::is_regular_file(o.out, ec) || fs::file_size(o.out, ec) == 0)
+    throw Error(fmt::format("mrqp plot: {} did not write {}", script.string(), o.out));
+  std::cout << fmt::format("wrote {} ({} signal{} x {} log{})\n", o.out, signals.size(),
+                           signals.size() == 1 ? "" : "s", logs.size(),
+                           logs.size() == 1 ? "" : "s");
+  if (o.keepCsv) std::cout << fmt::format("CSV files kept in {}\n", dir.string());
+  return kExitSuccess;
+}
+
+void addPlotCommand(CLI::App& app, Action& action) {
+  auto o = std::make_shared<PlotOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "plot",
+      "Plot signals of telemetry logs over time into a PNG (runs overlaid, one panel per signal)");
+  cmd->add_option("log", o->file, "LCM log of a run (e.g. out/box8/run.lcmlog)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--signal", o->signals,
+                  "Signals, comma separated or repeated: DOF (the robot's torque), "
+                  "[ENTITY/]q|qdot|qdd|tau:DOF, command:DOF, command_torque:DOF, com.x, "
+                  "com_reference.z, multi_com.y, support_margin, contact:NAME.fz, task:NAME "
+                  "(error norm), solver.solve_time|tick_time|iterations")
+      ->required();
+  cmd->add_option("--log", o->logs, "More logs to overlay (repeatable)")->check(CLI::ExistingFile);
+  cmd->add_option("--label", o->labels,
+                  "Legend label of each log, in order (default: folder/file)");
+  cmd->add_option("--out", o->out, "PNG file to write")->required();
+  cmd->add_option("--title", o->title, "Figure title");
+  cmd->add_flag("--keep-csv", o->keepCsv, "Keep the decoded CSV files (printed)");
+  cmd->callback([o, &action] { action = [o] { return run(*o); }; });
+}
+
+}  // namespace
+
+MRQP_COMMAND(70, addPlotCommand);
+
+}  // namespace mrqp::app
+
+#endif  // MRQP_HAVE_LCM

@@ -1,0 +1,91 @@
+#include "mrqp/lcm/mocap_reorder.hpp"
+
+#include <algorithm>
+
+namespace mrqp {
+namespace {
+// Duplicates are recognized among this many recent indices.
+constexpr std::size_t kSeenRing = 8192;
+}  // namespace
+
+MocapReorderBuffer::MocapReorderBuffer(MocapBufferOptions options)
+    : options_(options), seenRing_(kSeenRing, -1) {
+  options_.window = std::max(options_.window, 0);
+}
+
+bool MocapReorderBuffer::seen(long index) const {
+  const auto slot = static_cast<std::size_t>(index % static_cast<long>(kSeenRing) +
+                                             static_cast<long>(kSeenRing)) %
+                    kSeenRing;
+  return seenRing_[slot] == index;
+}
+
+void MocapReorderBuffer::markSeen(long index) {
+  const auto slot = static_cast<std::size_t>(index % static_cast<long>(kSeenRing) +
+                                             static_cast<long>(kSeenRing)) %
+                    kSeenRing;
+  seenRing_[slot] = index;
+}
+
+void MocapReorderBuffer::push(const HumanFrame& frame, double now) {
+  ++stats_.received;
+  const long index = frame.index;
+  if (seen(index)) {
+    ++stats_.duplicates;
+    return;
+  }
+  markSeen(index);
+  if (next_ >= 0 && index < next_) {
+    ++stats_.late;  // its gap was already given up and counted missing
+    return;
+  }
+  if (anySeen_ && index < highest_) ++stats_.reordered;
+  highest_ = anySeen_ ? std::max(highest_, index) : index;
+  anySeen_ = true;
+  pending_.emplace(index, Pending{frame, now});
+  release(now, false);
+}
+
+void MocapReorderBuffer::end(long framesSent, double now) {
+  if (ended_) return;
+  ended_ = true;
+  release(now, true);
+  const long first = next_ >= 0 ? next_ : 0;
+  if (framesSent > first) stats_.missing += framesSent - first;
+  next_ = std::max(next_, framesSent);
+}
+
+void MocapReorderBuffer::release(double now, bool flush) {
+  while (!pending_.empty()) {
+    auto head = pending_.begin();
+    const bool inOrder = next_ >= 0 ? head->first == next_ : head->first == 0;
+    const bool giveUp = flush || pending_.size() > static_cast<std::size_t>(options_.window) ||
+                        now - head->second.arrival >= options_.gapTimeout;
+    if (!inOrder && !giveUp) break;
+    if (next_ >= 0 && head->first > next_) stats_.missing += head->first - next_;
+    next_ = head->first + 1;
+    if (ready_.size() >= options_.capacity) {
+      ++overflowed_;
+      ++stats_.missing;
+    } else {
+      ready_.push_back(std::move(head->second.frame));
+    }
+    pending_.erase(head);
+  }
+}
+
+std::optional<HumanFrame> MocapReorderBuffer::pop(double now) {
+  release(now, false);
+  if (ready_.empty()) return std::nullopt;
+  HumanFrame f = std::move(ready_.front());
+  ready_.pop_front();
+  ++stats_.delivered;
+  return f;
+}
+
+std::optional<double> MocapReorderBuffer::releaseTime() const {
+  if (pending_.empty()) return std::nullopt;
+  return pending_.begin()->second.arrival + options_.gapTimeout;
+}
+
+}  // namespace mrqp

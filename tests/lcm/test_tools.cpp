@@ -1,0 +1,176 @@
+// The inspection tools: `mrqp inspect`, `mrqp plot` and `scripts/lcm-spy --check`.
+
+#include <gtest/gtest.h>
+
+#include <lcm/lcm-cpp.hpp>
+#include <mrqp_lcm/com_t.hpp>
+#include <mrqp_lcm/mocap_frame_t.hpp>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "lcm_test_util.hpp"
+#include "mrqp/lcm/lcm_log.hpp"
+#include "mrqp/lcm/lcm_sinks.hpp"
+#include "scenes.hpp"
+
+namespace mrqp {
+namespace {
+
+using testing::TempDir;
+
+const std::string kMrqp = std::string(MRQP_BINARY_DIR) + "/bin/mrqp";
+constexpr double kDt = 0.005;
+
+// A 1 s telemetry log of the standing humanoid whose FSM changes state at tick 100, with
+// a pushed CoM target so that the second run differs from the first.
+void writeLog(const std::filesystem::path& file, double push) {
+  auto s = testing::standingScene(kDt);
+  LcmLogSink sink(file);
+  sink.begin(describeRun(s->world, s->robot, kDt, "standing"));
+  TelemetryFrame f;
+  for (int k = 0; k < 200; ++k) {
+    if (k == 50 && push != 0) {
+      Task* com = s->qp->findTask("com");
+      const Eigen::Vector3d c =
+          s->world.entity(s->robot).data().com() + Eigen::Vector3d(push, 0, 0);
+      com->setTarget(c, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    }
+    s->qp->tick();
+    captureTelemetry(*s->qp, s->robot, k, f);
+    f.fsmState = k < 100 ? "tracking" : "removing LeftFoot/ground";
+    f.transitions.clear();
+    if (k == 100) f.transitions.push_back("tracking -> removing LeftFoot/ground");
+    sink.publish(f);
+    s->qp->integrate(kDt);
+  }
+  sink.end();
+}
+
+// Appends malformed messages: a truncated com_t and a mocap frame on the COM channel, and
+// three stray bytes on a channel of their own.
+void appendMalformed(const std::filesystem::path& file) {
+  std::int64_t end = 0;
+  {
+    LcmLogReader reader(file);
+    for (LcmLogEvent e; reader.next(e);) end = e.timestamp;
+  }
+  lcm::LogFile log(file.string(), "a");
+  ASSERT_TRUE(log.good());
+  auto write = [&](const std::string& channel, std::vector<std::uint8_t> data) {
+    lcm::LogEvent e;
+    e.eventnum = 0;
+    e.timestamp = end;
+    e.channel = channel;
+    e.datalen = static_cast<std::int32_t>(data.size());
+    e.data = data.data();
+    ASSERT_EQ(log.writeEvent(&e), 0);
+  };
+  mrqp_lcm::com_t com{};
+  com.schema_version = 1;
+  com.num_vertices = 3;
+  com.support_polygon.assign(3, std::vector<double>(2, 0.0));
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(com.getEncodedSize()));
+  com.encode(b.data(), 0, static_cast<int>(b.size()));
+  b.resize(b.size() - 20);
+  write("MRQP_COM", b);
+  mrqp_lcm::mocap_frame_t m{};
+  m.schema_version = 1;
+  std::vector<std::uint8_t> mb(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(mb.data(), 0, static_cast<int>(mb.size()));
+  write("MRQP_COM", mb);
+  write("JUNK", {1, 2, 3});
+}
+
+TEST(MrqpInspect, CountsChannelsRatesFailuresAndTheFsmTimeline) {
+  TempDir tmp;
+  const auto log = tmp / "run.lcmlog";
+  writeLog(log, 0);
+  appendMalformed(log);
+  auto r = testing::runCommand({kMrqp, "inspect", log.string(), "--json"}, 30);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["decode_failures"], 3);
+  const auto& ch = j["channels"];
+  for (const char* name : {"MRQP_STATE_robot", "MRQP_COMMAND", "MRQP_CONTACTS", "MRQP_TASKS",
+                           "MRQP_FSM", "MRQP_SOLVER"}) {
+    EXPECT_EQ(ch[name]["messages"], 200) << name;
+    EXPECT_EQ(ch[name]["decode_failures"], 0) << name;
+    EXPECT_NEAR(ch[name]["rate"].get<double>(), 200.0, 1e-6) << name;
+  }
+  EXPECT_EQ(ch["MRQP_STATE_robot"]["type"], "entity_state_t");
+  EXPECT_EQ(ch["MRQP_COM"]["messages"], 202);
+  EXPECT_EQ(ch["MRQP_COM"]["type"], "com_t");
+  EXPECT_EQ(ch["MRQP_COM"]["truncated"], 1);
+  EXPECT_EQ(ch["MRQP_COM"]["foreign"], 1);
+  EXPECT_EQ(ch["JUNK"]["foreign"], 1);
+  EXPECT_EQ(ch["MRQP_RUN_INFO"]["messages"], 1);
+  EXPECT_EQ(j["run"]["scenario"], "standing");
+  EXPECT_EQ(j["run"]["entities"][0]["name"], "robot");
+  const auto& t = j["fsm_timeline"];
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[0]["what"], "tracking");
+  EXPECT_EQ(t[1]["tick"], 100);
+  EXPECT_EQ(t[1]["what"], "removing LeftFoot/ground");
+  EXPECT_EQ(t[2]["what"], "transition: tracking -> removing LeftFoot/ground");
+  EXPECT_NEAR(t[2]["time"].get<double>(), 0.5, 1e-9);
+
+  r = testing::runCommand({kMrqp, "inspect", log.string()}, 30);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("3 could not be decoded"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 truncated, 1 foreign"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FSM timeline:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("entity 0 'robot' (robot, controlled)"), std::string::npos) << r.out;
+
+  { std::ofstream(tmp / "bad.lcmlog") << "not a log at all"; }
+  r = testing::runCommand({kMrqp, "inspect", (tmp / "bad.lcmlog").string()}, 30);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not an LCM log"), std::string::npos) << r.err;
+}
+
+bool haveMatplotlib() {
+  for (const char* py : {"python3", "/usr/bin/python3"})
+    if (testing::runCommand({py, "-c", "import matplotlib"}, 30).status == 0) return true;
+  return false;
+}
+
+TEST(MrqpPlot, WritesAPngOfTwoRunsOverlaid) {
+  if (!haveMatplotlib()) GTEST_SKIP() << "no python3 with matplotlib (python3-matplotlib)";
+  TempDir tmp;
+  writeLog(tmp / "a.lcmlog", 0);
+  writeLog(tmp / "b.lcmlog", 0.02);
+  const auto png = tmp / "plots" / "torques.png";
+  auto r = testing::runCommand(
+      {kMrqp, "plot", (tmp / "a.lcmlog").string(), "--log", (tmp / "b.lcmlog").string(), "--signal",
+       "R_KNEE_P,com.x", "--signal", "contact:LeftFoot/ground.fz", "--label", "still", "--label",
+       "pushed", "--out", png.string(), "--title", "standing"},
+      60);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  ASSERT_TRUE(std::filesystem::exists(png));
+  const std::string bytes = testing::readFile(png);
+  EXPECT_GT(bytes.size(), 5000u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  EXPECT_NE(r.out.find("3 signals x 2 logs"), std::string::npos) << r.out;
+
+  r = testing::runCommand({kMrqp, "plot", (tmp / "a.lcmlog").string(), "--signal", "NO_SUCH_JOINT",
+                           "--out", (tmp / "x.png").string()},
+                          60);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("has no DoF 'NO_SUCH_JOINT'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("R_KNEE_P"), std::string::npos) << "lists the DoFs: " << r.err;
+}
+
+TEST(LcmSpyScript, CheckStartsLcmSpyHeadlessAndItFindsTheTypes) {
+  if (testing::runCommand({"sh", "-c", "command -v xvfb-run"}, 10).status != 0)
+    GTEST_SKIP() << "xvfb-run is missing (packages xvfb xauth)";
+  if (testing::runCommand({"sh", "-c", "command -v lcm-spy"}, 10).status != 0)
+    GTEST_SKIP() << "lcm-spy is missing (package liblcm-java)";
+  const auto r = testing::runCommand({std::string(MRQP_SOURCE_DIR) + "/scripts/lcm-spy", "--check"},
+                                     50, {"MRQP_LCMTYPES_JAR=" + std::string(MRQP_LCMTYPES_JAR)});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("found [0-9]+ LCM types"))) << r.out;
+  EXPECT_NE(r.out.find("mrqp_lcm.entity_state_t"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mrqp_lcm.mocap_frame_t"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace mrqp
