@@ -1,6 +1,7 @@
 # The humanoid holds a 3 kg box at chest height with both palms. A setup phase (QP only,
 # no physics) brings the palms onto the box sides while the box is held still; then the
-# palm contacts are made and physics starts.
+# palm contacts are made and physics starts. The palms end 3 mm inside the box sides
+# (offset -0.003): the squeeze that lets friction carry the box from the first step.
 scenario: box_hold
 duration: 5.0
 robot:
@@ -14,9 +15,9 @@ setup:
   frozen: [box]
   tasks:
     - {type: surface_transform, name: approach_left, entity: robot, surface: LeftHand, target_entity: box,
-       target_surface: Left, weight: 3000, stiffness: 25, dimensions: [1, 1, 1, 1, 1, 0.2]}
+       target_surface: Left, offset: -0.003, weight: 3000, stiffness: 25, dimensions: [1, 1, 1, 1, 1, 0.2]}
     - {type: surface_transform, name: approach_right, entity: robot, surface: RightHand, target_entity: box,
-       target_surface: Right, weight: 3000, stiffness: 25, dimensions: [1, 1, 1, 1, 1, 0.2]}
+       target_surface: Right, offset: -0.003, weight: 3000, stiffness: 25, dimensions: [1, 1, 1, 1, 1, 0.2]}
   contacts_after:
     - {a: robot/LeftHand, b: box/Left, friction: 0.8}
     - {a: robot/RightHand, b: box/Right, friction: 0.8}

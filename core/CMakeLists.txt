@@ -29,6 +29,8 @@ set(MRQP_CORE_SOURCES
   src/control/context.cpp
   src/control/support_polygon.cpp
   src/control/surface_relation.cpp
+  src/control/retargeting.cpp
+  src/control/contact_fsm.cpp
   src/control/telemetry.cpp
 )
 find_path(TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)

@@ -70,7 +70,7 @@ ELBOW_TO_WRIST_Y = 0.10
 WRIST_Y_TO_WRIST_P = 0.12    # forearm: 0.22 from the elbow to the wrist centre
 PALM_X, PALM_T, PALM_LEN = 0.07, 0.035, 0.09   # palm box: width (x), thickness (y), length (z)
 PALM_TOP = 0.01              # palm box starts this far below the wrist centre
-PALM_PAD = 0.003             # accent pad on the inner face of the palm
+PALM_PAD = 0.022             # padded inner face of the palm: proud of the forearm (r 0.03) and elbow (r 0.037), so a palm laid on a surface touches it first
 FINGER_LEN = 0.05
 
 HALF_SITTING = {
@@ -212,16 +212,16 @@ class Joint:
 JOINT_SPECS = {
     "HIP_Y": ((0, 0, 1), -0.80, 0.80, 5.0, 60.0, 0.2),
     "HIP_R": ((1, 0, 0), -0.70, 0.35, 5.0, 120.0, 0.2),
-    "HIP_P": ((0, 1, 0), -2.00, 1.00, 6.0, 120.0, 0.2),
+    "HIP_P": ((0, 1, 0), -2.30, 1.00, 6.0, 120.0, 0.2),
     "KNEE_P": ((0, 1, 0), 0.00, 2.60, 7.0, 150.0, 0.2),
     "ANKLE_P": ((0, 1, 0), -1.20, 1.20, 6.0, 120.0, 0.2),
     "ANKLE_R": ((1, 0, 0), -0.60, 0.60, 6.0, 80.0, 0.2),
-    "CHEST_P": ((0, 1, 0), -0.35, 1.00, 4.0, 100.0, 0.2),
+    "CHEST_P": ((0, 1, 0), -0.35, 1.30, 4.0, 100.0, 0.2),
     "CHEST_Y": ((0, 0, 1), -1.00, 1.00, 4.0, 100.0, 0.2),
     "NECK_Y": ((0, 0, 1), -1.20, 1.20, 6.0, 5.0, 0.05),
     "NECK_P": ((0, 1, 0), -0.60, 0.90, 6.0, 5.0, 0.05),
     "SHOULDER_P": ((0, 1, 0), -3.00, 1.00, 6.0, 50.0, 0.1),
-    "SHOULDER_R": ((1, 0, 0), -1.70, 0.25, 6.0, 50.0, 0.1),
+    "SHOULDER_R": ((1, 0, 0), -1.70, 0.60, 6.0, 50.0, 0.1),
     "SHOULDER_Y": ((0, 0, 1), -2.00, 2.00, 6.0, 50.0, 0.1),
     "ELBOW_P": ((0, 1, 0), -2.50, 0.00, 6.0, 30.0, 0.1),
     "WRIST_Y": ((0, 0, 1), -2.60, 2.60, 8.0, 10.0, 0.05),

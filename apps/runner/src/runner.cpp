@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <fnmatch.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "mrqp/control/contact_fsm.hpp"
 #include "mrqp/control/support_polygon.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
@@ -52,8 +55,28 @@ SimMirror buildSimulator(Scenario& sc) {
     const Entity& e = w.entity(i);
     SimEntityOptions eo;
     switch (e.kind()) {
-      case EntityKind::Robot: eo.control = JointControl::Position; break;
-      case EntityKind::Object: eo.control = JointControl::Passive; break;
+      case EntityKind::Robot: {
+        eo.control = JointControl::Position;
+        const Model& m = e.model();
+        const int first = m.firstActuatedDof(), nj = m.nv() - first;
+        Data d(m);
+        const Eigen::MatrixXd& M = crba(m, d, e.q());
+        eo.kp.resize(nj);
+        eo.kd.resize(nj);
+        for (int j = 0; j < nj; ++j) {
+          double sat = sc.sim().servoSaturation;
+          for (const auto& [pattern, v] : sc.sim().servoJoints)
+            if (fnmatch(pattern.c_str(), m.dofName(first + j).c_str(), 0) == 0) sat = v;
+          const double effort =
+              std::isfinite(m.effortLimit()[first + j]) ? m.effortLimit()[first + j] : 100.0;
+          eo.kp[j] = effort / sat;
+          eo.kd[j] = 2 * std::sqrt(eo.kp[j] * std::max(M(first + j, first + j), 1e-4));
+        }
+        break;
+      }
+      case EntityKind::Object:
+        eo.control = JointControl::Passive;
+        break;
       case EntityKind::Articulated: {
         eo.control = JointControl::Passive;
         const int first = e.model().firstActuatedDof(), nj = e.nv() - first;
@@ -67,18 +90,22 @@ SimMirror buildSimulator(Scenario& sc) {
         }
         break;
       }
-      case EntityKind::Environment: eo.isStatic = true; break;
+      case EntityKind::Environment:
+        eo.isStatic = true;
+        break;
     }
     // Contacts the scenario declares carry their friction into the simulator too.
     for (const Contact& c : w.contacts())
       if (c.entityA == i || c.entityB == i) eo.friction = std::max(eo.friction, c.friction);
-    m.index[static_cast<std::size_t>(i)] = m.sim->addEntity(e.name(), e.modelPointer(), e.q(), e.v(), eo);
+    m.index[static_cast<std::size_t>(i)] =
+        m.sim->addEntity(e.name(), e.modelPointer(), e.q(), e.v(), eo);
   }
   return m;
 }
 
 // Distance from an object to the nearest surface of the robot (for "dropped").
-double distanceToRobot(const Model& robot, Data& rd, const Eigen::VectorXd& qr, const Eigen::Vector3d& p) {
+double distanceToRobot(const Model& robot, Data& rd, const Eigen::VectorXd& qr,
+                       const Eigen::Vector3d& p) {
   forwardKinematics(robot, rd, qr);
   double best = std::numeric_limits<double>::infinity();
   for (const Surface& s : robot.surfaces())
@@ -107,6 +134,11 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
 
   World& w = sc.world();
   MultiRobotQp& qp = sc.controller();
+  std::unique_ptr<RetargetingFsm> fsm;
+  if (sc.config().has("demonstration")) {
+    fsm = loadRetargeting(sc.config()["demonstration"], w, qp, sc.registry(), sc.robot());
+    fsm->start();
+  }
   SimMirror mirror = buildSimulator(sc);
   Simulator& sim = *mirror.sim;
   const int robot = sc.robot();
@@ -160,7 +192,8 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     }
     if (sc.snapshots().forces)
       for (const ContactReport& c : sim.contacts())
-        if (c.force.norm() > 1.0) scene.arrows.push_back({c.point, c.force * 0.002, Eigen::Vector4d(1.0, 0.35, 0.1, 1.0)});
+        if (c.force.norm() > 1.0)
+          scene.arrows.push_back({c.point, c.force * 0.002, Eigen::Vector4d(1.0, 0.35, 0.1, 1.0)});
     if (sc.snapshots().com) {
       scene.com = centerOfMass(rm, simData, qs);
       for (const auto& p : hull) scene.supportPolygon.emplace_back(p.x(), p.y(), 0.0);
@@ -189,12 +222,32 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
         Vector6d wr;
         wr << d.force, d.moment;
         sim.setExternalWrench(mirror.index[static_cast<std::size_t>(e)], body, wr);
-        sum.events.push_back(fmt::format("t = {:.2f} s: push of {:.0f} N on {}/{} for {} s", t, d.force.norm(), d.entity, d.body, d.duration));
+        sum.events.push_back(fmt::format("t = {:.2f} s: push of {:.0f} N on {}/{} for {} s", t,
+                                         d.force.norm(), d.entity, d.body, d.duration));
       }
       if (std::abs(t - (d.time + d.duration)) < 0.5 * dtc)
         sim.setExternalWrench(mirror.index[static_cast<std::size_t>(e)], body, Vector6d::Zero());
     }
 
+    if (fsm) {
+      // The simulated robot's CoM against the controller's own: the stabilizer's input.
+      const Entity& re0 = w.entity(robot);
+      const Eigen::Vector3d simCom = centerOfMass(rm, simData, qs);
+      Data& ctrlData = const_cast<Entity&>(re0).data();
+      const Eigen::Vector3d ctrlCom = centerOfMass(rm, ctrlData, re0.q());
+      fsm->setComError((simCom - ctrlCom).head<2>());
+      fsm->update(dtc);
+      for (const std::string& tr : fsm->takeTransitions()) {
+        sum.events.push_back(tr);
+        if (log) *log << "  " << tr << "\n";
+      }
+      if (!fsm->failure().empty()) {
+        sum.reason = fsm->failure();
+        failed = true;
+        break;
+      }
+      if (fsm->finished()) break;
+    }
     const auto t0 = Clock::now();
     const TickReport& r = qp.tick();
     const bool ok = r.status == QpStatus::Optimal;
@@ -206,7 +259,8 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       ++consecutiveFailures;
       if (sum.firstFailure.empty()) {
         sum.firstFailure = r.failure;
-        sum.events.push_back(fmt::format("t = {:.3f} s: {} (holding the last setpoints)", t, r.failure));
+        sum.events.push_back(
+            fmt::format("t = {:.3f} s: {} (holding the last setpoints)", t, r.failure));
         if (opt.dumpQpOnFailure && !opt.out.empty()) {
           QpFile f{qp.assembler().problem(), qp.assembler().description(), qp.solution(),
                    fmt::format("{}: failing tick at t = {:.3f} s", sc.name(), t)};
@@ -214,8 +268,9 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
         }
       }
       if (consecutiveFailures >= 20) {
-        sum.reason = fmt::format("QP failure: {} consecutive failed ticks from t = {:.3f} s: {}", consecutiveFailures,
-                                 t - (consecutiveFailures - 1) * dtc, r.failure);
+        sum.reason =
+            fmt::format("QP failure: {} consecutive failed ticks from t = {:.3f} s: {}",
+                        consecutiveFailures, t - (consecutiveFailures - 1) * dtc, r.failure);
         failed = true;
       }
     }
@@ -242,9 +297,15 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
 
     sim.state(simRobot, qs, vs);
     const Eigen::VectorXd applied = sim.appliedTorques(simRobot);
-    for (int j = 0; j < nj && j < applied.size(); ++j) peak[static_cast<std::size_t>(j)] = std::max(peak[static_cast<std::size_t>(j)], std::abs(applied[j]));
+    for (int j = 0; j < nj && j < applied.size(); ++j)
+      peak[static_cast<std::size_t>(j)] =
+          std::max(peak[static_cast<std::size_t>(j)], std::abs(applied[j]));
     for (const auto& task : qp.tasks()) {
-      const double e = task->error().size() >= 3 ? task->error().head<3>().norm() : task->error().norm();
+      const double e =
+          task->error().size() == 6 && task->rows().dimensionWeights().head<3>().isZero()
+              ? task->error().tail<3>().norm()
+          : task->error().size() >= 3 ? task->error().head<3>().norm()
+                                      : task->error().norm();
       auto& [ss, mx] = trackSumMax[task->name()];
       ss += e * e;
       mx = std::max(mx, e);
@@ -252,14 +313,24 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     }
     supportPolygon(w, robot, pts, hull);
     const Eigen::Vector3d com = centerOfMass(rm, simData, qs);
-    if (!hull.empty()) sum.minSupportMargin = std::min(sum.minSupportMargin, polygonMargin(hull, com.head<2>()));
+    if (!hull.empty())
+      sum.minSupportMargin = std::min(sum.minSupportMargin, polygonMargin(hull, com.head<2>()));
     const double time = (k + 1) * dtc;
     if (rm.hasFloatingBase()) {
+      // A fall is the simulated robot leaving the motion the controller plans: its base
+      // lower than planned (squats are planned), or tilted away from the planned attitude.
+      const Eigen::VectorXd& qp0 = w.entity(robot).q();
       const double tilt = tiltOf(qs);
+      const Eigen::Quaterniond qsim(qs[6], qs[3], qs[4], qs[5]),
+          qplan(qp0[6], qp0[3], qp0[4], qp0[5]);
+      const double tiltError = qsim.angularDistance(qplan);
       sum.maxTilt = std::max(sum.maxTilt, tilt);
-      if (qs[2] < sum.baseHeightStart - sc.fallDrop() || tilt > sc.fallTilt()) {
-        sum.reason = fmt::format("fell at t = {:.2f} s: base height {:.3f} m (start {:.3f} m), tilt {:.1f} deg",
-                                 time, qs[2], sum.baseHeightStart, tilt * 180 / std::numbers::pi);
+      sum.maxBaseError = std::max(sum.maxBaseError, (qs.head<3>() - qp0.head<3>()).norm());
+      if (qs[2] < qp0[2] - sc.fallDrop() || tiltError > sc.fallTilt()) {
+        sum.reason = fmt::format(
+            "fell at t = {:.2f} s: base height {:.3f} m (planned {:.3f} m), attitude {:.1f} deg "
+            "from the planned one",
+            time, qs[2], qp0[2], tiltError * 180 / std::numbers::pi);
         failed = true;
       }
     }
@@ -268,24 +339,78 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       sim.state(mirror.index[static_cast<std::size_t>(sc.heldObjects()[h])], qo, vo);
       const double d = distanceToRobot(rm, simData, qs, qo.head<3>());
       if (qo[2] < heldStart[h].z() - 0.25 || d > 0.5) {
-        sum.reason = fmt::format("dropped {} at t = {:.2f} s (height {:.3f} m, {:.2f} m from the robot)",
-                                 w.entity(sc.heldObjects()[h]).name(), time, qo[2], d);
+        sum.reason =
+            fmt::format("dropped {} at t = {:.2f} s (height {:.3f} m, {:.2f} m from the robot)",
+                        w.entity(sc.heldObjects()[h]).name(), time, qo[2], d);
         failed = true;
       }
     }
-    while (nextSnap < snapTimes.size() && time + 1e-9 >= snapTimes[nextSnap]) render(snapTimes[nextSnap++]);
+    // Planned grasps (robot surface on an object) must hold in the simulator too.
+    for (const Contact& c : w.contacts()) {
+      if (failed || c.entityA != robot || w.entity(c.entityB).kind() != EntityKind::Object)
+        continue;
+      // Only objects the robot alone carries can be dropped (not one resting on a table).
+      bool supported = false;
+      for (const Contact& o : w.contacts())
+        supported = supported || (o.entityA == c.entityB &&
+                                  w.entity(o.entityB).kind() == EntityKind::Environment);
+      if (supported) continue;
+      Eigen::VectorXd qo, vo;
+      sim.state(mirror.index[static_cast<std::size_t>(c.entityB)], qo, vo);
+      const Model& om = w.entity(c.entityB).model();
+      Data od(om);
+      forwardKinematics(om, od, qo);
+      forwardKinematics(rm, simData, qs);
+      const double gap =
+          (updateFramePlacement(om, od, om.surface(c.surfaceB).frame).translation() -
+           updateFramePlacement(rm, simData, rm.surface(c.surfaceA).frame).translation())
+              .norm();
+      if (gap > 0.1) {
+        sum.reason = fmt::format(
+            "dropped {} at t = {:.2f} s: its surface {} is {:.2f} m from the robot's {}",
+            w.entity(c.entityB).name(), time, om.surface(c.surfaceB).name, gap,
+            rm.surface(c.surfaceA).name);
+        failed = true;
+      }
+    }
+    while (nextSnap < snapTimes.size() && time + 1e-9 >= snapTimes[nextSnap])
+      render(snapTimes[nextSnap++]);
     if (log && time - lastProgress >= 1.0 - 1e-9) {
       lastProgress = time;
-      *log << fmt::format("  t = {:5.2f} / {:.2f} s   base {:.3f} m   CoM margin {:6.1f} mm   solve p50 {:5.0f} us{}\n", time,
-                          duration, rm.hasFloatingBase() ? qs[2] : 0.0,
-                          hull.empty() ? 0.0 : 1000 * polygonMargin(hull, com.head<2>()),
-                          1e6 * percentile(std::vector<double>(solveTimes.end() - std::min<std::size_t>(solveTimes.size(), 200), solveTimes.end()), 0.5),
-                          sum.qpFailures ? fmt::format("   QP failures {}", sum.qpFailures) : "");
+      *log << fmt::format(
+          "  t = {:5.2f} / {:.2f} s   base {:.3f} m   CoM margin {:6.1f} mm   solve p50 {:5.0f} "
+          "us{}\n",
+          time, duration, rm.hasFloatingBase() ? qs[2] : 0.0,
+          hull.empty() ? 0.0 : 1000 * polygonMargin(hull, com.head<2>()),
+          1e6 * percentile(std::vector<double>(
+                               solveTimes.end() - std::min<std::size_t>(solveTimes.size(), 200),
+                               solveTimes.end()),
+                           0.5),
+          sum.qpFailures ? fmt::format("   QP failures {}", sum.qpFailures) : "");
     }
     sum.simulatedTime = time;
   }
   sum.baseHeightEnd = rm.hasFloatingBase() ? qs[2] : 0;
   if (!failed) render(sum.simulatedTime);
+  if (fsm) {
+    sum.demoTime = fsm->demoTime();
+    for (const FsmPhase& p : fsm->phases()) {
+      RunSummary::Phase ph{p.name, p.start, p.end, {}};
+      for (const auto& l : p.tracking)
+        ph.tracking.push_back({l.surface, {std::sqrt(l.rms / std::max(1, l.samples)), l.max}});
+      sum.phases.push_back(ph);
+    }
+    for (const std::string& s : fsm->map().tracked()) {
+      const auto ex = fsm->freeExcursionX(s);
+      if (ex.first != 0 || ex.second != 0) sum.freeExcursionX[s] = ex;
+    }
+    if (!failed && !fsm->finished()) {
+      sum.reason = fmt::format(
+          "the demonstration did not finish within {} s (demo time {:.2f} of {:.2f} s, {})",
+          duration, fsm->demoTime(), fsm->demoDuration(), fsm->state());
+      failed = true;
+    }
+  }
 
   // Goals, judged on the simulated state.
   bool goalsMet = true;
@@ -309,8 +434,10 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       const Model& sm = w.entity(se).model();
       Eigen::VectorXd qsurf, vsurf;
       const int ssi = mirror.index[static_cast<std::size_t>(se)];
-      if (ssi >= 0) sim.state(ssi, qsurf, vsurf);
-      else qsurf = w.entity(se).q();
+      if (ssi >= 0)
+        sim.state(ssi, qsurf, vsurf);
+      else
+        qsurf = w.entity(se).q();
       Data d(sm);
       forwardKinematics(sm, d, qsurf);
       const SE3 top = updateFramePlacement(sm, d, sm.surface(sm.surfaceId(g.surface)).frame);
@@ -321,8 +448,8 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       const Eigen::Vector3d rel = top.actInvPoint(bottom.translation());
       const Surface& ts = sm.surface(sm.surfaceId(g.surface));
       gr.value = std::abs(rel.z());
-      gr.met = gr.value <= g.tolerance && std::abs(rel.x()) <= ts.size.x() / 2 && std::abs(rel.y()) <= ts.size.y() / 2 &&
-               ve.head<3>().norm() < 0.1;
+      gr.met = gr.value <= g.tolerance && std::abs(rel.x()) <= ts.size.x() / 2 &&
+               std::abs(rel.y()) <= ts.size.y() / 2 && ve.head<3>().norm() < 0.1;
     }
     goalsMet = goalsMet && gr.met;
     sum.goals.push_back(gr);
@@ -335,13 +462,17 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   sum.tickP50 = percentile(tickTimes, 0.5);
   sum.tickP99 = percentile(tickTimes, 0.99);
   for (int j = 0; j < nj; ++j)
-    sum.torques.push_back({rm.dofName(first + j), peak[static_cast<std::size_t>(j)], rm.effortLimit()[first + j]});
-  std::sort(sum.torques.begin(), sum.torques.end(),
-            [](const TorquePeak& a, const TorquePeak& b) { return a.peak / a.limit > b.peak / b.limit; });
+    sum.torques.push_back(
+        {rm.dofName(first + j), peak[static_cast<std::size_t>(j)], rm.effortLimit()[first + j]});
+  std::sort(sum.torques.begin(), sum.torques.end(), [](const TorquePeak& a, const TorquePeak& b) {
+    return a.peak / a.limit > b.peak / b.limit;
+  });
   for (const auto& [name, sm] : trackSumMax) {
     const Task* t = qp.findTask(name);
-    const double fin = t ? (t->error().size() >= 3 ? t->error().head<3>().norm() : t->error().norm()) : 0.0;
-    sum.tracking.push_back({name, std::sqrt(sm.first / std::max(1, trackCount[name])), sm.second, fin});
+    const double fin =
+        t ? (t->error().size() >= 3 ? t->error().head<3>().norm() : t->error().norm()) : 0.0;
+    sum.tracking.push_back(
+        {name, std::sqrt(sm.first / std::max(1, trackCount[name])), sm.second, fin});
   }
   if (!failed) {
     sum.success = goalsMet;
@@ -363,22 +494,42 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   j["base_height_start_m"] = s.baseHeightStart;
   j["base_height_end_m"] = s.baseHeightEnd;
   j["max_tilt_rad"] = s.maxTilt;
-  j["min_support_margin_m"] = std::isfinite(s.minSupportMargin) ? json(s.minSupportMargin) : json(nullptr);
+  j["max_base_deviation_m"] = s.maxBaseError;
+  j["min_support_margin_m"] =
+      std::isfinite(s.minSupportMargin) ? json(s.minSupportMargin) : json(nullptr);
   j["qp_failures"] = s.qpFailures;
   j["first_qp_failure"] = s.firstFailure;
-  j["solve_time_s"] = {{"p50", s.solveP50}, {"p90", s.solveP90}, {"p99", s.solveP99}, {"max", s.solveMax}};
+  j["solve_time_s"] = {
+      {"p50", s.solveP50}, {"p90", s.solveP90}, {"p99", s.solveP99}, {"max", s.solveMax}};
   j["tick_time_s"] = {{"p50", s.tickP50}, {"p99", s.tickP99}};
   json tr = json::array();
-  for (const auto& t : s.tracking) tr.push_back({{"task", t.name}, {"rms", t.rms}, {"max", t.max}, {"final", t.final}});
+  for (const auto& t : s.tracking)
+    tr.push_back({{"task", t.name}, {"rms", t.rms}, {"max", t.max}, {"final", t.final}});
   j["tracking"] = tr;
   json tq = json::array();
-  for (const auto& t : s.torques) tq.push_back({{"joint", t.joint}, {"peak_Nm", t.peak}, {"limit_Nm", t.limit}});
+  for (const auto& t : s.torques)
+    tq.push_back({{"joint", t.joint}, {"peak_Nm", t.peak}, {"limit_Nm", t.limit}});
   j["peak_torques"] = tq;
   json goals = json::array();
-  for (const auto& g : s.goals) goals.push_back({{"goal", g.text}, {"met", g.met}, {"value", g.value}});
+  for (const auto& g : s.goals)
+    goals.push_back({{"goal", g.text}, {"met", g.met}, {"value", g.value}});
   j["goals"] = goals;
   j["snapshots"] = s.snapshots;
   j["events"] = s.events;
+  j["demo_time_s"] = s.demoTime;
+  json phases = json::array();
+  for (const auto& p : s.phases) {
+    json links = json::object();
+    for (const auto& [surface, e] : p.tracking)
+      links[surface] = {{"rms_m", e.first}, {"max_m", e.second}};
+    phases.push_back(
+        {{"phase", p.name}, {"start_s", p.start}, {"end_s", p.end}, {"tracking", links}});
+  }
+  j["phases"] = phases;
+  json ex = json::object();
+  for (const auto& [surface, mm] : s.freeExcursionX)
+    ex[surface] = {{"min_x_m", mm.first}, {"max_x_m", mm.second}};
+  j["free_excursion_x"] = ex;
   std::ofstream out(file);
   if (!out) throw DataError(fmt::format("{}: cannot write the summary", file.string()));
   out << j.dump(2) << "\n";
@@ -386,12 +537,18 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
 
 void printSummary(std::ostream& out, const RunSummary& s) {
   out << fmt::format("\n{}: {} ({})\n", s.scenario, s.success ? "SUCCESS" : "FAILURE", s.reason);
-  out << fmt::format("  simulated {:.2f} s with {} in {:.1f} s of wall time\n", s.simulatedTime, s.backend, s.wallSeconds);
-  out << fmt::format("  base height {:.3f} -> {:.3f} m, max tilt {:.1f} deg, min CoM support margin {:.1f} mm\n",
-                     s.baseHeightStart, s.baseHeightEnd, s.maxTilt * 180 / std::numbers::pi,
-                     std::isfinite(s.minSupportMargin) ? 1000 * s.minSupportMargin : 0.0);
-  out << fmt::format("  QP solve time p50 {:.0f} us, p90 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} failed ticks\n",
-                     1e6 * s.solveP50, 1e6 * s.solveP90, 1e6 * s.solveP99, 1e6 * s.solveMax, s.qpFailures);
+  out << fmt::format("  simulated {:.2f} s with {} in {:.1f} s of wall time\n", s.simulatedTime,
+                     s.backend, s.wallSeconds);
+  out << fmt::format(
+      "  base height {:.3f} -> {:.3f} m, max tilt {:.1f} deg, max base deviation from the plan "
+      "{:.1f} mm, "
+      "min CoM support margin {:.1f} mm\n",
+      s.baseHeightStart, s.baseHeightEnd, s.maxTilt * 180 / std::numbers::pi, 1000 * s.maxBaseError,
+      std::isfinite(s.minSupportMargin) ? 1000 * s.minSupportMargin : 0.0);
+  out << fmt::format(
+      "  QP solve time p50 {:.0f} us, p90 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} failed "
+      "ticks\n",
+      1e6 * s.solveP50, 1e6 * s.solveP90, 1e6 * s.solveP99, 1e6 * s.solveMax, s.qpFailures);
   if (!s.tracking.empty()) {
     out << "  tracking (task: rms / max / final error):\n";
     for (const auto& t : s.tracking)
@@ -399,9 +556,23 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   }
   out << "  peak torques against limits:\n";
   for (std::size_t i = 0; i < s.torques.size() && i < 6; ++i)
-    out << fmt::format("    {:<14} {:7.2f} / {:6.1f} N m ({:.0f} %)\n", s.torques[i].joint, s.torques[i].peak,
-                       s.torques[i].limit, 100 * s.torques[i].peak / s.torques[i].limit);
-  for (const auto& g : s.goals) out << fmt::format("  goal: {} -> {} ({:.4f})\n", g.text, g.met ? "met" : "NOT met", g.value);
+    out << fmt::format("    {:<14} {:7.2f} / {:6.1f} N m ({:.0f} %)\n", s.torques[i].joint,
+                       s.torques[i].peak, s.torques[i].limit,
+                       100 * s.torques[i].peak / s.torques[i].limit);
+  for (const auto& g : s.goals)
+    out << fmt::format("  goal: {} -> {} ({:.4f})\n", g.text, g.met ? "met" : "NOT met", g.value);
+  if (!s.phases.empty()) {
+    out << "  per-phase tracking of E2/E3 links (rms / max position error, m):\n";
+    for (const auto& p : s.phases) {
+      std::string links;
+      for (const auto& [surface, e] : p.tracking)
+        links += fmt::format("  {} {:.3f}/{:.3f}", surface, e.first, e.second);
+      out << fmt::format("    [{:6.2f}, {:6.2f}] s {}:{}\n", p.start, p.end, p.name, links);
+    }
+  }
+  for (const auto& [surface, mm] : s.freeExcursionX)
+    out << fmt::format("  free {} moved from {:+.3f} to {:+.3f} m along x\n", surface, mm.first,
+                       mm.second);
   for (const auto& e : s.events) out << "  event: " << e << "\n";
   for (const auto& f : s.snapshots) out << "  snapshot: " << f << "\n";
 }

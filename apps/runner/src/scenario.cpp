@@ -16,14 +16,18 @@ namespace fs = std::filesystem;
 namespace mrqp {
 namespace {
 
-SE3 poseFrom(const ConfigNode& n, const Eigen::Vector3d& defaultPosition = Eigen::Vector3d::Zero()) {
+SE3 poseFrom(const ConfigNode& n,
+             const Eigen::Vector3d& defaultPosition = Eigen::Vector3d::Zero()) {
   Eigen::Vector3d p = defaultPosition;
   if (n.has("position")) {
     const ConfigNode pn = n["position"];
     const std::vector<double> v = pn.as<std::vector<double>>();
-    if (v.size() == 2) p.head<2>() << v[0], v[1];
-    else if (v.size() == 3) p << v[0], v[1], v[2];
-    else pn.fail("expected [x, y] or [x, y, z] (m)");
+    if (v.size() == 2)
+      p.head<2>() << v[0], v[1];
+    else if (v.size() == 3)
+      p << v[0], v[1], v[2];
+    else
+      pn.fail("expected [x, y] or [x, y, z] (m)");
   }
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
   if (n.has("rpy")) rpy = n.get<Eigen::Vector3d>("rpy");
@@ -48,7 +52,8 @@ Eigen::Vector4d colour(const ConfigNode& n, const Eigen::Vector4d& fallback) {
 }
 
 // Lowest point of the given surfaces at q (base at the origin): what to lift the base by.
-double lowestSurfacePoint(const Model& m, const Eigen::VectorXd& q, const std::vector<int>& surfaces) {
+double lowestSurfacePoint(const Model& m, const Eigen::VectorXd& q,
+                          const std::vector<int>& surfaces) {
   Data d(m);
   forwardKinematics(m, d, q);
   double lowest = std::numeric_limits<double>::infinity();
@@ -60,17 +65,20 @@ double lowestSurfacePoint(const Model& m, const Eigen::VectorXd& q, const std::v
 }
 
 const std::vector<std::string> kRootKeys = {
-    "scenario", "description", "duration", "robot", "objects", "contacts", "controller", "sim", "setup",
-    "disturbances", "goals", "snapshots", "telemetry", "checks", "plugin_paths", "demonstration"};
+    "scenario",   "description", "duration",     "robot",        "objects", "contacts",
+    "controller", "sim",         "setup",        "disturbances", "goals",   "snapshots",
+    "telemetry",  "checks",      "plugin_paths", "demonstration"};
 
 }  // namespace
 
-std::unique_ptr<Scenario> loadScenario(const fs::path& file, const std::vector<std::string>& overrides) {
+std::unique_ptr<Scenario> loadScenario(const fs::path& file,
+                                       const std::vector<std::string>& overrides) {
   ConfigNode root = ConfigNode::loadFile(file);
   for (const std::string& kv : overrides) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw ConfigError(fmt::format("--set '{}': expected key=value (e.g. objects.box.mass=8)", kv));
+      throw ConfigError(
+          fmt::format("--set '{}': expected key=value (e.g. objects.box.mass=8)", kv));
     root.set(kv.substr(0, eq), kv.substr(eq + 1));
   }
   return Scenario::load(root);
@@ -82,29 +90,38 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   root.checkKeys(kRootKeys);
   s->name_ = root.get<std::string>("scenario", fs::path(root.file()).stem().string());
   s->duration_ = root.getPositive("duration", 10.0);
-  for (const ConfigNode& p : root["plugin_paths"].elements()) s->registry_.addSearchPath(root.resolvePath(p.as<std::string>()));
+  for (const ConfigNode& p : root["plugin_paths"].elements())
+    s->registry_.addSearchPath(root.resolvePath(p.as<std::string>()));
   s->registry_.loadAll();
 
-  s->ground_ = s->world_.addEntity(Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));
+  s->ground_ = s->world_.addEntity(
+      Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));
   s->loadRobot(root.required("robot"));
   const ConfigNode objects = root["objects"];
-  if (objects.isDefined() && !objects.isMap()) objects.fail("expected a map of object name -> parameters");
+  if (objects.isDefined() && !objects.isMap())
+    objects.fail("expected a map of object name -> parameters");
   for (const std::string& name : objects.keys()) s->loadObject(name, objects[name]);
   for (const ConfigNode& c : root["contacts"].elements()) s->addContact(c);
 
   const ConfigNode sim = root["sim"];
-  sim.checkKeys({"backend", "dt", "ground_friction", "feedforward", "solver_iterations"});
+  sim.checkKeys({"backend", "dt", "ground_friction", "feedforward", "solver_iterations", "servo"});
   s->sim_.backend = sim.getChoice("backend", {"bullet", "ode"}, "bullet");
   s->sim_.dt = sim.getPositive("dt", 0.001);
   s->sim_.groundFriction = sim.getPositive("ground_friction", 0.8);
   s->sim_.feedforward = sim.get<bool>("feedforward", true);
   s->sim_.solverIterations = sim.get<int>("solver_iterations", 50);
+  const ConfigNode servo = sim["servo"];
+  servo.checkKeys({"saturation", "joints"});
+  s->sim_.servoSaturation = servo.getPositive("saturation", s->sim_.servoSaturation);
+  for (const std::string& pattern : servo["joints"].keys())
+    s->sim_.servoJoints.emplace_back(pattern, servo["joints"].getPositive(pattern));
 
   s->loadController(root["controller"]);
   const double ratio = s->controller_->options().dt / s->sim_.dt;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1)
-    root["controller"]["dt"].fail(fmt::format("the controller period ({} s) must be a whole multiple of sim.dt ({} s)",
-                                              s->controller_->options().dt, s->sim_.dt));
+    root["controller"]["dt"].fail(
+        fmt::format("the controller period ({} s) must be a whole multiple of sim.dt ({} s)",
+                    s->controller_->options().dt, s->sim_.dt));
 
   for (const ConfigNode& d : root["disturbances"].elements()) {
     d.checkKeys({"time", "duration", "entity", "body", "force", "moment"});
@@ -113,7 +130,11 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
     dist.duration = d.getPositive("duration");
     const int e = d.has("entity") ? configEntity(d, s->world_, "entity") : s->robot_;
     dist.entity = s->world_.entity(e).name();
-    dist.body = d.get<std::string>("body", s->world_.entity(e).model().body(s->world_.entity(e).model().hasFloatingBase() ? 1 : 0).name);
+    dist.body =
+        d.get<std::string>("body", s->world_.entity(e)
+                                       .model()
+                                       .body(s->world_.entity(e).model().hasFloatingBase() ? 1 : 0)
+                                       .name);
     if (!s->world_.entity(e).model().findBodyOfLink(dist.body))
       d["body"].fail(fmt::format("entity '{}' has no link '{}'", dist.entity, dist.body));
     dist.force = d.get<Eigen::Vector3d>("force", Eigen::Vector3d::Zero());
@@ -134,8 +155,8 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
       goal.frame = r.get<std::string>("frame");
       goal.target = r.get<Eigen::Vector3d>("target");
       goal.tolerance = r.getPositive("tolerance", 0.01);
-      goal.text = fmt::format("{} reaches ({:.3f}, {:.3f}, {:.3f}) within {} m", goal.frame, goal.target.x(),
-                              goal.target.y(), goal.target.z(), goal.tolerance);
+      goal.text = fmt::format("{} reaches ({:.3f}, {:.3f}, {:.3f}) within {} m", goal.frame,
+                              goal.target.x(), goal.target.y(), goal.target.z(), goal.tolerance);
     } else if (g.has("holding")) {
       const ConfigNode h = g["holding"];
       h.checkKeys({"object", "tolerance"});
@@ -154,7 +175,8 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
       const int se = s->world_.findEntity(goal.surfaceEntity).value_or(-1);
       if (se < 0) o["surface"].fail(fmt::format("unknown entity '{}'", goal.surfaceEntity));
       if (!s->world_.entity(se).model().findSurface(goal.surface))
-        o["surface"].fail(fmt::format("entity '{}' has no surface '{}'", goal.surfaceEntity, goal.surface));
+        o["surface"].fail(
+            fmt::format("entity '{}' has no surface '{}'", goal.surfaceEntity, goal.surface));
       goal.tolerance = o.getPositive("tolerance", 0.03);
       goal.text = fmt::format("{} ends on {}/{}", goal.entity, goal.surfaceEntity, goal.surface);
     } else {
@@ -167,7 +189,8 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
 
   const ConfigNode snap = root["snapshots"];
   snap.checkKeys({"times", "camera", "width", "height", "forces", "com"});
-  for (const ConfigNode& t : snap["times"].elements()) s->snapshots_.times.push_back(t.as<double>());
+  for (const ConfigNode& t : snap["times"].elements())
+    s->snapshots_.times.push_back(t.as<double>());
   if (snap.has("camera")) {
     const ConfigNode cam = snap["camera"];
     cam.checkKeys({"eye", "target", "fov"});
@@ -177,7 +200,8 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   }
   s->snapshots_.width = snap.get<int>("width", 640);
   s->snapshots_.height = snap.get<int>("height", 480);
-  if (s->snapshots_.width < 16 || s->snapshots_.height < 16) snap.fail("width and height must be at least 16 pixels");
+  if (s->snapshots_.width < 16 || s->snapshots_.height < 16)
+    snap.fail("width and height must be at least 16 pixels");
   s->snapshots_.forces = snap.get<bool>("forces", true);
   s->snapshots_.com = snap.get<bool>("com", true);
 
@@ -190,23 +214,26 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
 }
 
 void Scenario::loadRobot(const ConfigNode& n) {
-  n.checkKeys({"name", "module", "urdf", "surfaces", "package_paths", "posture", "joints", "position", "yaw",
-               "stance", "friction", "base"});
+  n.checkKeys({"name", "module", "urdf", "surfaces", "package_paths", "posture", "joints",
+               "position", "yaw", "stance", "friction", "base"});
   std::vector<fs::path> pkg;
-  for (const ConfigNode& p : n["package_paths"].elements()) pkg.push_back(n.resolvePath(p.as<std::string>()));
+  for (const ConfigNode& p : n["package_paths"].elements())
+    pkg.push_back(n.resolvePath(p.as<std::string>()));
   std::shared_ptr<const Model> model;
   std::string defaultPosture;
   try {
     if (n.has("module")) {
       RobotModule mod;
-      model = std::make_shared<const Model>(loadRobotModule(n.resolvePath(n.get<std::string>("module")), &mod, pkg));
+      model = std::make_shared<const Model>(
+          loadRobotModule(n.resolvePath(n.get<std::string>("module")), &mod, pkg));
       defaultPosture = mod.defaultPosture;
     } else if (n.has("urdf")) {
       UrdfOptions opt;
       opt.packagePaths = pkg;
       opt.base = BaseKind::Floating;
       if (n.has("surfaces")) opt.surfacesFile = n.resolvePath(n.get<std::string>("surfaces"));
-      model = std::make_shared<const Model>(loadUrdf(n.resolvePath(n.get<std::string>("urdf")), opt));
+      model =
+          std::make_shared<const Model>(loadUrdf(n.resolvePath(n.get<std::string>("urdf")), opt));
     } else {
       n.fail("expected 'module' (a robot module YAML) or 'urdf'");
     }
@@ -217,7 +244,8 @@ void Scenario::loadRobot(const ConfigNode& n) {
   Eigen::VectorXd q = model->neutralConfiguration();
   const std::string posture = n.get<std::string>("posture", defaultPosture);
   if (!posture.empty()) {
-    if (!model->postures().count(posture)) n["posture"].fail(fmt::format("the robot has no posture '{}'", posture));
+    if (!model->postures().count(posture))
+      n["posture"].fail(fmt::format("the robot has no posture '{}'", posture));
     q = model->postureConfiguration(posture);
   }
   for (const std::string& j : n["joints"].keys()) {
@@ -227,7 +255,8 @@ void Scenario::loadRobot(const ConfigNode& n) {
   }
   const SE3 base = poseFrom(n);
   std::vector<int> stance;
-  std::vector<std::string> stanceNames = n.get<std::vector<std::string>>("stance", {"LeftFoot", "RightFoot"});
+  std::vector<std::string> stanceNames =
+      n.get<std::vector<std::string>>("stance", {"LeftFoot", "RightFoot"});
   for (const std::string& st : stanceNames) {
     auto sid = model->findSurface(st);
     if (!sid) n["stance"].fail(fmt::format("the robot has no surface '{}'", st));
@@ -247,7 +276,8 @@ void Scenario::loadRobot(const ConfigNode& n) {
   robot.setState(q, Eigen::VectorXd::Zero(model->nv()));
   robot_ = world_.addEntity(std::move(robot));
   const double mu = n.getPositive("friction", 0.8);
-  for (const std::string& st : stanceNames) world_.addContact({name, st, "ground", "Ground", mu, 0.0, ""});
+  for (const std::string& st : stanceNames)
+    world_.addContact({name, st, "ground", "Ground", mu, 0.0, ""});
 }
 
 void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
@@ -277,8 +307,8 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
     p.rgba = colour(n, p.rgba);
     model = std::make_shared<const Model>(makeBag(name, p));
   } else if (kind == "door") {
-    allow({"width", "height", "thickness", "mass", "handle_height", "handle_inset", "hinge", "stiffness", "damping",
-           "rest", "max_opening"});
+    allow({"width", "height", "thickness", "mass", "handle_height", "handle_inset", "hinge",
+           "stiffness", "damping", "rest", "max_opening"});
     DoorParams p;
     p.width = n.getPositive("width", p.width);
     p.height = n.getPositive("height", p.height);
@@ -290,7 +320,8 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
     p.maxOpening = n.getPositive("max_opening", p.maxOpening);
     p.rgba = colour(n, p.rgba);
     ek = EntityKind::Articulated;
-    springs.push_back({0, n.getNonNegative("stiffness", 0.0), n.getNonNegative("damping", 1.0), n.get<double>("rest", 0.0)});
+    springs.push_back({0, n.getNonNegative("stiffness", 0.0), n.getNonNegative("damping", 1.0),
+                       n.get<double>("rest", 0.0)});
     model = std::make_shared<const Model>(makeDoor(name, p).placedAt(poseFrom(n)));
   } else if (kind == "table") {
     allow({"height", "top", "thickness"});
@@ -304,8 +335,11 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
   } else {
     allow({"urdf", "surfaces", "package_paths", "base", "mass"});
     UrdfOptions opt;
-    for (const ConfigNode& p : n["package_paths"].elements()) opt.packagePaths.push_back(n.resolvePath(p.as<std::string>()));
-    opt.base = n.getChoice("base", {"floating", "fixed"}, "floating") == "floating" ? BaseKind::Floating : BaseKind::Fixed;
+    for (const ConfigNode& p : n["package_paths"].elements())
+      opt.packagePaths.push_back(n.resolvePath(p.as<std::string>()));
+    opt.base = n.getChoice("base", {"floating", "fixed"}, "floating") == "floating"
+                   ? BaseKind::Floating
+                   : BaseKind::Fixed;
     if (n.has("surfaces")) opt.surfacesFile = n.resolvePath(n.get<std::string>("surfaces"));
     try {
       Model m = loadUrdf(n.resolvePath(n.get<std::string>("urdf")), opt);
@@ -325,7 +359,8 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
       // Rest the object's Bottom surface on the named surface (its centre, plus `position` x y).
       const auto [other, surf] = splitRef(n["on"]);
       const auto oi = world_.findEntity(other);
-      if (!oi) n["on"].fail(fmt::format("unknown entity '{}' (objects are created in file order)", other));
+      if (!oi)
+        n["on"].fail(fmt::format("unknown entity '{}' (objects are created in file order)", other));
       const Entity& base = world_.entity(*oi);
       const auto si = base.model().findSurface(surf);
       if (!si) n["on"].fail(fmt::format("entity '{}' has no surface '{}'", other, surf));
@@ -333,7 +368,8 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
       forwardKinematics(base.model(), d, base.q());
       const SE3 top = updateFramePlacement(base.model(), d, base.model().surface(*si).frame);
       auto bottom = model->findSurface("Bottom");
-      if (!bottom) n["on"].fail(fmt::format("object '{}' has no 'Bottom' surface to rest on", name));
+      if (!bottom)
+        n["on"].fail(fmt::format("object '{}' has no 'Bottom' surface to rest on", name));
       const Frame& bf = model->frame(model->surface(*bottom).frame);
       const double drop = -bf.placement.translation().z();
       Eigen::Vector3d p = top.translation() + drop * top.rotation().col(2);
@@ -363,10 +399,18 @@ void Scenario::addContact(const ConfigNode& n) {
   n.checkKeys({"a", "b", "friction", "kind", "min_normal_force", "name"});
   const auto [ea, sa] = splitRef(n.required("a"));
   const auto [eb, sb] = splitRef(n.required("b"));
-  ContactSpec spec{ea, sa, eb, sb, n.getPositive("friction", 0.8), n.getNonNegative("min_normal_force", 0.0),
-                   n.get<std::string>("name", ""), ContactKind::Auto};
+  ContactSpec spec{ea,
+                   sa,
+                   eb,
+                   sb,
+                   n.getPositive("friction", 0.8),
+                   n.getNonNegative("min_normal_force", 0.0),
+                   n.get<std::string>("name", ""),
+                   ContactKind::Auto};
   const std::string kind = n.getChoice("kind", {"auto", "unilateral", "grasp"}, "auto");
-  spec.kind = kind == "grasp" ? ContactKind::Grasp : kind == "unilateral" ? ContactKind::Unilateral : ContactKind::Auto;
+  spec.kind = kind == "grasp"        ? ContactKind::Grasp
+              : kind == "unilateral" ? ContactKind::Unilateral
+                                     : ContactKind::Auto;
   try {
     world_.addContact(spec);
   } catch (const ConfigError&) {
@@ -388,26 +432,30 @@ void Scenario::loadController(const ConfigNode& n) {
   opt.accelerationRegularization = reg.getPositive("accelerations", opt.accelerationRegularization);
   opt.forceRegularization = reg.getPositive("forces", opt.forceRegularization);
   ConfigNode solver = n["solver"];
-  if (!solver.isDefined()) solver = ConfigNode::loadString("type: dense-active-set\n", "<default solver>");
+  if (!solver.isDefined())
+    solver = ConfigNode::loadString("type: dense-active-set\n", "<default solver>");
   controller_ = std::make_unique<MultiRobotQp>(world_, registry_.createSolver(solver), opt);
   const ControlContext ctx = context();
   ConfigNode constraints = n["constraints"];
   if (!constraints.isDefined())
     constraints = ConfigNode::loadString(
-        "- {type: dynamics}\n- {type: torque_limits}\n- {type: contact}\n- {type: friction_cone}\n- {type: joint_limits}\n",
+        "- {type: dynamics}\n- {type: torque_limits}\n- {type: contact}\n- {type: "
+        "friction_cone}\n- {type: joint_limits}\n",
         "<default constraints>");
   for (const ConfigNode& c : constraints.elements()) {
     auto made = registry_.createConstraint(c, ctx);
     if (controller_->findConstraint(made->name()))
-      c.fail(fmt::format("a constraint named '{}' already exists: give this one a 'name'", made->name()));
+      c.fail(fmt::format("a constraint named '{}' already exists: give this one a 'name'",
+                         made->name()));
     controller_->addConstraint(std::move(made));
   }
   ConfigNode tasks = n["tasks"];
   if (!tasks.isDefined())
-    tasks = ConfigNode::loadString(fmt::format("- {{type: com, entity: {0}, weight: 1000, stiffness: 50}}\n"
-                                               "- {{type: posture, entity: {0}, weight: 1, stiffness: 10}}\n",
-                                               world_.entity(robot_).name()),
-                                   "<default tasks>");
+    tasks = ConfigNode::loadString(
+        fmt::format("- {{type: com, entity: {0}, weight: 1000, stiffness: 50}}\n"
+                    "- {{type: posture, entity: {0}, weight: 1, stiffness: 10}}\n",
+                    world_.entity(robot_).name()),
+        "<default tasks>");
   for (const ConfigNode& t : tasks.elements()) {
     auto made = registry_.createTask(t, ctx);
     if (controller_->findTask(made->name()))
@@ -440,18 +488,19 @@ void Scenario::runSetup(std::ostream* log) {
   const int steps = static_cast<int>(std::lround(duration / dt));
   for (int i = 0; i < steps; ++i) {
     const TickReport& r = controller_->tick();
-    if (r.status != QpStatus::Optimal)
-      throw Error(fmt::format("setup: {}", r.failure));
+    if (r.status != QpStatus::Optimal) throw Error(fmt::format("setup: {}", r.failure));
     controller_->integrate(dt);
   }
   const double tolerance = n.getPositive("tolerance", 0.01);
   for (const std::string& name : added) {
     const Task* t = controller_->findTask(name);
     const double err = t->error().size() >= 3 ? t->error().head<3>().norm() : t->error().norm();
-    if (log) *log << fmt::format("setup: task '{}' ended {:.1f} mm from its target\n", name, 1000 * err);
+    if (log)
+      *log << fmt::format("setup: task '{}' ended {:.1f} mm from its target\n", name, 1000 * err);
     if (err > tolerance)
-      throw Error(fmt::format("setup: task '{}' did not converge in {} s ({:.3f} m from its target, tolerance {} m)",
-                              name, duration, err, tolerance));
+      throw Error(fmt::format(
+          "setup: task '{}' did not converge in {} s ({:.3f} m from its target, tolerance {} m)",
+          name, duration, err, tolerance));
     controller_->removeTask(name);
   }
   for (int e : frozen) world_.entity(e).setInQp(true);

@@ -58,7 +58,8 @@ int World::addContact(const ContactSpec& spec) {
     throw Error(fmt::format("contact: entity '{}' has no surface '{}' (surfaces: {})", spec.entityB,
                             spec.surfaceB, surfaceNames(mb)));
   if (!(spec.friction > 0))
-    throw Error(fmt::format("contact '{}': friction must be positive, got {}", spec.name, spec.friction));
+    throw Error(
+        fmt::format("contact '{}': friction must be positive, got {}", spec.name, spec.friction));
   if (spec.minNormalForce < 0)
     throw Error(fmt::format("contact '{}': min_normal_force must be non-negative", spec.name));
   c.surfaceA = *sa;
@@ -66,7 +67,7 @@ int World::addContact(const ContactSpec& spec) {
   c.friction = spec.friction;
   c.minNormalForce = spec.minNormalForce;
   c.points = static_cast<int>(ma.surface(*sa).points.size());
-  c.kind = spec.kind != ContactKind::Auto ? spec.kind
+  c.kind = spec.kind != ContactKind::Auto                    ? spec.kind
            : ma.surface(*sa).shape == Surface::Shape::Points ? ContactKind::Grasp
                                                              : ContactKind::Unilateral;
   c.bodyB = mb.frame(mb.surface(*sb).frame).body;
@@ -121,6 +122,19 @@ std::optional<int> World::findContact(std::string_view name) const {
   return std::nullopt;
 }
 
+void World::shiftContactAnchor(int i, const Eigen::Vector3d& offset) {
+  Contact& c = contacts_[static_cast<std::size_t>(i)];
+  c.anchor = c.anchor * SE3(Eigen::Matrix3d::Identity(), offset);
+}
+
+void World::setContactMinNormalForce(int i, double force) {
+  if (force < 0)
+    throw Error(
+        fmt::format("contact '{}': min_normal_force must be non-negative", contact(i).name));
+  contacts_[static_cast<std::size_t>(i)].minNormalForce = force;
+  ++version_;
+}
+
 bool World::contactInQp(int i) const {
   const Contact& c = contact(i);
   auto in = [&](int e) { return entity(e).inQp() || entity(e).nv() == 0; };
@@ -171,8 +185,8 @@ void World::updateContact(int i) {
   for (int p = 0; p < c.points; ++p) {
     k.points.col(p) = k.frameA.actPoint(pts[static_cast<std::size_t>(p)]);
     const Eigen::Vector3d r = k.points.col(p) - o;
-    const Eigen::Vector3d cone[4] = {(n + mu * tx) * scale, (n - mu * tx) * scale, (n + mu * ty) * scale,
-                                     (n - mu * ty) * scale};
+    const Eigen::Vector3d cone[4] = {(n + mu * tx) * scale, (n - mu * tx) * scale,
+                                     (n + mu * ty) * scale, (n - mu * ty) * scale};
     const Eigen::Vector3d axes[6] = {n, -n, tx, -tx, ty, -ty};
     for (int g = 0; g < per; ++g) {
       const int col = per * p + g;

@@ -117,7 +117,7 @@
     <child link="R_HIP_P_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2" upper="1" velocity="6" effort="120"/>
+    <limit lower="-2.3" upper="1" velocity="6" effort="120"/>
     <dynamics damping="0.2" friction="0"/>
   </joint>
   <link name="R_HIP_P_LINK">
@@ -331,7 +331,7 @@
     <child link="L_HIP_P_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2" upper="1" velocity="6" effort="120"/>
+    <limit lower="-2.3" upper="1" velocity="6" effort="120"/>
     <dynamics damping="0.2" friction="0"/>
   </joint>
   <link name="L_HIP_P_LINK">
@@ -486,7 +486,7 @@
     <child link="CHEST_P_LINK"/>
     <origin xyz="0 0 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.35" upper="1" velocity="4" effort="100"/>
+    <limit lower="-0.35" upper="1.3" velocity="4" effort="100"/>
     <dynamics damping="0.2" friction="0"/>
   </joint>
   <link name="CHEST_P_LINK">
@@ -691,7 +691,7 @@
     <child link="R_SHOULDER_R_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.7" upper="0.25" velocity="6" effort="50"/>
+    <limit lower="-1.7" upper="0.6" velocity="6" effort="50"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="R_SHOULDER_R_LINK">
@@ -862,20 +862,20 @@
       <material name="shell"/>
     </visual>
     <visual name="palm_pad">
-      <origin xyz="0 0.019 -0.055" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.003 0.08"/></geometry>
+      <origin xyz="0 0.0285 -0.055" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.022 0.08"/></geometry>
       <material name="joint"/>
     </visual>
     <collision name="R_WRIST_R_LINK_collision_0">
-      <origin xyz="0 0.0015 -0.055" rpy="0 0 0"/>
-      <geometry><box size="0.07 0.038 0.09"/></geometry>
+      <origin xyz="0 0.011 -0.055" rpy="0 0 0"/>
+      <geometry><box size="0.07 0.057 0.09"/></geometry>
     </collision>
   </link>
 
   <joint name="r_palm_joint" type="fixed">
     <parent link="R_WRIST_R_LINK"/>
     <child link="r_palm"/>
-    <origin xyz="0 0.0205 -0.055" rpy="-1.5707963268 0 0"/>
+    <origin xyz="0 0.0395 -0.055" rpy="-1.5707963268 0 0"/>
   </joint>
   <link name="r_palm">
     <!-- palm centre, z out of the palm -->
@@ -941,7 +941,7 @@
     <child link="L_SHOULDER_R_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.25" upper="1.7" velocity="6" effort="50"/>
+    <limit lower="-0.6" upper="1.7" velocity="6" effort="50"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="L_SHOULDER_R_LINK">
@@ -1112,20 +1112,20 @@
       <material name="shell"/>
     </visual>
     <visual name="palm_pad">
-      <origin xyz="0 -0.019 -0.055" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.003 0.08"/></geometry>
+      <origin xyz="0 -0.0285 -0.055" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.022 0.08"/></geometry>
       <material name="joint"/>
     </visual>
     <collision name="L_WRIST_R_LINK_collision_0">
-      <origin xyz="0 -0.0015 -0.055" rpy="0 0 0"/>
-      <geometry><box size="0.07 0.038 0.09"/></geometry>
+      <origin xyz="0 -0.011 -0.055" rpy="0 0 0"/>
+      <geometry><box size="0.07 0.057 0.09"/></geometry>
     </collision>
   </link>
 
   <joint name="l_palm_joint" type="fixed">
     <parent link="L_WRIST_R_LINK"/>
     <child link="l_palm"/>
-    <origin xyz="0 -0.0205 -0.055" rpy="1.5707963268 0 0"/>
+    <origin xyz="0 -0.0395 -0.055" rpy="1.5707963268 0 0"/>
   </joint>
   <link name="l_palm">
     <!-- palm centre, z out of the palm -->

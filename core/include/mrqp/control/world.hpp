@@ -34,6 +34,12 @@ class World {
   const std::vector<Contact>& contacts() const { return contacts_; }
   const Contact& contact(int i) const { return contacts_[static_cast<std::size_t>(i)]; }
   std::optional<int> findContact(std::string_view name) const;
+  /// Moves the anchor of contact `i` by `offset` in A's surface frame: the no-slip
+  /// constraint then draws A there (e.g. a few mm into an object, so that position-
+  /// controlled hands squeeze it).
+  void shiftContactAnchor(int i, const Eigen::Vector3d& offset);
+  /// Changes the least normal force of contact `i` (a topology change: rows may appear).
+  void setContactMinNormalForce(int i, double force);
   /// Whether a contact takes part in the QP (both entities in it, or fixed).
   bool contactInQp(int i) const;
 
@@ -49,8 +55,8 @@ class World {
   }
 
   /// Combined CoM of `entities`, its velocity and bias acceleration (after updateDynamics).
-  void combinedCom(const std::vector<int>& entities, Eigen::Vector3d& com, Eigen::Vector3d* vel = nullptr,
-                   Eigen::Vector3d* bias = nullptr) const;
+  void combinedCom(const std::vector<int>& entities, Eigen::Vector3d& com,
+                   Eigen::Vector3d* vel = nullptr, Eigen::Vector3d* bias = nullptr) const;
   /// World placement of surface `surface` of entity `entity` (after updateDynamics).
   const SE3& surfacePlacement(int entity, int surface) const;
 

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,13 +16,13 @@ namespace mrqp {
 
 /// How to run.
 struct RunOptions {
-  std::filesystem::path out;               ///< Output folder (snapshots, summary.json, logs); empty: none.
-  std::ostream* log = nullptr;             ///< Progress and summary text; null: silent.
-  std::optional<double> stopAt;            ///< Stop early at this simulated time (s).
-  bool snapshots = true;                   ///< Render the configured snapshots.
-  std::vector<double> extraSnapshots;      ///< Additional snapshot times (s).
-  bool dumpQpOnFailure = true;             ///< Write the first failing QP to out/failed_qp.json.
-  std::optional<double> dumpQpAt;          ///< Also write the QP of the tick at this time.
+  std::filesystem::path out;     ///< Output folder (snapshots, summary.json, logs); empty: none.
+  std::ostream* log = nullptr;   ///< Progress and summary text; null: silent.
+  std::optional<double> stopAt;  ///< Stop early at this simulated time (s).
+  bool snapshots = true;         ///< Render the configured snapshots.
+  std::vector<double> extraSnapshots;  ///< Additional snapshot times (s).
+  bool dumpQpOnFailure = true;         ///< Write the first failing QP to out/failed_qp.json.
+  std::optional<double> dumpQpAt;      ///< Also write the QP of the tick at this time.
 };
 
 /// Peak torque of one joint against its limit.
@@ -40,13 +41,14 @@ struct TaskTracking {
 struct RunSummary {
   std::string scenario, backend;
   bool success = false;
-  std::string reason;                        ///< Why not, or "completed".
+  std::string reason;  ///< Why not, or "completed".
   double simulatedTime = 0, wallSeconds = 0;
   double baseHeightStart = 0, baseHeightEnd = 0, maxTilt = 0;
-  double minSupportMargin = 0;               ///< Of the simulated robot's CoM (m; negative outside).
+  double maxBaseError = 0;  ///< Largest distance of the simulated base from the planned one (m).
+  double minSupportMargin = 0;  ///< Of the simulated robot's CoM (m; negative outside).
   int qpFailures = 0;
   std::vector<TaskTracking> tracking;
-  std::vector<TorquePeak> torques;           ///< Sorted by peak / limit, largest first.
+  std::vector<TorquePeak> torques;  ///< Sorted by peak / limit, largest first.
   double solveP50 = 0, solveP90 = 0, solveP99 = 0, solveMax = 0;  ///< Seconds.
   double tickP50 = 0, tickP99 = 0;
   struct GoalResult {
@@ -55,9 +57,20 @@ struct RunSummary {
     double value = 0;
   };
   std::vector<GoalResult> goals;
-  std::vector<std::string> snapshots;        ///< PNG files written.
-  std::vector<std::string> events;           ///< Timeline (setup, disturbances, failures, FSM).
-  std::string firstFailure;                  ///< First QP failure message.
+  std::vector<std::string> snapshots;  ///< PNG files written.
+  std::vector<std::string> events;     ///< Timeline (setup, disturbances, failures, FSM).
+  std::string firstFailure;            ///< First QP failure message.
+  /// Demonstration runs: per-phase tracking of the E2/E3 links against the retargeted human.
+  struct Phase {
+    std::string name;
+    double start = 0, end = 0;
+    std::vector<std::pair<std::string, std::pair<double, double>>>
+        tracking;  ///< surface, (rms, max)
+  };
+  std::vector<Phase> phases;
+  /// Free excursion along x of each robot surface that left its support (Fig. 7): (min, max).
+  std::map<std::string, std::pair<double, double>> freeExcursionX;
+  double demoTime = 0;  ///< Demonstration time reached.
 };
 
 /// Runs `scenario` in its simulator. Never throws for a failing scenario (the summary says);

@@ -20,8 +20,13 @@ struct SimSettings {
   std::string backend = "bullet";  ///< bullet or ode.
   double dt = 0.001;               ///< Physics step (s); the controller period is a multiple.
   double groundFriction = 0.8;
-  bool feedforward = true;         ///< Send the QP's torques as feed-forward to the servos.
+  bool feedforward = true;  ///< Send the QP's torques as feed-forward to the servos.
   int solverIterations = 50;
+  /// Position servos: kp = effort limit / saturation (the error at which a joint gives its
+  /// full torque), kd critically damped on the joint's inertia; the same in both backends.
+  double servoSaturation = 0.004;
+  /// Per-joint saturation by glob pattern (e.g. "*WRIST*": 0.05 for compliant wrists).
+  std::vector<std::pair<std::string, double>> servoJoints;
 };
 
 /// A force pushed on a body during the run (YAML `disturbances:`), to test falls.
@@ -35,16 +40,16 @@ struct Disturbance {
 struct Goal {
   enum class Kind { Reach, Holding, ObjectOn };
   Kind kind = Kind::Reach;
-  std::string entity, frame;               ///< Reach: entity and frame; Holding/ObjectOn: object.
+  std::string entity, frame;  ///< Reach: entity and frame; Holding/ObjectOn: object.
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
-  std::string surfaceEntity, surface;      ///< ObjectOn: where the object must rest.
+  std::string surfaceEntity, surface;  ///< ObjectOn: where the object must rest.
   double tolerance = 0.01;
-  std::string text;                        ///< For the summary.
+  std::string text;  ///< For the summary.
 };
 
 /// Snapshot settings (YAML `snapshots:`).
 struct SnapshotSettings {
-  std::vector<double> times;               ///< Simulated times (s) to render.
+  std::vector<double> times;  ///< Simulated times (s) to render.
   Eigen::Vector3d eye{2.6, -2.0, 1.5}, target{0.3, 0.0, 0.75};
   int width = 640, height = 480;
   double fovY = 40;

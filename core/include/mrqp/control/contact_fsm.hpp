@@ -1,0 +1,168 @@
+#pragma once
+/// @file
+/// The contact-event state machine of the paper's Algorithm 1: a human demonstration is
+/// tracked by the multi-robot QP while the robot's links move between the support set E1,
+/// the free-tracking set E2 and the manipulation set E3 at contact events.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mrqp/control/controller.hpp"
+#include "mrqp/control/retargeting.hpp"
+#include "mrqp/control/world.hpp"
+#include "mrqp/mocap/contact_events.hpp"
+#include "mrqp/mocap/human_motion.hpp"
+#include "mrqp/plugin/registry.hpp"
+
+namespace mrqp {
+
+/// Settings of the state machine (YAML `demonstration:`; docs/configuration.md).
+struct FsmOptions {
+  double speed = 1.0;  ///< Demonstration playback speed.
+  /// CoM reference: the centre of the support polygon h(E1), or the human's CoM through
+  /// normalized offsets between support points (eqs. 31–33).
+  enum class ComReference { SupportPolygon, Human } comReference = ComReference::SupportPolygon;
+  double comWeight = 1000, comStiffness = 30, comFilterTime = 0.3;
+  double comFeedback = 0.0;                ///< Gain on the measured CoM error (0: open loop).
+  double comVerticalWeight = 1.0;          ///< Relative weight of the CoM height (horizontal: 1).
+  double comApproachVerticalWeight = 0.1;  ///< The same while a contact is being added.
+  bool comHeightFromHuman = true;          ///< z of the CoM reference follows the human's CoM.
+  double trackWeight = 100, trackStiffness = 30, trackOrientationWeight = 0.3;
+  std::map<std::string, double> trackWeights;  ///< Per robot surface, overriding trackWeight.
+  double approachWeight = 3000, approachStiffness = 25;
+  /// A contact is made when the gap along the target's normal is below `approachTolerance`,
+  /// the offset within the surface below `approachSlideTolerance` and the tilt below
+  /// `approachAngleTolerance`.
+  double approachTolerance = 0.005, approachSlideTolerance = 0.03, approachAngleTolerance = 0.05;
+  double approachTimeout = 5.0;
+  /// First stop this far along the target's normal (pre-contact), then close in (m); a
+  /// released link likewise first moves this far away along the normal before tracking.
+  double approachStandoff = 0.04;
+  double removalMargin = 0.02, removalSpeed = 0.05, removalTimeout = 5.0;
+  double friction =
+      0.5;  ///< Friction the QP assumes for contacts it makes (keep below the real one).
+  double gripForce = 15.0;  ///< Least normal force of each robot-object contact (N).
+  /// How far inside the object a palm's contact anchor sits (m): position-controlled hands
+  /// squeeze by their servo stiffness times this depth.
+  double gripDepth = 0.0;
+  double settleTime = 1.0;  ///< After the last frame, keep tracking it this long.
+};
+
+/// Statistics of one phase (between two contact events) for the report.
+struct FsmPhase {
+  std::string name;  ///< e.g. "after make robot-object LeftHand/box:Left".
+  double start = 0, end = 0;
+  struct LinkError {
+    std::string surface;
+    double rms = 0, max = 0;
+    int samples = 0;
+  };
+  std::vector<LinkError> tracking;  ///< E2/E3 position errors against the retargeted references.
+};
+
+/// Algorithm 1. Owns the tasks it creates (tracking, approach, the CoM task) and the contacts
+/// of contact events; the scenario's other tasks and constraints are left alone.
+class RetargetingFsm {
+ public:
+  RetargetingFsm(World& world, MultiRobotQp& controller, const PluginRegistry& registry, int robot,
+                 HumanMotion motion, ContactEventFile events, RetargetMap map, FsmOptions options);
+
+  /// Latches the calibration and creates the initial tasks from the world's contacts.
+  void start();
+  /// One control tick, before the QP: advances or pauses the demonstration, handles contact
+  /// events, sets task targets. Throws nothing; a stuck event sets failure().
+  void update(double dt);
+
+  bool finished() const { return finished_; }
+  /// Non-empty when an event could not complete (approach or removal timed out).
+  const std::string& failure() const { return failure_; }
+  double demoTime() const { return demoTime_; }
+  /// Duration of the demonstration (s of demonstration time).
+  double demoDuration() const { return motion_.duration(); }
+  /// "tracking", "adding LeftHand/box:Left", "removing RightFoot/ground", "finished".
+  const std::string& state() const { return stateName_; }
+  /// Every transition with its time, in order.
+  const std::vector<std::string>& timeline() const { return timeline_; }
+  /// Transitions since the last call (for telemetry).
+  std::vector<std::string> takeTransitions();
+  const std::vector<FsmPhase>& phases() const { return phases_; }
+  /// Robot surfaces currently in E1, E2, E3.
+  const std::vector<std::string>& supports() const { return e1_; }
+  const std::vector<std::string>& freeLinks() const { return e2_; }
+  const std::vector<std::string>& manipulating() const { return e3_; }
+  /// A measured CoM error (simulated or real robot minus the controller's own, xy) to
+  /// compensate: the CoM reference is shifted by −gain · error (a CoM stabilizer).
+  void setComError(const Eigen::Vector2d& error) { comError_ = error; }
+  /// The current CoM reference (world).
+  const Eigen::Vector3d& comReference() const { return comRef_; }
+  /// Most backward and forward x reached by a robot surface while it was free (E2), relative
+  /// to where it left its support: the paper's Fig. 7 measure for the free foot.
+  std::pair<double, double> freeExcursionX(const std::string& surface) const;
+  const RetargetMap& map() const { return map_; }
+  /// The human frame being tracked (after the last update).
+  const HumanFrame& humanFrame() const { return frame_; }
+
+ private:
+  enum class Mode { Tracking, Adding, Removing, Retreating, Finished };
+  void log(const std::string& what);
+  void beginEvent(const ContactEvent& e);
+  void stepEvent();
+  void finishEvent();
+  void endEvent();
+  void setTracking(const std::string& surface, bool on);
+  void rebuildComTask();
+  std::vector<int> comEntities(bool robotOnly) const;
+  std::string entityOf(const ContactEvent& e, bool second) const;
+  SE3 robotSurfacePose(const std::string& surface) const;
+  Eigen::Vector3d robotFramePosition(const std::string& frame) const;
+  std::string jointsAtLimits() const;
+  Eigen::Vector3d comNow(const std::vector<int>& entities, Eigen::Vector3d* vel) const;
+  void supportPolygonOf(const std::vector<std::string>& supports,
+                        std::vector<Eigen::Vector2d>& hull) const;
+  Eigen::Vector2d humanComOffsetReference() const;
+  Task& addTask(const std::string& yaml);
+  void erase(std::vector<std::string>& v, const std::string& s);
+
+  World& world_;
+  MultiRobotQp& qp_;
+  const PluginRegistry& registry_;
+  int robot_;
+  HumanMotion motion_;
+  ContactEventFile events_;
+  RetargetMap map_;
+  FsmOptions opt_;
+  std::size_t nextEvent_ = 0;
+  Mode mode_ = Mode::Tracking;
+  std::optional<ContactEvent> current_;
+  double eventStart_ = 0, time_ = 0, demoTime_ = 0;
+  bool finished_ = false;
+  double afterEnd_ = 0;
+  std::string failure_, stateName_ = "tracking";
+  std::vector<std::string> timeline_, pending_;
+  std::vector<std::string> e1_, e2_, e3_;
+  std::vector<int> comObjects_;
+  HumanFrame frame_, ahead_;
+  Eigen::Vector3d comRef_ = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector2d> comOverride_;
+  Eigen::Vector2d comError_ = Eigen::Vector2d::Zero();
+  bool removalRobotOnly_ = false;
+  bool closing_ = false;        // approach past its standoff stage
+  bool onEnvironment_ = false;  // approaching an environment surface (in-plane position free)
+  std::map<std::string, SE3> trackOffset_;  // latched when tracking (re)starts
+  std::map<std::string, double> trackSince_;
+  std::map<std::string, Eigen::Vector3d> breakPosition_;
+  std::map<std::string, std::pair<double, double>> excursion_;
+  std::vector<FsmPhase> phases_;
+  mutable std::vector<Eigen::Vector2d> pts_, hull_;
+};
+
+/// Loads the `demonstration:` section of a scenario (source, events, retargeting map,
+/// options) and builds the state machine; throws ConfigError with file and line.
+std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& node, World& world,
+                                                MultiRobotQp& controller, PluginRegistry& registry,
+                                                int robot);
+
+}  // namespace mrqp

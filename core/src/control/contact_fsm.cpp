@@ -1,0 +1,715 @@
+#include "mrqp/control/contact_fsm.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "mrqp/control/support_polygon.hpp"
+#include "mrqp/error.hpp"
+#include "mrqp/model/algorithms.hpp"
+
+namespace mrqp {
+namespace {
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+std::string list(const std::vector<int>& ids, const World& w) {
+  std::string out;
+  for (int i : ids) out += (out.empty() ? "" : ", ") + w.entity(i).name();
+  return out;
+}
+
+// Blends an offset transform towards identity: s = 0 keeps it, s = 1 removes it.
+SE3 fade(const SE3& offset, double s) {
+  const Eigen::Quaterniond q(offset.rotation());
+  const Eigen::Quaterniond r = q.slerp(s, Eigen::Quaterniond::Identity());
+  return SE3(r.toRotationMatrix(), (1 - s) * offset.translation());
+}
+
+}  // namespace
+
+RetargetingFsm::RetargetingFsm(World& world, MultiRobotQp& controller,
+                               const PluginRegistry& registry, int robot, HumanMotion motion,
+                               ContactEventFile events, RetargetMap map, FsmOptions options)
+    : world_(world),
+      qp_(controller),
+      registry_(registry),
+      robot_(robot),
+      motion_(std::move(motion)),
+      events_(std::move(events)),
+      map_(std::move(map)),
+      opt_(std::move(options)) {
+  if (motion_.frames().empty()) throw Error("retargeting: the demonstration has no frames");
+  pts_.reserve(256);
+  hull_.reserve(257);
+}
+
+void RetargetingFsm::log(const std::string& what) {
+  const std::string line = fmt::format("t = {:.3f} s (demo {:.3f} s): {}", time_, demoTime_, what);
+  timeline_.push_back(line);
+  pending_.push_back(line);
+}
+
+std::vector<std::string> RetargetingFsm::takeTransitions() {
+  std::vector<std::string> out;
+  out.swap(pending_);
+  return out;
+}
+
+void RetargetingFsm::erase(std::vector<std::string>& v, const std::string& s) {
+  v.erase(std::remove(v.begin(), v.end(), s), v.end());
+}
+
+Task& RetargetingFsm::addTask(const std::string& yaml) {
+  return qp_.addTask(registry_.createTask(ConfigNode::loadString(yaml, "<retargeting>"),
+                                          ControlContext{&world_, qp_.options()}));
+}
+
+std::string RetargetingFsm::jointsAtLimits() const {
+  const Entity& r = world_.entity(robot_);
+  const Model& m = r.model();
+  std::string out;
+  for (int k = m.firstActuatedDof(); k < r.nv(); ++k) {
+    const int iq = m.body(m.dofBody(k)).idxQ;
+    const double lo = r.q()[iq] - m.lowerPositionLimit()[iq],
+                 hi = m.upperPositionLimit()[iq] - r.q()[iq];
+    if (std::min(lo, hi) < 0.03)
+      out += fmt::format("{}{} {} ({:.2f} rad)", out.empty() ? "" : ", ", m.dofName(k),
+                         lo < hi ? "lower" : "upper", r.q()[iq]);
+  }
+  return out.empty() ? "" : "; joints at their limits: " + out;
+}
+
+Eigen::Vector3d RetargetingFsm::robotFramePosition(const std::string& frame) const {
+  const Entity& r = world_.entity(robot_);
+  // Orientation-only tasks: the position part of the target is where the frame is, so the
+  // reported error is the orientation's alone.
+  return r.data().framePlacement(r.model().frameId(frame)).translation();
+}
+
+SE3 RetargetingFsm::robotSurfacePose(const std::string& surface) const {
+  Entity& r = world_.entity(robot_);
+  const Model& m = r.model();
+  forwardKinematics(m, r.data(), r.q());
+  return updateFramePlacement(m, r.data(), m.surface(m.surfaceId(surface)).frame);
+}
+
+std::vector<int> RetargetingFsm::comEntities(bool robotOnly) const {
+  std::vector<int> ids{robot_};
+  if (!robotOnly)
+    for (int o : comObjects_)
+      if (world_.entity(o).inQp()) ids.push_back(o);
+  return ids;
+}
+
+Eigen::Vector3d RetargetingFsm::comNow(const std::vector<int>& ids, Eigen::Vector3d* vel) const {
+  Eigen::Vector3d c;
+  world_.combinedCom(ids, c, vel);
+  return c;
+}
+
+void RetargetingFsm::supportPolygonOf(const std::vector<std::string>& supports,
+                                      std::vector<Eigen::Vector2d>& hull) const {
+  const Entity& r = world_.entity(robot_);
+  const Model& m = r.model();
+  pts_.clear();
+  for (const std::string& s : supports) {
+    const Surface& surf = m.surface(m.surfaceId(s));
+    const SE3& M = r.data().framePlacement(surf.frame);
+    for (const auto& p : surf.points) {
+      const Eigen::Vector3d w = M.actPoint(p);
+      pts_.emplace_back(w.x(), w.y());
+    }
+  }
+  convexHull(pts_, hull);
+}
+
+void RetargetingFsm::rebuildComTask() {
+  const std::vector<int> ids = comEntities(removalRobotOnly_);
+  qp_.removeTask("com");
+  std::string names;
+  for (int i : ids) names += (names.empty() ? "" : ", ") + world_.entity(i).name();
+  // While a surface is being brought onto another, the CoM height is left to the approach:
+  // holding it too would fight lowering a box onto a table or a foot onto the floor.
+  const double vertical =
+      mode_ == Mode::Adding ? opt_.comApproachVerticalWeight : opt_.comVerticalWeight;
+  addTask(fmt::format(
+      "type: com\nname: com\nentities: [{}]\nweight: {}\nstiffness: {}\nvertical_weight: {}\n",
+      names, opt_.comWeight, opt_.comStiffness, vertical));
+  qp_.findTask("com")->setTarget(comRef_, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+}
+
+void RetargetingFsm::setTracking(const std::string& surface, bool on) {
+  const std::string name = "track_" + surface;
+  if (!on) {
+    qp_.removeTask(name);
+    return;
+  }
+  if (!contains(map_.tracked(), surface) || qp_.findTask(name)) return;
+  const double w =
+      opt_.trackWeights.count(surface) ? opt_.trackWeights.at(surface) : opt_.trackWeight;
+  const double ow = opt_.trackOrientationWeight;
+  addTask(
+      fmt::format("type: transform\nname: {}\nentity: {}\nframe: {}\nweight: {}\nstiffness: {}\n"
+                  "dimensions: [1, 1, 1, {}, {}, {}]\n",
+                  name, world_.entity(robot_).name(), surface, w, opt_.trackStiffness, ow, ow, ow));
+  // Start from where the surface is: the offset to the human reference fades out (free
+  // links) or stays (links holding an object keep the grasp they have).
+  trackOffset_[surface] =
+      map_.target(surface, frame_, demoTime_).inverse() * robotSurfacePose(surface);
+  trackSince_[surface] = time_;
+}
+
+void RetargetingFsm::start() {
+  motion_.sample(0.0, frame_);
+  ahead_ = frame_;
+  Entity& r = world_.entity(robot_);
+  const Model& m = r.model();
+  std::map<std::string, SE3> poses;
+  for (const auto& l : map_.links()) poses[l.surface] = robotSurfacePose(l.surface);
+  std::vector<Eigen::Matrix3d> bodies;
+  for (const auto& b : map_.bodies()) {
+    forwardKinematics(m, r.data(), r.q());
+    bodies.push_back(updateFramePlacement(m, r.data(), m.frameId(b.frame)).rotation());
+  }
+  centerOfMass(m, r.data(), r.q());
+  map_.calibrate(frame_, poses, m.hasFloatingBase() ? r.q()[2] : 0.0, r.data().com().z(), bodies);
+  for (const auto& b : map_.bodies())
+    addTask(fmt::format(
+        "type: transform\nname: body_{}\nentity: {}\nframe: {}\ncomponents: orientation\n"
+        "weight: {}\nstiffness: {}\n",
+        b.frame, r.name(), b.frame, b.weight, opt_.trackStiffness));
+  for (const Contact& c : world_.contacts()) {
+    if (c.entityA != robot_) continue;
+    const std::string s = m.surface(c.surfaceA).name;
+    const Entity& other = world_.entity(c.entityB);
+    if (other.kind() == EntityKind::Environment)
+      e1_.push_back(s);
+    else {
+      e3_.push_back(s);
+      if (other.kind() == EntityKind::Object &&
+          std::find(comObjects_.begin(), comObjects_.end(), c.entityB) == comObjects_.end())
+        comObjects_.push_back(c.entityB);
+    }
+  }
+  for (const std::string& s : map_.tracked())
+    if (!contains(e1_, s) && !contains(e3_, s)) e2_.push_back(s);
+  world_.updateDynamics();
+  comRef_ = comNow(comEntities(false), nullptr);
+  rebuildComTask();
+  for (const std::string& s : e2_) setTracking(s, true);
+  for (const std::string& s : e3_) setTracking(s, true);
+  phases_.push_back({"start", 0, 0, {}});
+  log(fmt::format("start: E1 = {{{}}}, E2 = {{{}}}, E3 = {{{}}}; scale {:.3f}; CoM of {}",
+                  fmt::join(e1_, ", "), fmt::join(e2_, ", "), fmt::join(e3_, ", "), map_.scale(),
+                  list(comEntities(false), world_)));
+}
+
+std::string RetargetingFsm::entityOf(const ContactEvent& e, bool second) const {
+  switch (e.pair) {
+    case ContactPair::RobotEnvironment:
+      return second ? e.environment : world_.entity(robot_).name();
+    case ContactPair::RobotObject:
+      return second ? e.object : world_.entity(robot_).name();
+    case ContactPair::ObjectEnvironment:
+      return second ? e.environment : e.object;
+  }
+  return {};
+}
+
+void RetargetingFsm::beginEvent(const ContactEvent& e) {
+  current_ = e;
+  eventStart_ = time_;
+  const std::string first = entityOf(e, false), second = entityOf(e, true);
+  const int secondId = world_.findEntity(second).value_or(-1);
+  if (secondId < 0) {
+    failure_ = fmt::format("{}: contact event names entity '{}', which the scenario does not have",
+                           e.location, second);
+    return;
+  }
+  std::string secondSurface = e.secondSurface();
+  if (secondSurface.empty()) {
+    const Model& sm = world_.entity(secondId).model();
+    if (sm.surfaces().size() != 1) {
+      failure_ = fmt::format("{}: entity '{}' has several surfaces: name one", e.location, second);
+      return;
+    }
+    secondSurface = sm.surface(0).name;
+    current_->environmentSurface = current_->pair == ContactPair::ObjectEnvironment
+                                       ? secondSurface
+                                       : current_->environmentSurface;
+    if (current_->pair == ContactPair::RobotEnvironment) current_->surface = secondSurface;
+  }
+  if (e.isMake()) {
+    mode_ = Mode::Adding;
+    stateName_ = fmt::format("adding {}/{}:{}", e.firstSurface(), second, secondSurface);
+    // Onto the environment (floor, table) anywhere within the surface will do: only the gap
+    // and the tilt are driven. Onto an object, the surfaces' centres meet.
+    onEnvironment_ = world_.entity(secondId).kind() == EntityKind::Environment;
+    // An object set down is also drawn gently towards the middle of the surface, so that it
+    // ends wholly on it.
+    const char* dims = !onEnvironment_                            ? "[1, 1, 1, 1, 1, 0.1]"
+                       : e.pair == ContactPair::ObjectEnvironment ? "[0.3, 0.3, 1, 1, 1, 0]"
+                                                                  : "[0, 0, 1, 1, 1, 0]";
+    if (e.pair == ContactPair::ObjectEnvironment) {
+      addTask(
+          fmt::format("type: surface_transform\nname: approach_{0}\nentity: {0}\nsurface: "
+                      "{1}\ntarget_entity: {2}\n"
+                      "target_surface: {3}\nweight: {4}\nstiffness: {5}\ndimensions: {6}\n",
+                      e.object, e.surface, second, secondSurface, opt_.approachWeight,
+                      opt_.approachStiffness, dims));
+    } else {
+      setTracking(e.link, false);
+      const std::string r = world_.entity(robot_).name();
+      addTask(fmt::format(
+          "type: surface_orientation\nname: align_{0}\nentity: {1}\nsurface: {0}\ntarget_entity: "
+          "{2}\n"
+          "target_surface: {3}\nweight: {4}\nstiffness: {5}\n",
+          e.link, r, second, secondSurface, opt_.approachWeight, opt_.approachStiffness));
+      addTask(fmt::format(
+          "type: surface_transform\nname: approach_{0}\nentity: {1}\nsurface: {0}\ntarget_entity: "
+          "{2}\n"
+          "target_surface: {3}\nweight: {4}\nstiffness: {5}\ndimensions: {6}\n",
+          e.link, r, second, secondSurface, opt_.approachWeight, opt_.approachStiffness, dims));
+    }
+    closing_ = opt_.approachStandoff <= 0;
+    if (!closing_)
+      qp_.findTask("approach_" + (e.pair == ContactPair::ObjectEnvironment ? e.object : e.link))
+          ->setTarget(Eigen::VectorXd::Constant(1, opt_.approachStandoff), Eigen::VectorXd(),
+                      Eigen::VectorXd());
+    rebuildComTask();
+    log(fmt::format("{}: pause, approach", e.describe()));
+    return;
+  }
+  if (e.pair == ContactPair::ObjectEnvironment) {
+    finishEvent();
+    return;
+  }
+  mode_ = Mode::Removing;
+  removalRobotOnly_ = e.pair == ContactPair::RobotObject;
+  std::vector<std::string> remaining = e1_;
+  if (e.pair == ContactPair::RobotEnvironment) erase(remaining, e.link);
+  if (remaining.empty()) {
+    failure_ =
+        fmt::format("{}: removing {} would leave the robot without support", e.location, e.link);
+    return;
+  }
+  world_.updateDynamics();
+  supportPolygonOf(remaining, hull_);
+  comOverride_ = polygonCentroid(hull_);
+  if (removalRobotOnly_) rebuildComTask();
+  stateName_ = fmt::format("removing {}/{}", e.link, second);
+  log(fmt::format("{}: pause, move the {} CoM over {{{}}}", e.describe(),
+                  removalRobotOnly_ ? "robot's" : "multi-robot", fmt::join(remaining, ", ")));
+}
+
+void RetargetingFsm::stepEvent() {
+  const ContactEvent& e = *current_;
+  const double elapsed = time_ - eventStart_;
+  if (mode_ == Mode::Adding) {
+    const std::string name =
+        "approach_" + (e.pair == ContactPair::ObjectEnvironment ? e.object : e.link);
+    const Task* t = qp_.findTask(name);
+    if (!t || t->error().size() < 6) return;
+    // In the target surface's frame: z is the gap along the normal, x y the offset within the
+    // surface (harmless while the surfaces overlap), rx ry the tilt between the normals.
+    const double gap = std::abs(t->error()[2]);
+    double slide = t->error().head<2>().norm();
+    if (onEnvironment_) {
+      // On the target surface when the moving surface lies wholly within its rectangle (an
+      // object set down half over a table's edge would topple once released).
+      const std::string second = entityOf(e, true);
+      const Entity& se = world_.entity(world_.entityId(second));
+      const Surface& ts = se.model().surface(se.model().surfaceId(
+          e.pair == ContactPair::ObjectEnvironment ? e.environmentSurface : e.surface));
+      const Entity& me = world_.entity(world_.entityId(entityOf(e, false)));
+      const Surface& ms = me.model().surface(me.model().surfaceId(e.firstSurface()));
+      const double r = ms.shape == Surface::Shape::Planar ? 0.5 * ms.size.maxCoeff() : 0.0;
+      const double ox = std::max(0.0, std::abs(t->error()[0]) + r - ts.size.x() / 2);
+      const double oy = std::max(0.0, std::abs(t->error()[1]) + r - ts.size.y() / 2);
+      slide = std::hypot(ox, oy);
+    }
+    const double ang = t->error().segment<2>(3).norm();
+    if (!closing_) {
+      // Aligned in front of the surface at the standoff: now move in along the normal.
+      if (gap < 2 * opt_.approachTolerance && slide < opt_.approachSlideTolerance &&
+          ang < opt_.approachAngleTolerance) {
+        closing_ = true;
+        qp_.findTask(name)->setTarget(Eigen::VectorXd::Zero(1), Eigen::VectorXd(),
+                                      Eigen::VectorXd());
+        log(fmt::format("{}: aligned at {:.0f} mm, closing in", e.describe(),
+                        1000 * opt_.approachStandoff));
+      } else if (elapsed > opt_.approachTimeout) {
+        failure_ = fmt::format(
+            "{}: the pre-contact approach did not converge in {:.1f} s (gap {:.1f} mm, offset "
+            "{:.1f} mm, tilt {:.3f} rad){}",
+            e.describe(), opt_.approachTimeout, 1000 * gap, 1000 * slide, ang, jointsAtLimits());
+      }
+      return;
+    }
+    if (gap < opt_.approachTolerance && slide < opt_.approachSlideTolerance &&
+        ang < opt_.approachAngleTolerance) {
+      finishEvent();
+    } else if (elapsed > opt_.approachTimeout) {
+      failure_ = fmt::format(
+          "{}: the approach did not converge in {:.1f} s (gap {:.1f} mm, offset {:.1f} mm, tilt "
+          "{:.3f} rad){}",
+          e.describe(), opt_.approachTimeout, 1000 * gap, 1000 * slide, ang, jointsAtLimits());
+    }
+    return;
+  }
+  if (mode_ == Mode::Retreating) {
+    const Task* t = qp_.findTask("retreat_" + e.link);
+    if (t && t->error().size() >= 6 && std::abs(t->error()[2]) < 0.25 * opt_.approachStandoff) {
+      qp_.removeTask("retreat_" + e.link);
+      setTracking(e.link, true);
+      endEvent();
+    } else if (elapsed > opt_.approachTimeout) {
+      failure_ = fmt::format("{}: the link did not lift off its surface in {:.1f} s{}",
+                             e.describe(), opt_.approachTimeout, jointsAtLimits());
+    }
+    return;
+  }
+  std::vector<std::string> remaining = e1_;
+  if (e.pair == ContactPair::RobotEnvironment) erase(remaining, e.link);
+  supportPolygonOf(remaining, hull_);
+  Eigen::Vector3d vel;
+  const Eigen::Vector3d c = comNow(comEntities(removalRobotOnly_), &vel);
+  const double margin = polygonMargin(hull_, c.head<2>());
+  if (margin >= std::min(opt_.removalMargin, 0.5 * polygonMargin(hull_, polygonCentroid(hull_))) &&
+      vel.head<2>().norm() < opt_.removalSpeed) {
+    finishEvent();
+  } else if (elapsed > opt_.removalTimeout) {
+    failure_ = fmt::format(
+        "{}: the CoM did not reach the next support polygon in {:.1f} s (margin {:.1f} mm)",
+        e.describe(), opt_.removalTimeout, 1000 * margin);
+  }
+}
+
+void RetargetingFsm::finishEvent() {
+  const ContactEvent e = *current_;
+  const std::string first = entityOf(e, false), second = entityOf(e, true);
+  const std::string firstSurface = e.firstSurface();
+  const std::string secondSurface =
+      e.pair == ContactPair::ObjectEnvironment ? e.environmentSurface : e.surface;
+  const int a = world_.entityId(first), b = world_.entityId(second);
+  auto findContact = [&]() -> std::optional<int> {
+    for (int i = 0; i < static_cast<int>(world_.contacts().size()); ++i) {
+      const Contact& c = world_.contact(i);
+      if (c.entityA == a && c.entityB == b &&
+          world_.entity(a).model().surface(c.surfaceA).name == firstSurface)
+        return i;
+    }
+    return std::nullopt;
+  };
+  if (e.isMake()) {
+    qp_.removeTask("approach_" + (e.pair == ContactPair::ObjectEnvironment ? e.object : e.link));
+    qp_.removeTask("align_" + e.link);
+    // Grasps are planned with margin: a lower friction than the real one, and, once two
+    // robot surfaces hold the object (one alone has nothing to squeeze against), a least grip.
+    world_.addContact(
+        {first, firstSurface, second, secondSurface, opt_.friction, 0.0, "", ContactKind::Auto});
+    if (e.pair == ContactPair::RobotObject) {
+      std::vector<int> holding;
+      for (int i = 0; i < static_cast<int>(world_.contacts().size()); ++i)
+        if (world_.contact(i).entityA == robot_ && world_.contact(i).entityB == b &&
+            world_.contact(i).kind == ContactKind::Unilateral)
+          holding.push_back(i);
+      if (holding.size() >= 2)
+        for (int i : holding) world_.setContactMinNormalForce(i, opt_.gripForce);
+      // The new contact's anchor a little inside the object: position-controlled hands
+      // then squeeze it through their servos.
+      if (opt_.gripDepth > 0 && world_.contacts().back().kind == ContactKind::Unilateral)
+        world_.shiftContactAnchor(static_cast<int>(world_.contacts().size()) - 1,
+                                  Eigen::Vector3d(0, 0, opt_.gripDepth));
+    }
+    if (e.pair == ContactPair::RobotEnvironment) {
+      erase(e2_, e.link);
+      e1_.push_back(e.link);
+    } else if (e.pair == ContactPair::RobotObject) {
+      erase(e2_, e.link);
+      e3_.push_back(e.link);
+      if (world_.entity(b).kind() == EntityKind::Object &&
+          std::find(comObjects_.begin(), comObjects_.end(), b) == comObjects_.end()) {
+        comObjects_.push_back(b);
+        rebuildComTask();
+      }
+      setTracking(e.link, true);
+    }
+  } else {
+    if (auto c = findContact())
+      world_.removeContact(*c);
+    else
+      log(fmt::format("{}: no such contact in the world (ignored)", e.describe()));
+    const bool retreat = e.pair != ContactPair::ObjectEnvironment && opt_.approachStandoff > 0;
+    if (e.pair == ContactPair::RobotEnvironment) {
+      erase(e1_, e.link);
+      e2_.push_back(e.link);
+      breakPosition_[e.link] = robotSurfacePose(e.link).translation();
+      excursion_[e.link] = {0.0, 0.0};
+    } else if (e.pair == ContactPair::RobotObject) {
+      erase(e3_, e.link);
+      e2_.push_back(e.link);
+      qp_.removeTask("track_" + e.link);
+    }
+    if (retreat) {
+      // Lift off along the normal first: dragging a sole or a palm sideways while it still
+      // touches pushes the robot (or the object) around.
+      addTask(
+          fmt::format("type: surface_transform\nname: retreat_{0}\nentity: {1}\nsurface: "
+                      "{0}\ntarget_entity: {2}\n"
+                      "target_surface: {3}\noffset: {4}\nweight: {5}\nstiffness: {6}\ndimensions: "
+                      "[1, 1, 1, 1, 1, 0.1]\n",
+                      e.link, world_.entity(robot_).name(), second, secondSurface,
+                      opt_.approachStandoff, opt_.approachWeight, opt_.approachStiffness));
+    } else if (e.pair != ContactPair::ObjectEnvironment) {
+      setTracking(e.link, true);
+    }
+    if (e.pair == ContactPair::RobotObject) {
+      bool stillHeld = false;
+      std::vector<int> remaining;
+      for (int i = 0; i < static_cast<int>(world_.contacts().size()); ++i) {
+        const Contact& c = world_.contact(i);
+        if (c.entityA != robot_ || c.entityB != b) continue;
+        stillHeld = true;
+        if (c.kind == ContactKind::Unilateral) remaining.push_back(i);
+      }
+      // One hand left cannot squeeze: drop its least grip and its anchor depth.
+      if (remaining.size() == 1) {
+        world_.setContactMinNormalForce(remaining[0], 0.0);
+        world_.shiftContactAnchor(remaining[0], Eigen::Vector3d(0, 0, -opt_.gripDepth));
+      }
+      if (!stillHeld)
+        comObjects_.erase(std::remove(comObjects_.begin(), comObjects_.end(), b),
+                          comObjects_.end());
+    }
+    comOverride_.reset();
+    if (removalRobotOnly_ || e.pair == ContactPair::RobotObject) {
+      removalRobotOnly_ = false;
+      rebuildComTask();
+    }
+    if (retreat) {
+      mode_ = Mode::Retreating;
+      stateName_ = fmt::format("retreating {}", e.link);
+      eventStart_ = time_;
+      log(fmt::format("{}: contact removed, lifting off", e.describe()));
+      return;
+    }
+  }
+  endEvent();
+}
+
+void RetargetingFsm::endEvent() {
+  const ContactEvent e = *current_;
+  log(fmt::format("{}: done after {:.2f} s", e.describe(), time_ - eventStart_));
+  if (!phases_.empty()) phases_.back().end = time_;
+  phases_.push_back({fmt::format("after {}", e.describe()), time_, time_, {}});
+  current_.reset();
+  ++nextEvent_;
+  const bool wasAdding = mode_ == Mode::Adding;
+  mode_ = Mode::Tracking;
+  stateName_ = "tracking";
+  if (wasAdding) rebuildComTask();
+}
+
+Eigen::Vector2d RetargetingFsm::humanComOffsetReference() const {
+  // Eqs. (31)–(33): the human CoM as normalized offsets between support points, mapped onto
+  // the robot's support points.
+  const Entity& r = world_.entity(robot_);
+  const Model& m = r.model();
+  std::vector<Eigen::Vector2d> ph, pr;
+  for (const std::string& s : e1_) {
+    if (!map_.maps(s)) continue;
+    ph.push_back(map_.scaledHumanFrame(s, frame_).translation().head<2>());
+    pr.push_back(r.data().framePlacement(m.surface(m.surfaceId(s)).frame).translation().head<2>());
+  }
+  if (pr.empty()) {
+    supportPolygonOf(e1_, hull_);
+    return polygonCentroid(hull_);
+  }
+  const Eigen::Vector2d c = map_.scale() * humanCenterOfMass(frame_).head<2>();
+  Eigen::Vector2d psi = pr[0];
+  for (std::size_t i = 1; i < ph.size(); ++i) {
+    const Eigen::Vector2d d = ph[i] - ph[0];
+    if (d.squaredNorm() < 1e-8) continue;
+    const double phi = (c - ph[0]).dot(d) / d.squaredNorm();
+    psi += phi * (pr[i] - pr[0]);
+  }
+  return psi;
+}
+
+void RetargetingFsm::update(double dt) {
+  time_ += dt;
+  if (!failure_.empty()) return;
+  if (!finished_) {
+    if (mode_ == Mode::Tracking) {
+      while (mode_ == Mode::Tracking && nextEvent_ < events_.events.size() &&
+             events_.events[nextEvent_].time / opt_.speed <= demoTime_ / opt_.speed + 1e-9 &&
+             failure_.empty())
+        beginEvent(events_.events[nextEvent_]);
+      if (mode_ == Mode::Tracking) {
+        demoTime_ = std::min(demoTime_ + dt * opt_.speed, motion_.duration());
+        if (demoTime_ >= motion_.duration() && nextEvent_ >= events_.events.size()) {
+          afterEnd_ += dt;
+          if (afterEnd_ >= opt_.settleTime) {
+            finished_ = true;
+            stateName_ = "finished";
+            if (!phases_.empty()) phases_.back().end = time_;
+            log("demonstration finished");
+          }
+        }
+      }
+    } else {
+      stepEvent();
+    }
+  }
+  const bool moving = mode_ == Mode::Tracking && !finished_;
+  motion_.sample(demoTime_, frame_);
+  const double h = std::max(dt * opt_.speed, 1e-4);
+  if (moving) motion_.sample(std::min(demoTime_ + h, motion_.duration()), ahead_);
+  for (const std::string& s : map_.tracked()) {
+    Task* t = qp_.findTask("track_" + s);
+    if (!t) continue;
+    // Free links fade their start offset out in 1 s; links holding an object keep theirs.
+    const double since = time_ - trackSince_[s];
+    const double fadeAmount = contains(e3_, s) ? 0.0 : std::clamp(since / 1.0, 0.0, 1.0);
+    const SE3 off = fade(trackOffset_[s], fadeAmount);
+    const SE3 T = map_.target(s, frame_, demoTime_) * off;
+    Vector6d vel = Vector6d::Zero();
+    if (moving) {
+      const SE3 Ta = map_.target(s, ahead_, demoTime_ + h) * off;
+      vel.head<3>() = (Ta.translation() - T.translation()) / h * opt_.speed;
+      vel.tail<3>() = log3(Ta.rotation() * T.rotation().transpose()) / h * opt_.speed;
+    }
+    t->setTargetPose(T, vel, Vector6d::Zero());
+    if (!phases_.empty() && t->error().size() >= 3) {
+      auto& tr = phases_.back().tracking;
+      auto it = std::find_if(tr.begin(), tr.end(),
+                             [&](const FsmPhase::LinkError& l) { return l.surface == s; });
+      if (it == tr.end()) {
+        tr.push_back({s, 0, 0, 0});
+        it = tr.end() - 1;
+      }
+      const double err = t->error().head<3>().norm();
+      it->rms += err * err;
+      it->max = std::max(it->max, err);
+      ++it->samples;
+    }
+    if (breakPosition_.count(s) && contains(e2_, s)) {
+      const double dx = robotSurfacePose(s).translation().x() - breakPosition_[s].x();
+      auto& [lo, hi] = excursion_[s];
+      lo = std::min(lo, dx);
+      hi = std::max(hi, dx);
+    }
+  }
+  for (std::size_t i = 0; i < map_.bodies().size(); ++i)
+    if (Task* t = qp_.findTask("body_" + map_.bodies()[i].frame))
+      t->setTargetPose(SE3(map_.bodyTarget(i, frame_), robotFramePosition(map_.bodies()[i].frame)),
+                       Vector6d::Zero(), Vector6d::Zero());
+  if (!phases_.empty()) phases_.back().end = time_;
+  // CoM reference: where the removal needs it, else h(E1) or the human's offsets.
+  Eigen::Vector3d target = comRef_;
+  if (comOverride_) {
+    target.head<2>() = *comOverride_;
+  } else if (opt_.comReference == FsmOptions::ComReference::Human) {
+    target.head<2>() = humanComOffsetReference();
+  } else {
+    supportPolygonOf(e1_, hull_);
+    target.head<2>() = polygonCentroid(hull_);
+  }
+  if (opt_.comHeightFromHuman) target.z() = map_.comHeight(frame_);
+  const double a = opt_.comFilterTime > 0 ? std::min(1.0, dt / opt_.comFilterTime) : 1.0;
+  comRef_ += a * (target - comRef_);
+  Eigen::Vector3d commanded = comRef_;
+  commanded.head<2>() -= opt_.comFeedback * comError_;
+  if (Task* com = qp_.findTask("com"))
+    com->setTarget(commanded, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+}
+
+std::pair<double, double> RetargetingFsm::freeExcursionX(const std::string& surface) const {
+  auto it = excursion_.find(surface);
+  return it == excursion_.end() ? std::pair<double, double>{0, 0} : it->second;
+}
+
+}  // namespace mrqp
+
+namespace mrqp {
+
+std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& world,
+                                                MultiRobotQp& controller, PluginRegistry& registry,
+                                                int robot) {
+  n.checkKeys({"source", "events", "retargeting", "speed", "com_reference", "com", "tracking",
+               "approach", "removal", "friction", "grip_force", "grip_depth", "settle_time"});
+  FsmOptions o;
+  o.speed = n.getPositive("speed", 1.0);
+  o.comReference =
+      n.getChoice("com_reference", {"support_polygon", "human"}, "support_polygon") == "human"
+          ? FsmOptions::ComReference::Human
+          : FsmOptions::ComReference::SupportPolygon;
+  const ConfigNode com = n["com"];
+  com.checkKeys({"weight", "stiffness", "filter_time", "height_from_human", "feedback",
+                 "vertical_weight", "approach_vertical_weight"});
+  o.comVerticalWeight = com.getNonNegative("vertical_weight", o.comVerticalWeight);
+  o.comApproachVerticalWeight =
+      com.getNonNegative("approach_vertical_weight", o.comApproachVerticalWeight);
+  o.comFeedback = com.getNonNegative("feedback", o.comFeedback);
+  o.comWeight = com.getNonNegative("weight", o.comWeight);
+  o.comStiffness = com.getNonNegative("stiffness", o.comStiffness);
+  o.comFilterTime = com.getNonNegative("filter_time", o.comFilterTime);
+  o.comHeightFromHuman = com.get<bool>("height_from_human", o.comHeightFromHuman);
+  const ConfigNode tr = n["tracking"];
+  tr.checkKeys({"weight", "stiffness", "orientation_weight", "weights"});
+  o.trackWeight = tr.getNonNegative("weight", o.trackWeight);
+  o.trackStiffness = tr.getNonNegative("stiffness", o.trackStiffness);
+  o.trackOrientationWeight = tr.getNonNegative("orientation_weight", o.trackOrientationWeight);
+  for (const std::string& s : tr["weights"].keys())
+    o.trackWeights[s] = tr["weights"].getNonNegative(s);
+  const ConfigNode ap = n["approach"];
+  ap.checkKeys({"weight", "stiffness", "tolerance", "slide_tolerance", "angle_tolerance", "timeout",
+                "standoff"});
+  o.approachStandoff = ap.getNonNegative("standoff", o.approachStandoff);
+  o.approachWeight = ap.getNonNegative("weight", o.approachWeight);
+  o.approachStiffness = ap.getNonNegative("stiffness", o.approachStiffness);
+  o.approachTolerance = ap.getPositive("tolerance", o.approachTolerance);
+  o.approachAngleTolerance = ap.getPositive("angle_tolerance", o.approachAngleTolerance);
+  o.approachSlideTolerance = ap.getPositive("slide_tolerance", o.approachSlideTolerance);
+  o.approachTimeout = ap.getPositive("timeout", o.approachTimeout);
+  const ConfigNode rm = n["removal"];
+  rm.checkKeys({"margin", "speed", "timeout"});
+  o.removalMargin = rm.getNonNegative("margin", o.removalMargin);
+  o.removalSpeed = rm.getPositive("speed", o.removalSpeed);
+  o.removalTimeout = rm.getPositive("timeout", o.removalTimeout);
+  o.friction = n.getPositive("friction", o.friction);
+  o.gripForce = n.getNonNegative("grip_force", o.gripForce);
+  o.gripDepth = n.getNonNegative("grip_depth", o.gripDepth);
+  o.settleTime = n.getNonNegative("settle_time", o.settleTime);
+
+  auto source = registry.createMocapSource(n.required("source"));
+  HumanMotion motion = readAll(*source);
+  ContactEventFile events;
+  try {
+    events = loadContactEventFile(n.resolvePath(n.get<std::string>("events")));
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const Error& e) {
+    n["events"].fail(e.what());
+  }
+  const Model& rmodel = world.entity(robot).model();
+  RetargetMap map = RetargetMap::loadFile(n.resolvePath(n.get<std::string>("retargeting")), rmodel);
+  for (const ContactEvent& e : events.events) {
+    if (e.pair != ContactPair::ObjectEnvironment && !rmodel.findSurface(e.link))
+      throw ConfigError(fmt::format("{}: the robot has no surface '{}' for this contact event",
+                                    e.location, e.link));
+    for (const std::string& ent : {e.object, e.environment})
+      if (!ent.empty() && !world.findEntity(ent))
+        throw ConfigError(fmt::format("{}: the scenario has no entity '{}' (add it under objects:)",
+                                      e.location, ent));
+  }
+  return std::make_unique<RetargetingFsm>(world, controller, registry, robot, std::move(motion),
+                                          std::move(events), std::move(map), o);
+}
+
+}  // namespace mrqp
