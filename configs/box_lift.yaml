@@ -27,6 +27,7 @@ controller:
     - type: collision
       interaction_distance: 0.06
       safety_distance: 0.015
+      max_acceleration: 0.5
       shapes:
         - {from_model: true, entity: box}
         - {from_model: true, entity: robot, links: [base_link, CHEST_Y_LINK, R_HIP_P_LINK, L_HIP_P_LINK, R_KNEE_P_LINK, L_KNEE_P_LINK]}
@@ -45,7 +46,7 @@ demonstration:
   retargeting: ../models/mrqp_humanoid/retarget.yaml
   com_reference: support_polygon
   com: {weight: 1000, stiffness: 30, filter_time: 0.3, feedback: 1.0}
-  tracking: {weight: 100, stiffness: 30, orientation_weight: 0.3, weights: {RightFoot: 30}}
+  tracking: {weight: 100, stiffness: 30, orientation_weight: 0.3, weights: {RightFoot: 100}}
   grip_depth: 0.005
   approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.01, angle_tolerance: 0.015, timeout: 6}
   removal: {margin: 0.035, speed: 0.05, timeout: 5}

@@ -50,6 +50,7 @@ class CollisionConstraint final : public Constraint {
     ds_ = cfg.getNonNegative("safety_distance", 0.01);
     if (!(ds_ < di_)) cfg["safety_distance"].fail("must be smaller than interaction_distance");
     xi_ = cfg.getPositive("damping", 0.5);
+    maxSeparation_ = cfg.getPositive("max_acceleration", 20.0);
 
     const ConfigNode shapes = cfg.required("shapes");
     if (!shapes.isSequence() || shapes.size() == 0)
@@ -126,11 +127,30 @@ class CollisionConstraint final : public Constraint {
       if (p.slotB >= 0 && p.slotB != p.slotA)
         reachable += set.coefficients(p.slotB).row(row).squaredNorm();
       if (reachable < 1e-18) continue;
-      set.lower()[row] = (-xi_ * (res.distance - ds_) / (di_ - ds_) - rate) / dt_ - 0.5 * bias;
+      // An object set down on the environment (a box on the table): the contact constraint
+      // governs their distance; a damper on top would fight it.
+      if (inContact(A.entity, B.entity)) continue;
+      // Capped like the joint-limit damper: a shape swung fast into the band may overshoot
+      // into its safety distance, rather than demand accelerations no motor has.
+      set.lower()[row] = std::min(
+          (-xi_ * (res.distance - ds_) / (di_ - ds_) - rate) / dt_ - 0.5 * bias, maxSeparation_);
     }
   }
 
  private:
+  bool inContact(int a, int b) const {
+    // Only an object resting on the environment: a robot touching something keeps its
+    // pairs (a held box must still stay off the robot's own body).
+    const auto kind = [&](int e) { return world_.entity(e).kind(); };
+    const bool objectOnEnvironment =
+        (kind(a) == EntityKind::Object && kind(b) == EntityKind::Environment) ||
+        (kind(b) == EntityKind::Object && kind(a) == EntityKind::Environment);
+    if (a == b || !objectOnEnvironment) return false;
+    for (const Contact& c : world_.contacts())
+      if ((c.entityA == a && c.entityB == b) || (c.entityA == b && c.entityB == a)) return true;
+    return false;
+  }
+
   struct Shape {
     std::string name;
     int entity = -1;
@@ -320,7 +340,7 @@ class CollisionConstraint final : public Constraint {
   }
 
   World& world_;
-  double dt_ = 0.005, di_ = 0.05, ds_ = 0.01, xi_ = 0.5;
+  double dt_ = 0.005, di_ = 0.05, ds_ = 0.01, xi_ = 0.5, maxSeparation_ = 20.0;
   std::vector<Shape> shapes_;
   std::vector<Pair> pairs_;
   std::map<int, int> slots_;            // entity -> block slot in the row set
@@ -340,6 +360,9 @@ MRQP_PLUGIN("constraint_collision") {
         {"safety_distance", "number", "0.01",
          "distance ds the shapes never come closer than (m, < di)"},
         {"damping", "number", "0.5", "damper gain xi: approach speed allowed at di (m/s)"},
+        {"max_acceleration", "number", "20",
+         "largest separating acceleration a row demands (m/s^2); beyond it a pair may overshoot "
+         "into ds instead of the QP failing"},
         {"shapes", "list", "",
          "each {name, entity, link (link or surface), type: sphere|capsule|box, radius (sphere, "
          "capsule), "

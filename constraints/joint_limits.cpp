@@ -22,6 +22,7 @@ class JointLimitsConstraint final : public Constraint {
     if (!(ds_ < di_)) cfg["safety_distance"].fail("must be smaller than interaction_distance");
     xi_ = cfg.getPositive("damping", 0.5);
     velocityScale_ = cfg.getPositive("velocity_scale", 1.0);
+    maxBrake_ = cfg.getPositive("max_deceleration", 200.0);
   }
 
   std::string typeName() const override { return "joint_limits"; }
@@ -37,7 +38,8 @@ class JointLimitsConstraint final : public Constraint {
       ConstraintRows set;
       set.reset(ConstraintRows::Type::Bounds, b.size, bi);
       for (int k = 0; k < b.size; ++k)
-        set.rowNames()[static_cast<std::size_t>(k)] = fmt::format("{}[{}/{}]", name(), e.name(), e.model().dofName(k));
+        set.rowNames()[static_cast<std::size_t>(k)] =
+            fmt::format("{}[{}/{}]", name(), e.name(), e.model().dofName(k));
       sets_.push_back(std::move(set));
       entities_.push_back(b.owner);
     }
@@ -69,11 +71,18 @@ class JointLimitsConstraint final : public Constraint {
           const double d = qmax - q;
           if (d < di_) hi = std::min(hi, (xi_ * (d - ds_) / (di_ - ds_) - v) / dt_);
         }
+        // The damper never asks for more than maxBrake_ of deceleration: a joint swung fast
+        // into its band would otherwise demand torques no motor has, and the QP would be
+        // infeasible instead of letting the joint overshoot into its safety margin.
+        hi = std::max(hi, std::min(0.0, -maxBrake_));
+        lo = std::min(lo, std::max(0.0, maxBrake_));
         // Beyond a limit already (an initial state, a push): the damper bounds cross; keep
         // the one that moves the joint back inside rather than making the QP infeasible.
         if (lo > hi) {
-          if (std::isfinite(qmin) && q - qmin < ds_) hi = lo;
-          else lo = hi;
+          if (std::isfinite(qmin) && q - qmin < ds_)
+            hi = lo;
+          else
+            lo = hi;
         }
         set.lower()[k] = lo;
         set.upper()[k] = hi;
@@ -83,7 +92,7 @@ class JointLimitsConstraint final : public Constraint {
 
  private:
   const World& world_;
-  double dt_, di_, ds_, xi_, velocityScale_;
+  double dt_, di_, ds_, xi_, velocityScale_, maxBrake_;
   std::vector<int> entities_;
 };
 
@@ -92,13 +101,20 @@ class JointLimitsConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_joint_limits") {
   registrar.addConstraint(
-      {"joint_limits", "Joint position limits (velocity damper) and velocity limits on every entity's joints",
+      {"joint_limits",
+       "Joint position limits (velocity damper) and velocity limits on every entity's joints",
        {{"name", "string", "joint_limits", "unique name in the controller"},
         {"dt", "number", "controller dt", "period over which velocities change (s)"},
-        {"interaction_distance", "number", "0.1", "distance to a limit where the damper starts (rad or m)"},
-        {"safety_distance", "number", "0.01", "distance to a limit where the velocity must be zero"},
-        {"damping", "number", "0.5", "damper gain xi (velocity at the interaction distance, rad/s per rad)"},
-        {"velocity_scale", "number", "1", "fraction of the model's velocity limits"}}},
+        {"interaction_distance", "number", "0.1",
+         "distance to a limit where the damper starts (rad or m)"},
+        {"safety_distance", "number", "0.01",
+         "distance to a limit where the velocity must be zero"},
+        {"damping", "number", "0.5",
+         "damper gain xi (velocity at the interaction distance, rad/s per rad)"},
+        {"velocity_scale", "number", "1", "fraction of the model's velocity limits"},
+        {"max_deceleration", "number", "200",
+         "largest deceleration the damper demands (rad/s^2): beyond it the joint overshoots into "
+         "its safety distance rather than the QP failing"}}},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
         return std::make_unique<mrqp::JointLimitsConstraint>(c, ctx);
       });

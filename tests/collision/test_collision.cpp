@@ -909,8 +909,9 @@ TEST(CollisionConfig, EveryParameterIsDocumented) {
     names.push_back(p.name);
     EXPECT_FALSE(p.doc.empty()) << p.name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"name", "dt", "interaction_distance",
-                                             "safety_distance", "damping", "shapes", "pairs"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"name", "dt", "interaction_distance", "safety_distance",
+                                      "damping", "max_acceleration", "shapes", "pairs"}));
 }
 
 // ---------------------------------------------------------------------------------------

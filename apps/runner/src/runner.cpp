@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -141,6 +142,16 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   }
   SimMirror mirror = buildSimulator(sc);
   Simulator& sim = *mirror.sim;
+  if (fsm)
+    fsm->setTouchSensor([&sim, &mirror](int a, int b) {
+      const int sa = mirror.index[static_cast<std::size_t>(a)],
+                sb = mirror.index[static_cast<std::size_t>(b)];
+      double force = 0;
+      for (const ContactReport& c : sim.contacts())
+        if ((c.entityA == sa && c.entityB == sb) || (c.entityA == sb && c.entityB == sa))
+          force += std::abs(c.force.dot(c.normal));
+      return force;
+    });
   const int robot = sc.robot();
   const int simRobot = mirror.index[static_cast<std::size_t>(robot)];
   const Model& rm = w.entity(robot).model();
@@ -236,6 +247,22 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       Data& ctrlData = const_cast<Entity&>(re0).data();
       const Eigen::Vector3d ctrlCom = centerOfMass(rm, ctrlData, re0.q());
       fsm->setComError((simCom - ctrlCom).head<2>());
+      if (std::getenv("MRQP_DEBUG_BALANCE") && k % 10 == 0 &&
+          t > std::atof(std::getenv("MRQP_DEBUG_BALANCE"))) {
+        forwardKinematics(rm, simData, qs);
+        const Eigen::Vector3d lf =
+            updateFramePlacement(rm, simData, rm.frameId("LeftFoot")).translation();
+        const Eigen::Vector3d rf =
+            updateFramePlacement(rm, simData, rm.frameId("RightFoot")).translation();
+        const Eigen::Vector3d rfc = ctrlData.framePlacement(rm.frameId("RightFoot")).translation();
+        std::cerr << fmt::format(
+            "t {:.2f} simCoM ({:.3f} {:.3f} {:.3f}) ctrlCoM ({:.3f} {:.3f} {:.3f}) ref ({:.3f} "
+            "{:.3f}) LF ({:.3f} {:.3f} {:.3f}) RF sim ({:.3f} {:.3f} {:.3f}) ctrl ({:.3f} {:.3f} "
+            "{:.3f}) tilt {:.3f}\n",
+            t, simCom.x(), simCom.y(), simCom.z(), ctrlCom.x(), ctrlCom.y(), ctrlCom.z(),
+            fsm->comReference().x(), fsm->comReference().y(), lf.x(), lf.y(), lf.z(), rf.x(),
+            rf.y(), rf.z(), rfc.x(), rfc.y(), rfc.z(), tiltOf(qs));
+      }
       fsm->update(dtc);
       for (const std::string& tr : fsm->takeTransitions()) {
         sum.events.push_back(tr);
@@ -345,6 +372,35 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
         failed = true;
       }
     }
+    if (std::getenv("MRQP_DEBUG_CONTACTS") &&
+        k % (std::getenv("MRQP_DEBUG_EVERY") ? std::atoi(std::getenv("MRQP_DEBUG_EVERY")) : 40) ==
+            0) {
+      for (const ContactReport& c : sim.contacts())
+        if (c.entityA >= 0 && c.entityB >= 0 && c.force.norm() > 0.5)
+          std::cerr << fmt::format(
+              "t {:.2f} sim contact {}:{} - {}:{} force ({:.1f} {:.1f} {:.1f}) at ({:.3f} {:.3f} "
+              "{:.3f})\n",
+              time, c.entityA, c.linkA, c.entityB, c.linkB, c.force.x(), c.force.y(), c.force.z(),
+              c.point.x(), c.point.y(), c.point.z());
+      for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci)
+        if (w.contact(ci).entityA == robot &&
+            w.entity(w.contact(ci).entityB).kind() == EntityKind::Object)
+          std::cerr << fmt::format("t {:.2f} planned {} wrench {:.1f} {:.1f} {:.1f}\n", time,
+                                   w.contact(ci).name, qp.contactWrench(ci)[0],
+                                   qp.contactWrench(ci)[1], qp.contactWrench(ci)[2]);
+    }
+    if (std::getenv("MRQP_DEBUG_OBJECTS") && k % 20 == 0)
+      for (int oi = 0; oi < w.numEntities(); ++oi) {
+        if (w.entity(oi).kind() != EntityKind::Object) continue;
+        Eigen::VectorXd qo, vo;
+        sim.state(mirror.index[static_cast<std::size_t>(oi)], qo, vo);
+        const Eigen::VectorXd& qc = w.entity(oi).q();
+        const Eigen::Quaterniond a(qo[6], qo[3], qo[4], qo[5]), b(qc[6], qc[3], qc[4], qc[5]);
+        std::cerr << fmt::format(
+            "t {:.2f} {} sim ({:.3f} {:.3f} {:.3f}) ctrl ({:.3f} {:.3f} {:.3f}) angle {:.3f} rad\n",
+            time, w.entity(oi).name(), qo[0], qo[1], qo[2], qc[0], qc[1], qc[2],
+            a.angularDistance(b));
+      }
     // Planned grasps (robot surface on an object) must hold in the simulator too.
     for (const Contact& c : w.contacts()) {
       if (failed || c.entityA != robot || w.entity(c.entityB).kind() != EntityKind::Object)

@@ -264,16 +264,20 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
     } else {
       setTracking(e.link, false);
       const std::string r = world_.entity(robot_).name();
+      const double stiffness =
+          e.pair == ContactPair::RobotEnvironment && opt_.approachEnvironmentStiffness >= 0
+              ? opt_.approachEnvironmentStiffness
+              : opt_.approachStiffness;
       addTask(fmt::format(
           "type: surface_orientation\nname: align_{0}\nentity: {1}\nsurface: {0}\ntarget_entity: "
           "{2}\n"
           "target_surface: {3}\nweight: {4}\nstiffness: {5}\n",
-          e.link, r, second, secondSurface, opt_.approachWeight, opt_.approachStiffness));
+          e.link, r, second, secondSurface, opt_.approachWeight, stiffness));
       addTask(fmt::format(
           "type: surface_transform\nname: approach_{0}\nentity: {1}\nsurface: {0}\ntarget_entity: "
           "{2}\n"
           "target_surface: {3}\nweight: {4}\nstiffness: {5}\ndimensions: {6}\n",
-          e.link, r, second, secondSurface, opt_.approachWeight, opt_.approachStiffness, dims));
+          e.link, r, second, secondSurface, opt_.approachWeight, stiffness, dims));
     }
     closing_ = opt_.approachStandoff <= 0;
     if (!closing_)
@@ -350,8 +354,20 @@ void RetargetingFsm::stepEvent() {
       }
       return;
     }
+    // Only an object set down on the environment is sensed: a hand closing on an object
+    // brushes it with its fingers before the palm is on it, and a foot planned in the air
+    // must not be declared down where the simulated leg has sagged onto the floor.
+    const double touched =
+        touch_ && e.pair == ContactPair::ObjectEnvironment
+            ? touch_(world_.entityId(entityOf(e, false)), world_.entityId(entityOf(e, true)))
+            : 0.0;
     if (gap < opt_.approachTolerance && slide < opt_.approachSlideTolerance &&
         ang < opt_.approachAngleTolerance) {
+      finishEvent();
+    } else if (touched > opt_.approachTouchForce && slide < opt_.approachSlideTolerance &&
+               ang < 2 * opt_.approachAngleTolerance) {
+      log(fmt::format("{}: touch sensed ({:.0f} N) {:.1f} mm before the planned contact",
+                      e.describe(), touched, 1000 * gap));
       finishEvent();
     } else if (elapsed > opt_.approachTimeout) {
       failure_ = fmt::format(
@@ -577,12 +593,19 @@ void RetargetingFsm::update(double dt) {
     const double since = time_ - trackSince_[s];
     const double fadeAmount = contains(e3_, s) ? 0.0 : std::clamp(since / 1.0, 0.0, 1.0);
     const SE3 off = fade(trackOffset_[s], fadeAmount);
-    const SE3 T = map_.target(s, frame_, demoTime_) * off;
+    SE3 T = map_.target(s, frame_, demoTime_) * off;
     Vector6d vel = Vector6d::Zero();
     if (moving) {
       const SE3 Ta = map_.target(s, ahead_, demoTime_ + h) * off;
       vel.head<3>() = (Ta.translation() - T.translation()) / h * opt_.speed;
       vel.tail<3>() = log3(Ta.rotation() * T.rotation().transpose()) / h * opt_.speed;
+    }
+    if (auto b = breakPosition_.find(s); b != breakPosition_.end() && contains(e2_, s)) {
+      const double floor = b->second.z() + opt_.trackClearance;
+      if (T.translation().z() < floor) {
+        T = SE3(T.rotation(), Eigen::Vector3d(T.translation().x(), T.translation().y(), floor));
+        vel[2] = std::max(vel[2], 0.0);
+      }
     }
     t->setTargetPose(T, vel, Vector6d::Zero());
     if (!phases_.empty() && t->error().size() >= 3) {
@@ -661,7 +684,8 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
   o.comFilterTime = com.getNonNegative("filter_time", o.comFilterTime);
   o.comHeightFromHuman = com.get<bool>("height_from_human", o.comHeightFromHuman);
   const ConfigNode tr = n["tracking"];
-  tr.checkKeys({"weight", "stiffness", "orientation_weight", "weights"});
+  tr.checkKeys({"weight", "stiffness", "orientation_weight", "weights", "clearance"});
+  o.trackClearance = tr.getNonNegative("clearance", o.trackClearance);
   o.trackWeight = tr.getNonNegative("weight", o.trackWeight);
   o.trackStiffness = tr.getNonNegative("stiffness", o.trackStiffness);
   o.trackOrientationWeight = tr.getNonNegative("orientation_weight", o.trackOrientationWeight);
@@ -669,7 +693,10 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
     o.trackWeights[s] = tr["weights"].getNonNegative(s);
   const ConfigNode ap = n["approach"];
   ap.checkKeys({"weight", "stiffness", "tolerance", "slide_tolerance", "angle_tolerance", "timeout",
-                "standoff"});
+                "standoff", "environment_stiffness", "touch_force"});
+  o.approachTouchForce = ap.getPositive("touch_force", o.approachTouchForce);
+  o.approachEnvironmentStiffness =
+      ap.get<double>("environment_stiffness", o.approachEnvironmentStiffness);
   o.approachStandoff = ap.getNonNegative("standoff", o.approachStandoff);
   o.approachWeight = ap.getNonNegative("weight", o.approachWeight);
   o.approachStiffness = ap.getNonNegative("stiffness", o.approachStiffness);

@@ -117,7 +117,7 @@
     <child link="R_HIP_P_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.3" upper="1" velocity="6" effort="120"/>
+    <limit lower="-2.3" upper="1" velocity="6" effort="200"/>
     <dynamics damping="0.2" friction="0"/>
   </joint>
   <link name="R_HIP_P_LINK">
@@ -331,7 +331,7 @@
     <child link="L_HIP_P_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.3" upper="1" velocity="6" effort="120"/>
+    <limit lower="-2.3" upper="1" velocity="6" effort="200"/>
     <dynamics damping="0.2" friction="0"/>
   </joint>
   <link name="L_HIP_P_LINK">
@@ -574,7 +574,7 @@
     <child link="NECK_Y_LINK"/>
     <origin xyz="0 0 0.31" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.2" upper="1.2" velocity="6" effort="5"/>
+    <limit lower="-1.2" upper="1.2" velocity="6" effort="15"/>
     <dynamics damping="0.05" friction="0"/>
   </joint>
   <link name="NECK_Y_LINK">
@@ -601,7 +601,7 @@
     <child link="NECK_P_LINK"/>
     <origin xyz="0 0 0.04" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.6" upper="0.9" velocity="6" effort="5"/>
+    <limit lower="-0.6" upper="0.9" velocity="6" effort="15"/>
     <dynamics damping="0.05" friction="0"/>
   </joint>
   <link name="NECK_P_LINK">

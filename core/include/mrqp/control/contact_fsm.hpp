@@ -4,6 +4,7 @@
 /// tracked by the multi-robot QP while the robot's links move between the support set E1,
 /// the free-tracking set E2 and the manipulation set E3 at contact events.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -32,12 +33,20 @@ struct FsmOptions {
   bool comHeightFromHuman = true;          ///< z of the CoM reference follows the human's CoM.
   double trackWeight = 100, trackStiffness = 30, trackOrientationWeight = 0.3;
   std::map<std::string, double> trackWeights;  ///< Per robot surface, overriding trackWeight.
+  /// A link that left a support (a lifted foot) is kept at least this high above where it
+  /// left it until its next contact: the human's swing skims the floor, and a robot foot
+  /// lagging it by centimetres would scuff.
+  double trackClearance = 0.05;
   double approachWeight = 3000, approachStiffness = 25;
+  /// Stiffness of a robot link's approach to the environment (a foot coming down): a swing
+  /// leg moved fast makes a stance foot slip; negative means approachStiffness.
+  double approachEnvironmentStiffness = -1;
   /// A contact is made when the gap along the target's normal is below `approachTolerance`,
   /// the offset within the surface below `approachSlideTolerance` and the tilt below
   /// `approachAngleTolerance`.
   double approachTolerance = 0.005, approachSlideTolerance = 0.03, approachAngleTolerance = 0.05;
   double approachTimeout = 5.0;
+  double approachTouchForce = 10.0;  ///< Sensed force (N) that completes a closing approach.
   /// First stop this far along the target's normal (pre-contact), then close in (m); a
   /// released link likewise first moves this far away along the normal before tracking.
   double approachStandoff = 0.04;
@@ -96,12 +105,18 @@ class RetargetingFsm {
   /// A measured CoM error (simulated or real robot minus the controller's own, xy) to
   /// compensate: the CoM reference is shifted by −gain · error (a CoM stabilizer).
   void setComError(const Eigen::Vector2d& error) { comError_ = error; }
+  /// A touch sensor: the measured normal force (N) between two world entities (a wrist
+  /// force sensor, or the simulator's contacts). While a contact is being closed in, a
+  /// measured force above `approach.touch_force` makes it: a heavy box sagging in the hands
+  /// reaches the table before the controller's own model says so.
+  void setTouchSensor(std::function<double(int, int)> sensor) { touch_ = std::move(sensor); }
   /// The current CoM reference (world).
   const Eigen::Vector3d& comReference() const { return comRef_; }
   /// Most backward and forward x reached by a robot surface while it was free (E2), relative
   /// to where it left its support: the paper's Fig. 7 measure for the free foot.
   std::pair<double, double> freeExcursionX(const std::string& surface) const;
   const RetargetMap& map() const { return map_; }
+
   /// The human frame being tracked (after the last update).
   const HumanFrame& humanFrame() const { return frame_; }
 
@@ -157,6 +172,7 @@ class RetargetingFsm {
   std::map<std::string, std::pair<double, double>> excursion_;
   std::vector<FsmPhase> phases_;
   mutable std::vector<Eigen::Vector2d> pts_, hull_;
+  std::function<double(int, int)> touch_;
 };
 
 /// Loads the `demonstration:` section of a scenario (source, events, retargeting map,

@@ -1,0 +1,89 @@
+// The box lift (configs/box_lift.yaml) in closed loop with Bullet: the demonstration is
+// retargeted and the contact-event state machine (Algorithm 1) carries the box from the
+// floor onto the table while the robot stands on one leg; bad demonstration settings are
+// named.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "mrqp/error.hpp"
+#include "mrqp/run/runner.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+using ::testing::HasSubstr;
+
+const fs::path kConfig = fs::path(MRQP_SOURCE_DIR) / "configs" / "box_lift.yaml";
+
+RunSummary runBoxLift(std::vector<std::string> set) {
+  auto s = loadScenario(kConfig, set);
+  RunOptions o;
+  o.snapshots = false;
+  return runScenario(*s, o);
+}
+
+bool hasEvent(const RunSummary& r, const std::string& text) {
+  return std::any_of(r.events.begin(), r.events.end(),
+                     [&](const std::string& e) { return e.find(text) != std::string::npos; });
+}
+
+class BoxLift : public ::testing::TestWithParam<double> {};
+
+TEST_P(BoxLift, BoxEndsOnTheTableAndTheRobotNeverFalls) {
+  const double mass = GetParam();
+  const RunSummary r = runBoxLift({"objects.box.mass=" + std::to_string(mass)});
+  ASSERT_TRUE(r.success) << r.reason << "\n" << r.firstFailure;
+  EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_TRUE(r.goals[0].met) << r.goals[0].text << " " << r.goals[0].value;
+  // The whole demonstration was played (17 s of demonstration, paused at every event).
+  EXPECT_GT(r.demoTime, 16.9);
+  EXPECT_GT(r.simulatedTime, r.demoTime);
+  // Algorithm 1 went through every phase: both grasps, the lift, the single stance, the
+  // placement, the releases and the foot put down again.
+  for (const char* e : {"make robot-object LeftHand/box:Left at 4.5 s: done",
+                        "make robot-object RightHand/box:Right at 4.5 s: done",
+                        "break object-environment box:Bottom/ground:Ground at 5 s: done",
+                        "break robot-environment RightFoot/ground at 9.5 s: pause, move the "
+                        "multi-robot CoM over {LeftFoot}",
+                        "break robot-environment RightFoot/ground:Ground at 9.5 s: done",
+                        "make object-environment box:Bottom/table:Top at 12 s",
+                        "break robot-object LeftHand/box:Left at 12.5 s: done",
+                        "break robot-object RightHand/box:Right at 12.5 s: done",
+                        "make robot-environment RightFoot/ground:Ground at 14.5 s: done"})
+    EXPECT_TRUE(hasEvent(r, e)) << "missing transition: " << e;
+  // While on one leg the free foot went back behind where it left the floor (Fig. 7).
+  ASSERT_TRUE(r.freeExcursionX.count("RightFoot"));
+  EXPECT_LT(r.freeExcursionX.at("RightFoot").first, -0.25);
+  // Per-phase tracking was recorded, and the carried hands stayed on the box.
+  EXPECT_GE(r.phases.size(), 8u);
+  EXPECT_LT(r.maxBaseError, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Masses, BoxLift, ::testing::Values(0.35, 3.0), [](const auto& info) {
+  return info.param < 1 ? std::string("kg0_35") : std::string("kg3");
+});
+
+TEST(BoxLiftConfig, BadDemonstrationKeysAreNamed) {
+  try {
+    runBoxLift({"demonstration.approach.stifness=3"});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("stifness"));
+  }
+  try {
+    runBoxLift({"demonstration.events=../demos/nothing.events.yaml"});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nothing.events.yaml"));
+  }
+}
+
+}  // namespace
+}  // namespace mrqp
