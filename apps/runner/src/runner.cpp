@@ -14,6 +14,7 @@
 
 #include "mrqp/control/contact_fsm.hpp"
 #include "mrqp/control/support_polygon.hpp"
+#include "mrqp/control/telemetry.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/qp/qp_file.hpp"
@@ -223,7 +224,20 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   int consecutiveFailures = 0;
   bool failed = false;
   double lastProgress = -1;
+  // Telemetry sinks (YAML `telemetry:`): the run's description, then every tick.
+  std::vector<std::unique_ptr<TelemetrySink>> sinks;
+  for (const ConfigNode& node : sc.telemetry()) {
+    sinks.push_back(sc.registry().createTelemetrySink(node, TelemetryContext{opt.out}));
+    if (log) *log << "telemetry: " << sinks.back()->describe() << "\n";
+  }
+  TelemetryFrame frame;
+  if (!sinks.empty()) {
+    const TelemetryInfo info = describeRun(w, robot, dtc, sc.name());
+    for (auto& sink : sinks) sink->begin(info);
+  }
+  std::vector<std::string> tickTransitions;
   for (int k = 0; k < steps && !failed; ++k) {
+    tickTransitions.clear();
     const double t = k * dtc;
     w.setTime(t);
     for (const Disturbance& d : sc.disturbances()) {
@@ -266,6 +280,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       fsm->update(dtc);
       for (const std::string& tr : fsm->takeTransitions()) {
         sum.events.push_back(tr);
+        if (!sinks.empty()) tickTransitions.push_back(tr);
         if (log) *log << "  " << tr << "\n";
       }
       if (!fsm->failure().empty()) {
@@ -278,6 +293,14 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     const auto t0 = Clock::now();
     const TickReport& r = qp.tick();
     const bool ok = r.status == QpStatus::Optimal;
+    if (!sinks.empty()) {
+      // Before integrate(): the states and kinematics the QP solved for.
+      captureTelemetry(qp, robot, k, frame);
+      frame.demoTime = fsm ? fsm->demoTime() : 0.0;
+      frame.fsmState = fsm ? fsm->state() : std::string();
+      frame.transitions = tickTransitions;
+      for (auto& sink : sinks) sink->publish(frame);
+    }
     if (ok) {
       consecutiveFailures = 0;
       qp.integrate(dtc);
@@ -446,6 +469,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     }
     sum.simulatedTime = time;
   }
+  for (auto& sink : sinks) sink->end();
   sum.baseHeightEnd = rm.hasFloatingBase() ? qs[2] : 0;
   if (!failed) render(sum.simulatedTime);
   if (fsm) {
