@@ -115,6 +115,92 @@ double distanceToRobot(const Model& robot, Data& rd, const Eigen::VectorXd& qr,
   return best;
 }
 
+// Closed grippers in the simulator (SimSettings::gripStiffness): each grasp contact of the
+// robot on a simulated object couples the gripper's body and the object's body with a
+// spring-damper at the grip point, latched when the contact appears. Applied before every
+// physics step, since the hand it pulls on is light.
+class SimGrips {
+ public:
+  SimGrips(const Scenario& sc, const SimMirror& mirror) : sc_(sc), mirror_(mirror) {}
+
+  void apply(const World& w, int robot) {
+    const SimSettings& set = sc_.sim();
+    if (set.gripStiffness <= 0 && set.gripAngularStiffness <= 0) return;
+    Simulator& sim = *mirror_.sim;
+    const int simRobot = mirror_.index[static_cast<std::size_t>(robot)];
+    for (auto it = grips_.begin(); it != grips_.end();) {
+      if (w.findContact(it->first)) {
+        ++it;
+        continue;
+      }
+      sim.setExternalWrench(it->second.simB, it->second.bodyB, Vector6d::Zero());
+      sim.setExternalWrench(simRobot, it->second.bodyA, Vector6d::Zero());
+      it = grips_.erase(it);
+    }
+    bool robotKnown = false;
+    const Model& rm = w.entity(robot).model();
+    for (const Contact& c : w.contacts()) {
+      if (c.entityA != robot || c.kind != ContactKind::Grasp ||
+          w.entity(c.entityB).kind() == EntityKind::Environment)
+        continue;
+      const int simB = mirror_.index[static_cast<std::size_t>(c.entityB)];
+      if (simB < 0) continue;
+      if (!robotKnown) {
+        sim.state(simRobot, qa_, va_);
+        if (!da_) da_ = std::make_unique<Data>(rm);
+        forwardKinematics(rm, *da_, qa_, va_);
+        robotKnown = true;
+      }
+      const Model& bm = w.entity(c.entityB).model();
+      sim.state(simB, qb_, vb_);
+      Data db(bm);
+      forwardKinematics(bm, db, qb_, vb_);
+      const int frame = rm.surface(c.surfaceA).frame;
+      const int bodyA = rm.frame(frame).body;
+      const SE3& oA = da_->bodyPlacement(bodyA);
+      const SE3& oB = db.bodyPlacement(c.bodyB);
+      auto [it, fresh] = grips_.try_emplace(c.name);
+      Grip& g = it->second;
+      if (fresh) {
+        const Eigen::Vector3d p = (oA * rm.frame(frame).placement).translation();
+        g = {bodyA,
+             c.bodyB,
+             simB,
+             oA.actInvPoint(p),
+             oB.actInvPoint(p),
+             oA.rotation().transpose() * oB.rotation()};
+      }
+      const Eigen::Vector3d pa = oA.actPoint(g.pointA), pb = oB.actPoint(g.pointB);
+      const Vector6d va = pointVelocity(rm, *da_, bodyA, pa);
+      const Vector6d vb = pointVelocity(bm, db, c.bodyB, pb);
+      // On B: back to where A holds it; A gets the opposite.
+      const Eigen::Vector3d f =
+          -set.gripStiffness * (pb - pa) - set.gripDamping * (vb.head<3>() - va.head<3>());
+      const Eigen::Vector3d m =
+          -set.gripAngularStiffness *
+              log3(oB.rotation() * (oA.rotation() * g.rotationAB).transpose()) -
+          set.gripAngularDamping * (vb.tail<3>() - va.tail<3>());
+      Vector6d wb, wa;
+      wb << f, m + (pb - oB.translation()).cross(f);
+      wa << -f, -m - (pa - oA.translation()).cross(f);
+      sim.setExternalWrench(simB, c.bodyB, wb);
+      sim.setExternalWrench(simRobot, bodyA, wa);
+    }
+  }
+
+ private:
+  struct Grip {
+    int bodyA = 0, bodyB = 0, simB = -1;
+    Eigen::Vector3d pointA, pointB;  // the grip point in each body's frame
+    Eigen::Matrix3d rotationAB;      // B's body in A's
+  };
+  const Scenario& sc_;
+  const SimMirror& mirror_;
+  std::map<std::string, Grip> grips_;
+  std::unique_ptr<Data> da_;
+  Eigen::VectorXd qa_, va_, qb_, vb_;
+};
+
 }  // namespace
 
 RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
@@ -143,6 +229,30 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   }
   SimMirror mirror = buildSimulator(sc);
   Simulator& sim = *mirror.sim;
+  SimGrips grips(sc, mirror);
+  if (fsm)
+    // The simulated object, carried over to the controller's frame through the robot's base
+    // (the controller's robot is its own integration, a few mm from the simulated one).
+    fsm->setObjectEstimator(
+        [&sim, &mirror, &w, robot = sc.robot()](int e, Eigen::VectorXd& q, Eigen::VectorXd& v) {
+          if (w.entity(e).kind() != EntityKind::Object || !w.entity(e).model().hasFloatingBase())
+            return false;
+          Eigen::VectorXd qr, vr;
+          sim.state(mirror.index[static_cast<std::size_t>(e)], q, v);
+          sim.state(mirror.index[static_cast<std::size_t>(robot)], qr, vr);
+          const Eigen::VectorXd& qc = w.entity(robot).q();
+          const SE3 simBase(Eigen::Quaterniond(qr[6], qr[3], qr[4], qr[5]).toRotationMatrix(),
+                            qr.head<3>());
+          const SE3 ctrlBase(Eigen::Quaterniond(qc[6], qc[3], qc[4], qc[5]).toRotationMatrix(),
+                             qc.head<3>());
+          const SE3 obj(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix(), q.head<3>());
+          const SE3 est = ctrlBase * simBase.inverse() * obj;
+          const Eigen::Quaterniond r(est.rotation());
+          q.head<3>() = est.translation();
+          q.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+          v.setZero();
+          return true;
+        });
   if (fsm)
     fsm->setTouchSensor([&sim, &mirror](int a, int b) {
       const int sa = mirror.index[static_cast<std::size_t>(a)],
@@ -180,6 +290,22 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   std::vector<double> peak(static_cast<std::size_t>(nj), 0.0);
   std::map<std::string, std::pair<double, double>> trackSumMax;  // sum of squares, max
   std::map<std::string, int> trackCount;
+  // Opened goals: the simulated joint's configuration index and the largest angle it reached
+  // (a door on a spring swings shut after the release, so the end state says nothing).
+  std::vector<int> openedJoint(sc.goals().size(), -1);
+  std::vector<double> openedMax(sc.goals().size(), -std::numeric_limits<double>::infinity());
+  for (std::size_t gi = 0; gi < sc.goals().size(); ++gi)
+    if (sc.goals()[gi].kind == Goal::Kind::Opened) {
+      const Model& om = w.entity(w.entityId(sc.goals()[gi].entity)).model();
+      openedJoint[gi] = om.body(*om.findJoint(sc.goals()[gi].joint)).idxQ;
+    }
+  // Per robot contact: sums of the planned and simulated normal force, all ticks and the
+  // ticks in which the robot holds an object.
+  struct LoadSums {
+    int ticks = 0, heldTicks = 0;
+    double planned = 0, plannedMax = 0, sim = 0, simMax = 0, plannedHeld = 0, simHeld = 0;
+  };
+  std::map<std::string, LoadSums> loads;
   std::vector<Eigen::Vector2d> pts, hull;
   pts.reserve(256);
   hull.reserve(257);
@@ -343,13 +469,54 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     }
     sim.setJointTargets(simRobot, targets, velocities);
     sim.setJointTorques(simRobot, ff);
-    for (int s = 0; s < ratio; ++s) sim.step();
+    for (int s = 0; s < ratio; ++s) {
+      grips.apply(w, robot);
+      sim.step();
+    }
 
     sim.state(simRobot, qs, vs);
     const Eigen::VectorXd applied = sim.appliedTorques(simRobot);
     for (int j = 0; j < nj && j < applied.size(); ++j)
       peak[static_cast<std::size_t>(j)] =
           std::max(peak[static_cast<std::size_t>(j)], std::abs(applied[j]));
+    for (std::size_t gi = 0; gi < openedJoint.size(); ++gi) {
+      if (openedJoint[gi] < 0) continue;
+      Eigen::VectorXd qo, vo;
+      sim.state(mirror.index[static_cast<std::size_t>(w.entityId(sc.goals()[gi].entity))], qo, vo);
+      openedMax[gi] = std::max(openedMax[gi], qo[openedJoint[gi]]);
+    }
+    {
+      bool holding = false;
+      for (const Contact& c : w.contacts())
+        holding =
+            holding || (c.entityA == robot && w.entity(c.entityB).kind() == EntityKind::Object);
+      for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci) {
+        const Contact& c = w.contact(ci);
+        if (c.entityA != robot) continue;
+        // The force on the robot along its surface's inward normal (−z of the surface frame).
+        const double planned = ok ? -qp.contactWrench(ci).head<3>().dot(
+                                        w.contactKinematics(ci).frameA.rotation().col(2))
+                                  : 0.0;
+        const int body = rm.frame(rm.surface(c.surfaceA).frame).body;
+        const int simB = mirror.index[static_cast<std::size_t>(c.entityB)];
+        double measured = 0;
+        for (const ContactReport& r : sim.contacts())
+          if ((r.entityA == simRobot && r.linkA == body && r.entityB == simB) ||
+              (r.entityB == simRobot && r.linkB == body && r.entityA == simB))
+            measured += std::abs(r.force.dot(r.normal));
+        LoadSums& l = loads[c.name];
+        ++l.ticks;
+        l.planned += planned;
+        l.plannedMax = std::max(l.plannedMax, planned);
+        l.sim += measured;
+        l.simMax = std::max(l.simMax, measured);
+        if (holding) {
+          ++l.heldTicks;
+          l.plannedHeld += planned;
+          l.simHeld += measured;
+        }
+      }
+    }
     for (const auto& task : qp.tasks()) {
       const double e =
           task->error().size() == 6 && task->rows().dimensionWeights().head<3>().isZero()
@@ -509,6 +676,39 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       gr.value = distanceToRobot(rm, simData, qs, qe.head<3>());
       gr.met = !failed || sum.reason.find("dropped") == std::string::npos;
       gr.met = gr.met && gr.value < 0.5;
+    } else if (g.kind == Goal::Kind::Opened) {
+      const std::size_t gi = static_cast<std::size_t>(&g - sc.goals().data());
+      gr.value = std::isfinite(openedMax[gi]) ? openedMax[gi] : qe[openedJoint[gi]];
+      gr.met = gr.value >= g.angle;
+    } else if (g.kind == Goal::Kind::Lifted) {
+      // Height of the object's Bottom above the surface's plane (anywhere over it or not: a
+      // bag brought back over the table's edge is still lifted off it).
+      const int se = w.entityId(g.surfaceEntity);
+      const Model& sm = w.entity(se).model();
+      Eigen::VectorXd qsurf, vsurf;
+      const int ssi = mirror.index[static_cast<std::size_t>(se)];
+      if (ssi >= 0)
+        sim.state(ssi, qsurf, vsurf);
+      else
+        qsurf = w.entity(se).q();
+      Data d(sm);
+      forwardKinematics(sm, d, qsurf);
+      const SE3 top = updateFramePlacement(sm, d, sm.surface(sm.surfaceId(g.surface)).frame);
+      const Model& om = w.entity(e).model();
+      Data od(om);
+      forwardKinematics(om, od, qe);
+      const SE3 bottom = updateFramePlacement(om, od, om.surface(om.surfaceId("Bottom")).frame);
+      gr.value = top.actInvPoint(bottom.translation()).z();
+      gr.met = gr.value >= g.height;
+      if (!g.gripper.empty()) {
+        forwardKinematics(rm, simData, qs);
+        const double gap =
+            (updateFramePlacement(om, od, om.surface(om.surfaceId(g.grip)).frame).translation() -
+             updateFramePlacement(rm, simData, rm.surface(rm.surfaceId(g.gripper)).frame)
+                 .translation())
+                .norm();
+        gr.met = gr.met && gap <= g.tolerance;
+      }
     } else {
       const int se = w.entityId(g.surfaceEntity);
       const Model& sm = w.entity(se).model();
@@ -533,6 +733,18 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     }
     goalsMet = goalsMet && gr.met;
     sum.goals.push_back(gr);
+  }
+
+  for (const auto& [name, l] : loads) {
+    RunSummary::ContactLoad& cl = sum.contactLoads[name];
+    cl.seconds = l.ticks * dtc;
+    cl.plannedMean = l.planned / std::max(1, l.ticks);
+    cl.plannedMax = l.plannedMax;
+    cl.simMean = l.sim / std::max(1, l.ticks);
+    cl.simMax = l.simMax;
+    cl.heldSeconds = l.heldTicks * dtc;
+    cl.plannedMeanHeld = l.plannedHeld / std::max(1, l.heldTicks);
+    cl.simMeanHeld = l.simHeld / std::max(1, l.heldTicks);
   }
 
   sum.solveP50 = percentile(solveTimes, 0.5);
@@ -610,6 +822,17 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   for (const auto& [surface, mm] : s.freeExcursionX)
     ex[surface] = {{"min_x_m", mm.first}, {"max_x_m", mm.second}};
   j["free_excursion_x"] = ex;
+  json loads = json::object();
+  for (const auto& [name, l] : s.contactLoads)
+    loads[name] = {{"seconds", l.seconds},
+                   {"planned_mean_N", l.plannedMean},
+                   {"planned_max_N", l.plannedMax},
+                   {"sim_mean_N", l.simMean},
+                   {"sim_max_N", l.simMax},
+                   {"held_seconds", l.heldSeconds},
+                   {"planned_mean_held_N", l.plannedMeanHeld},
+                   {"sim_mean_held_N", l.simMeanHeld}};
+  j["contact_loads"] = loads;
   std::ofstream out(file);
   if (!out) throw DataError(fmt::format("{}: cannot write the summary", file.string()));
   out << j.dump(2) << "\n";
@@ -653,6 +876,17 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   for (const auto& [surface, mm] : s.freeExcursionX)
     out << fmt::format("  free {} moved from {:+.3f} to {:+.3f} m along x\n", surface, mm.first,
                        mm.second);
+  if (!s.contactLoads.empty()) {
+    out << "  robot contact loads (normal force, N: planned by the QP / simulated):\n";
+    for (const auto& [name, l] : s.contactLoads) {
+      out << fmt::format("    {:<18} {:6.2f} s  mean {:6.1f} / {:6.1f}  max {:6.1f} / {:6.1f}",
+                         name, l.seconds, l.plannedMean, l.simMean, l.plannedMax, l.simMax);
+      if (l.heldSeconds > 0)
+        out << fmt::format("  holding an object {:.2f} s: mean {:.1f} / {:.1f}", l.heldSeconds,
+                           l.plannedMeanHeld, l.simMeanHeld);
+      out << "\n";
+    }
+  }
   for (const auto& e : s.events) out << "  event: " << e << "\n";
   for (const auto& f : s.snapshots) out << "  snapshot: " << f << "\n";
 }

@@ -104,7 +104,8 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   for (const ConfigNode& c : root["contacts"].elements()) s->addContact(c);
 
   const ConfigNode sim = root["sim"];
-  sim.checkKeys({"backend", "dt", "ground_friction", "feedforward", "solver_iterations", "servo"});
+  sim.checkKeys(
+      {"backend", "dt", "ground_friction", "feedforward", "solver_iterations", "servo", "grip"});
   s->sim_.backend = sim.getChoice("backend", {"bullet", "ode"}, "bullet");
   s->sim_.dt = sim.getPositive("dt", 0.001);
   s->sim_.groundFriction = sim.getPositive("ground_friction", 0.8);
@@ -115,6 +116,12 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   s->sim_.servoSaturation = servo.getPositive("saturation", s->sim_.servoSaturation);
   for (const std::string& pattern : servo["joints"].keys())
     s->sim_.servoJoints.emplace_back(pattern, servo["joints"].getPositive(pattern));
+  const ConfigNode grip = sim["grip"];
+  grip.checkKeys({"stiffness", "damping", "angular_stiffness", "angular_damping"});
+  s->sim_.gripStiffness = grip.getNonNegative("stiffness", 0.0);
+  s->sim_.gripDamping = grip.getNonNegative("damping", 0.0);
+  s->sim_.gripAngularStiffness = grip.getNonNegative("angular_stiffness", 0.0);
+  s->sim_.gripAngularDamping = grip.getNonNegative("angular_damping", 0.0);
 
   s->loadController(root["controller"]);
   const double ratio = s->controller_->options().dt / s->sim_.dt;
@@ -143,7 +150,7 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   }
 
   for (const ConfigNode& g : root["goals"].elements()) {
-    g.checkKeys({"reach", "holding", "on"});
+    g.checkKeys({"reach", "holding", "on", "lifted", "opened"});
     Goal goal;
     if (g.has("reach")) {
       const ConfigNode r = g["reach"];
@@ -179,8 +186,58 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
             fmt::format("entity '{}' has no surface '{}'", goal.surfaceEntity, goal.surface));
       goal.tolerance = o.getPositive("tolerance", 0.03);
       goal.text = fmt::format("{} ends on {}/{}", goal.entity, goal.surfaceEntity, goal.surface);
+    } else if (g.has("lifted")) {
+      // Lifted off a surface (not dropped, not left on it), judged like `on` on the
+      // simulated state; it does not make the object "held" from the start, since it is
+      // picked up from where it lies.
+      const ConfigNode l = g["lifted"];
+      l.checkKeys({"object", "above", "height", "by", "at", "tolerance"});
+      goal.kind = Goal::Kind::Lifted;
+      const int oe = configEntity(l, s->world_, "object");
+      goal.entity = l.get<std::string>("object");
+      if (!s->world_.entity(oe).model().findSurface("Bottom"))
+        l["object"].fail(fmt::format("object '{}' has no 'Bottom' surface", goal.entity));
+      std::tie(goal.surfaceEntity, goal.surface) = splitRef(l.required("above"));
+      const int se = s->world_.findEntity(goal.surfaceEntity).value_or(-1);
+      if (se < 0) l["above"].fail(fmt::format("unknown entity '{}'", goal.surfaceEntity));
+      if (!s->world_.entity(se).model().findSurface(goal.surface))
+        l["above"].fail(
+            fmt::format("entity '{}' has no surface '{}'", goal.surfaceEntity, goal.surface));
+      goal.height = l.getPositive("height", 0.05);
+      goal.tolerance = l.getPositive("tolerance", 0.05);
+      if (l.has("by") != l.has("at"))
+        l.fail("'by' (a robot surface) and 'at' (the object's) go together");
+      if (l.has("by")) {
+        goal.gripper = l.get<std::string>("by");
+        goal.grip = l.get<std::string>("at");
+        if (!s->world_.entity(s->robot_).model().findSurface(goal.gripper))
+          l["by"].fail(fmt::format("the robot has no surface '{}'", goal.gripper));
+        if (!s->world_.entity(oe).model().findSurface(goal.grip))
+          l["at"].fail(fmt::format("object '{}' has no surface '{}'", goal.entity, goal.grip));
+      }
+      goal.text = fmt::format("{} lifted {:.0f} cm above {}/{}", goal.entity, 100 * goal.height,
+                              goal.surfaceEntity, goal.surface);
+      if (!goal.gripper.empty())
+        goal.text +=
+            fmt::format(" in {} (at {} within {} m)", goal.gripper, goal.grip, goal.tolerance);
+    } else if (g.has("opened")) {
+      // An articulated object (a door) opened on its joint, judged on the simulated joint
+      // angle: the largest it reached, since a door on a spring closes again once released.
+      const ConfigNode o = g["opened"];
+      o.checkKeys({"object", "joint", "angle"});
+      goal.kind = Goal::Kind::Opened;
+      const int oe = configEntity(o, s->world_, "object");
+      goal.entity = o.get<std::string>("object");
+      const Model& om = s->world_.entity(oe).model();
+      if (s->world_.entity(oe).kind() != EntityKind::Articulated || om.nv() < 1)
+        o["object"].fail(fmt::format("'{}' is not an articulated object (a door)", goal.entity));
+      goal.joint = o.get<std::string>("joint", om.dofName(om.firstActuatedDof()));
+      if (!om.findJoint(goal.joint))
+        o["joint"].fail(fmt::format("object '{}' has no joint '{}'", goal.entity, goal.joint));
+      goal.angle = o.getPositive("angle");
+      goal.text = fmt::format("{} opened to {} rad on {}", goal.entity, goal.angle, goal.joint);
     } else {
-      g.fail("expected one of reach, holding, on");
+      g.fail("expected one of reach, holding, on, lifted, opened");
     }
     s->goals_.push_back(goal);
   }
@@ -308,7 +365,7 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
     model = std::make_shared<const Model>(makeBag(name, p));
   } else if (kind == "door") {
     allow({"width", "height", "thickness", "mass", "handle_height", "handle_inset", "hinge",
-           "stiffness", "damping", "rest", "max_opening"});
+           "stiffness", "damping", "rest", "max_opening", "handle_side"});
     DoorParams p;
     p.width = n.getPositive("width", p.width);
     p.height = n.getPositive("height", p.height);
@@ -317,6 +374,7 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
     p.handleHeight = n.getPositive("handle_height", p.handleHeight);
     p.handleInset = n.getPositive("handle_inset", p.handleInset);
     p.hingeOnLeft = n.getChoice("hinge", {"left", "right"}, "left") == "left";
+    p.gripFromFreeEdge = n.getChoice("handle_side", {"hinge", "free_edge"}, "hinge") == "free_edge";
     p.maxOpening = n.getPositive("max_opening", p.maxOpening);
     p.rgba = colour(n, p.rgba);
     ek = EntityKind::Articulated;

@@ -255,6 +255,7 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
                        : e.pair == ContactPair::ObjectEnvironment ? "[0.3, 0.3, 1, 1, 1, 0]"
                                                                   : "[0, 0, 1, 1, 1, 0]";
     if (e.pair == ContactPair::ObjectEnvironment) {
+      reestimateObject(world_.entityId(e.object));
       addTask(
           fmt::format("type: surface_transform\nname: approach_{0}\nentity: {0}\nsurface: "
                       "{1}\ntarget_entity: {2}\n"
@@ -560,6 +561,7 @@ Eigen::Vector2d RetargetingFsm::humanComOffsetReference() const {
 void RetargetingFsm::update(double dt) {
   time_ += dt;
   if (!failure_.empty()) return;
+
   if (!finished_) {
     if (mode_ == Mode::Tracking) {
       while (mode_ == Mode::Tracking && nextEvent_ < events_.events.size() &&
@@ -652,6 +654,25 @@ void RetargetingFsm::update(double dt) {
     com->setTarget(commanded, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
 }
 
+void RetargetingFsm::reestimateObject(int object) {
+  if (!estimate_) return;
+  Entity& o = world_.entity(object);
+  Eigen::VectorXd& q = estQ_;
+  Eigen::VectorXd& v = estV_;
+  if (!estimate_(object, q, v) || q.size() != o.q().size() || v.size() != o.v().size()) return;
+  const double moved = (q.head<3>() - o.q().head<3>()).norm();
+  o.setState(q, v);
+  for (int i = 0; i < static_cast<int>(world_.contacts().size()); ++i) {
+    const Contact& c = world_.contact(i);
+    if (c.entityB != object || c.entityA != robot_) continue;
+    world_.relatchContact(i);
+    if (opt_.gripDepth > 0 && c.kind == ContactKind::Unilateral && c.minNormalForce > 0)
+      world_.shiftContactAnchor(i, Eigen::Vector3d(0, 0, opt_.gripDepth));
+  }
+  world_.updateDynamics();
+  log(fmt::format("{} re-estimated: {:.1f} mm from the controller's own", o.name(), 1000 * moved));
+}
+
 std::pair<double, double> RetargetingFsm::freeExcursionX(const std::string& surface) const {
   auto it = excursion_.find(surface);
   return it == excursion_.end() ? std::pair<double, double>{0, 0} : it->second;
@@ -712,6 +733,7 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
   o.friction = n.getPositive("friction", o.friction);
   o.gripForce = n.getNonNegative("grip_force", o.gripForce);
   o.gripDepth = n.getNonNegative("grip_depth", o.gripDepth);
+
   o.settleTime = n.getNonNegative("settle_time", o.settleTime);
 
   auto source = registry.createMocapSource(n.required("source"));

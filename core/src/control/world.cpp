@@ -41,6 +41,19 @@ int World::entityId(std::string_view name) const {
   throw Error(fmt::format("no entity named '{}' (entities: {})", name, names(entities_)));
 }
 
+namespace {
+
+// A's surface frame in B's body frame at the current states.
+SE3 latchedAnchor(Entity& A, int frameA, Entity& B, int bodyB) {
+  forwardKinematics(A.model(), A.data(), A.q());
+  forwardKinematics(B.model(), B.data(), B.q());
+  const Model& ma = A.model();
+  const SE3 oMa = A.data().bodyPlacement(ma.frame(frameA).body) * ma.frame(frameA).placement;
+  return B.data().bodyPlacement(bodyB).inverse() * oMa;
+}
+
+}  // namespace
+
 int World::addContact(const ContactSpec& spec) {
   Contact c;
   c.entityA = entityId(spec.entityA);
@@ -77,11 +90,7 @@ int World::addContact(const ContactSpec& spec) {
   // Latch the anchor from the current state: the contact holds A where it is now.
   Entity& A = entity(c.entityA);
   Entity& B = entity(c.entityB);
-  forwardKinematics(A.model(), A.data(), A.q());
-  forwardKinematics(B.model(), B.data(), B.q());
-  const SE3 oMa = A.data().bodyPlacement(ma.frame(ma.surface(*sa).frame).body) *
-                  ma.frame(ma.surface(*sa).frame).placement;
-  c.anchor = B.data().bodyPlacement(c.bodyB).inverse() * oMa;
+  c.anchor = latchedAnchor(A, ma.surface(*sa).frame, B, c.bodyB);
 
   ContactKinematics k;
   const int ng = c.numGenerators();
@@ -125,6 +134,12 @@ std::optional<int> World::findContact(std::string_view name) const {
 void World::shiftContactAnchor(int i, const Eigen::Vector3d& offset) {
   Contact& c = contacts_[static_cast<std::size_t>(i)];
   c.anchor = c.anchor * SE3(Eigen::Matrix3d::Identity(), offset);
+}
+
+void World::relatchContact(int i) {
+  Contact& c = contacts_[static_cast<std::size_t>(i)];
+  Entity& A = entity(c.entityA);
+  c.anchor = latchedAnchor(A, A.model().surface(c.surfaceA).frame, entity(c.entityB), c.bodyB);
 }
 
 void World::setContactMinNormalForce(int i, double force) {

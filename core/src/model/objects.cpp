@@ -142,9 +142,10 @@ Model makeDoor(const std::string& name, const DoorParams& p) {
   handle.link = leaf;
   handle.shape = Surface::Shape::Points;
   handle.points = {{0.04, 0.0, 0.0}, {-0.04, 0.0, 0.0}, {0.04, 0.008, 0.0}, {-0.04, 0.008, 0.0}};
-  // Normal towards the hinge side, where a hand wraps the bar from; x along the bar.
-  const Eigen::Vector3d towardHinge(0, -side, 0);
-  b.addSurface(handle, faceFrame(barCentre + r * towardHinge, towardHinge, Eigen::Vector3d::UnitZ()));
+  // Normal towards the side a hand wraps the bar from (the hinge's unless asked otherwise);
+  // x along the bar.
+  const Eigen::Vector3d towardGrip(0, p.gripFromFreeEdge ? side : -side, 0);
+  b.addSurface(handle, faceFrame(barCentre + r * towardGrip, towardGrip, Eigen::Vector3d::UnitZ()));
   b.addSurface(planar("Panel", leaf, p.width * 0.8, p.height * 0.8),
                faceFrame(leafCentre - Eigen::Vector3d(p.thickness / 2, 0, 0), -Eigen::Vector3d::UnitX(),
                          Eigen::Vector3d::UnitY()));

@@ -110,6 +110,12 @@ class RetargetingFsm {
   /// measured force above `approach.touch_force` makes it: a heavy box sagging in the hands
   /// reaches the table before the controller's own model says so.
   void setTouchSensor(std::function<double(int, int)> sensor) { touch_ = std::move(sensor); }
+  /// An object pose estimator (vision, mocap, or the simulator): fills the measured q and v
+  /// of a world entity, false when it has none. Before an object is set down, its pose in
+  /// the controller is re-estimated and the grasps re-latched: an object that slipped in
+  /// the hands while carried is placed where it really is.
+  using ObjectEstimator = std::function<bool(int, Eigen::VectorXd&, Eigen::VectorXd&)>;
+  void setObjectEstimator(ObjectEstimator estimator) { estimate_ = std::move(estimator); }
   /// The current CoM reference (world).
   const Eigen::Vector3d& comReference() const { return comRef_; }
   /// Most backward and forward x reached by a robot surface while it was free (E2), relative
@@ -173,6 +179,9 @@ class RetargetingFsm {
   std::vector<FsmPhase> phases_;
   mutable std::vector<Eigen::Vector2d> pts_, hull_;
   std::function<double(int, int)> touch_;
+  ObjectEstimator estimate_;
+  Eigen::VectorXd estQ_, estV_;
+  void reestimateObject(int object);
 };
 
 /// Loads the `demonstration:` section of a scenario (source, events, retargeting map,

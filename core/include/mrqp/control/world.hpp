@@ -38,6 +38,9 @@ class World {
   /// constraint then draws A there (e.g. a few mm into an object, so that position-
   /// controlled hands squeeze it).
   void shiftContactAnchor(int i, const Eigen::Vector3d& offset);
+  /// Latches the anchor of contact `i` again from the current states (after an entity's
+  /// state was re-estimated: the contact then holds A where it now is).
+  void relatchContact(int i);
   /// Changes the least normal force of contact `i` (a topology change: rows may appear).
   void setContactMinNormalForce(int i, double force);
   /// Whether a contact takes part in the QP (both entities in it, or fixed).

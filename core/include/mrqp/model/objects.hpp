@@ -41,6 +41,10 @@ struct DoorParams {
   double handleHeight = 1.0;                           ///< Above the floor (m).
   double handleInset = 0.1;                            ///< From the leaf's free edge (m).
   bool hingeOnLeft = true;
+  /// Where `Handle` is: on the bar's hinge side (the default), or on its free-edge side,
+  /// normal towards the free edge, as in demos/door_open.scene.yaml: a palm there pushes
+  /// towards the hinge and fingers curled behind the bar pull the leaf open.
+  bool gripFromFreeEdge = false;
   double maxOpening = 1.8;                             ///< Hinge range [0, maxOpening] (rad).
   Eigen::Vector4d rgba{0.85, 0.80, 0.70, 1.0};
 };

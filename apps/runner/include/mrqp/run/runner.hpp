@@ -71,6 +71,18 @@ struct RunSummary {
   /// Free excursion along x of each robot surface that left its support (Fig. 7): (min, max).
   std::map<std::string, std::pair<double, double>> freeExcursionX;
   double demoTime = 0;  ///< Demonstration time reached.
+  /// Normal load of each robot contact over the run, by contact name ("LeftHand/table"): what
+  /// the QP planned and what the simulator measured between that surface's link and the
+  /// other entity. A support the QP plans but leaves unloaded is no support at all, so the
+  /// load is also kept for the ticks in which the robot holds an object.
+  struct ContactLoad {
+    double seconds = 0;                           ///< Time the contact existed (s).
+    double plannedMean = 0, plannedMax = 0;       ///< QP normal force on the robot (N).
+    double simMean = 0, simMax = 0;               ///< Simulated normal force on the link (N).
+    double heldSeconds = 0;                       ///< Of `seconds`, while holding an object.
+    double plannedMeanHeld = 0, simMeanHeld = 0;  ///< Means over those ticks (N).
+  };
+  std::map<std::string, ContactLoad> contactLoads;
 };
 
 /// Runs `scenario` in its simulator. Never throws for a failing scenario (the summary says);

@@ -27,6 +27,13 @@ struct SimSettings {
   double servoSaturation = 0.004;
   /// Per-joint saturation by glob pattern (e.g. "*WRIST*": 0.05 for compliant wrists).
   std::vector<std::pair<std::string, double>> servoJoints;
+  /// Closed grippers (YAML `sim.grip:`): the simulators have no gripper mechanism, so a
+  /// grasp contact the controller makes (a robot point-set surface on an object, which the
+  /// QP lets pull) is held in the simulator by a spring-damper between the two bodies,
+  /// latched where they are when it is made and let go when the contact is removed.
+  /// A stiffness of 0 (the default) leaves grasps to the simulated geometry alone.
+  double gripStiffness = 0, gripDamping = 0;                // N/m, N s/m
+  double gripAngularStiffness = 0, gripAngularDamping = 0;  // N m/rad, N m s/rad
 };
 
 /// A force pushed on a body during the run (YAML `disturbances:`), to test falls.
@@ -38,12 +45,22 @@ struct Disturbance {
 
 /// A condition checked at the end of the run (YAML `goals:`).
 struct Goal {
-  enum class Kind { Reach, Holding, ObjectOn };
+  enum class Kind { Reach, Holding, ObjectOn, Lifted, Opened };
   Kind kind = Kind::Reach;
-  std::string entity, frame;  ///< Reach: entity and frame; Holding/ObjectOn: object.
+  std::string entity, frame;  ///< Reach: entity and frame; Holding/ObjectOn/Lifted: object.
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
-  std::string surfaceEntity, surface;  ///< ObjectOn: where the object must rest.
+  /// ObjectOn: where the object must rest; Lifted: the surface it must be lifted above.
+  std::string surfaceEntity, surface;
   double tolerance = 0.01;
+  /// Lifted: least height (m) of the object's Bottom above the plane of `surface`, and,
+  /// when `gripper` is set, the robot surface that must be within `tolerance` of the
+  /// object's surface `grip` (it is held there, not left lying on something else).
+  double height = 0;
+  std::string gripper, grip;
+  /// Opened: least angle (rad) the articulated object's `joint` must reach in the simulator
+  /// at some time of the run (a spring-loaded door swings shut once let go).
+  double angle = 0;
+  std::string joint;
   std::string text;  ///< For the summary.
 };
 
