@@ -18,22 +18,37 @@ struct RunCommandOptions {
   std::string backend;
   bool quiet = false, noSnapshots = false;
   double dumpQpAt = -1;
+  bool live = false;
+  std::string liveUrl, liveChannel = "MRQP_MOCAP";
 };
 
 int run(const RunCommandOptions& o) {
   std::vector<std::string> set = o.set;
   if (!o.backend.empty()) set.push_back("sim.backend=" + o.backend);
+  if (o.live) {
+    // The demonstration's frames from LCM (e.g. `mrqp mocap-play demos/box_lift.bvh`); the
+    // events and the retargeting map stay those of the config.
+    std::string source = "demonstration.source={type: lcm, channel: '" + o.liveChannel + "'";
+    if (!o.liveUrl.empty()) source += ", url: '" + o.liveUrl + "'";
+    set.push_back(source + "}");
+    if (!o.quiet)
+      std::cout << fmt::format("live: waiting for mocap frames on channel {} ({})\n", o.liveChannel,
+                               o.liveUrl.empty() ? "LCM_DEFAULT_URL or LCM's default" : o.liveUrl);
+  }
   auto scenario = loadScenario(o.config, set);
-  const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario->name() : std::filesystem::path(o.out);
+  const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario->name()
+                                                  : std::filesystem::path(o.out);
   RunOptions ro;
   ro.out = out;
   ro.log = o.quiet ? nullptr : &std::cout;
   ro.snapshots = !o.noSnapshots;
   if (o.dumpQpAt >= 0) ro.dumpQpAt = o.dumpQpAt;
   if (!o.quiet)
-    std::cout << fmt::format("running '{}' for {:.2f} s with {} (controller {:.1f} ms, physics {:.1f} ms), output in {}\n",
-                             scenario->name(), scenario->duration(), scenario->sim().backend,
-                             1000 * scenario->controller().options().dt, 1000 * scenario->sim().dt, out.string());
+    std::cout << fmt::format(
+        "running '{}' for {:.2f} s with {} (controller {:.1f} ms, physics {:.1f} ms), output in "
+        "{}\n",
+        scenario->name(), scenario->duration(), scenario->sim().backend,
+        1000 * scenario->controller().options().dt, 1000 * scenario->sim().dt, out.string());
   const RunSummary summary = runScenario(*scenario, ro);
   writeSummary(out / "summary.json", summary);
   printSummary(std::cout, summary);
@@ -43,12 +58,27 @@ int run(const RunCommandOptions& o) {
 
 void addRunCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<RunCommandOptions>();
-  CLI::App* cmd = app.add_subcommand("run", "Run a scenario (configs/*.yaml) in closed loop with a physics simulator");
-  cmd->add_option("config", o->config, "Scenario YAML (e.g. configs/stand.yaml)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--set", o->set, "Override a config key, e.g. --set sim.backend=ode --set objects.box.mass=8 (repeatable)");
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run a scenario (configs/*.yaml) in closed loop with a physics simulator");
+  cmd->add_option("config", o->config, "Scenario YAML (e.g. configs/stand.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option(
+      "--set", o->set,
+      "Override a config key, e.g. --set sim.backend=ode --set objects.box.mass=8 (repeatable)");
   cmd->add_option("--out", o->out, "Output folder (default out/<scenario>)");
-  cmd->add_option("--backend", o->backend, "Shorthand for --set sim.backend=...")->check(CLI::IsMember({"bullet", "ode"}));
-  cmd->add_option("--dump-qp", o->dumpQpAt, "Also write the QP of the tick at this time (s) to --out (a failing QP is always written)");
+  cmd->add_option("--backend", o->backend, "Shorthand for --set sim.backend=...")
+      ->check(CLI::IsMember({"bullet", "ode"}));
+  cmd->add_option(
+      "--dump-qp", o->dumpQpAt,
+      "Also write the QP of the tick at this time (s) to --out (a failing QP is always written)");
+  cmd->add_flag(
+      "--live", o->live,
+      "Take the demonstration's frames from LCM (mrqp mocap-play, or a live mocap system) "
+      "instead of the config's file");
+  cmd->add_option("--live-url", o->liveUrl, "LCM URL for --live (default: LCM_DEFAULT_URL)");
+  cmd->add_option("--live-channel", o->liveChannel, "Channel of the mocap frames for --live")
+      ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "No progress or summary text");
   cmd->add_flag("--no-snapshots", o->noSnapshots, "Skip rendering PNG snapshots");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });

@@ -41,3 +41,7 @@ endforeach()
 # Each test gets 60 s (mrqp_add_test gives 600): this file runs after gtest's discovered
 # list and sets the property on every test of test_lcm.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/ctest_timeouts.cmake)
+
+# mrqp run --live against mrqp mocap-play (two processes over UDP multicast).
+mrqp_add_test(test_live test_live.cpp LIBS mrqp_lcm nlohmann_json::nlohmann_json)
+add_dependencies(test_live mrqp mrqp_plugin_mocap_lcm)

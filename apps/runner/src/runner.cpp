@@ -641,6 +641,9 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   if (!failed) render(sum.simulatedTime);
   if (fsm) {
     sum.demoTime = fsm->demoTime();
+    sum.live = fsm->isLive();
+    sum.liveStats = fsm->liveStats();
+    sum.liveWaitTicks = fsm->liveWaitTicks();
     for (const FsmPhase& p : fsm->phases()) {
       RunSummary::Phase ph{p.name, p.start, p.end, {}};
       for (const auto& l : p.tracking)
@@ -822,6 +825,12 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   for (const auto& [surface, mm] : s.freeExcursionX)
     ex[surface] = {{"min_x_m", mm.first}, {"max_x_m", mm.second}};
   j["free_excursion_x"] = ex;
+  if (s.live) {
+    const MocapStreamStats& m = s.liveStats;
+    j["live_mocap"] = {{"received", m.received}, {"delivered", m.delivered}, {"duplicates", m.duplicates},
+                       {"reordered", m.reordered}, {"late", m.late}, {"missing", m.missing},
+                       {"malformed", m.malformed}, {"wait_ticks", s.liveWaitTicks}};
+  }
   json loads = json::object();
   for (const auto& [name, l] : s.contactLoads)
     loads[name] = {{"seconds", l.seconds},
@@ -872,6 +881,13 @@ void printSummary(std::ostream& out, const RunSummary& s) {
         links += fmt::format("  {} {:.3f}/{:.3f}", surface, e.first, e.second);
       out << fmt::format("    [{:6.2f}, {:6.2f}] s {}:{}\n", p.start, p.end, p.name, links);
     }
+  }
+  if (s.live) {
+    const MocapStreamStats& m = s.liveStats;
+    out << fmt::format("  live mocap: {} frames received, {} delivered, {} duplicates, {} reordered, {} late, "
+                       "{} missing, {} malformed; waited for frames {} ticks\n",
+                       m.received, m.delivered, m.duplicates, m.reordered, m.late, m.missing, m.malformed,
+                       s.liveWaitTicks);
   }
   for (const auto& [surface, mm] : s.freeExcursionX)
     out << fmt::format("  free {} moved from {:+.3f} to {:+.3f} m along x\n", surface, mm.first,

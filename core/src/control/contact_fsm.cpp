@@ -63,6 +63,15 @@ void RetargetingFsm::erase(std::vector<std::string>& v, const std::string& s) {
   v.erase(std::remove(v.begin(), v.end(), s), v.end());
 }
 
+double RetargetingFsm::springTorque(int entity) const {
+  const Entity& o = world_.entity(entity);
+  double torque = 0;
+  for (const JointSpring& sp : o.springs())
+    torque +=
+        std::abs(sp.stiffness * (o.q()[o.model().body(o.model().dofBody(sp.dof)).idxQ] - sp.rest));
+  return torque;
+}
+
 Task& RetargetingFsm::addTask(const std::string& yaml) {
   return qp_.addTask(registry_.createTask(ConfigNode::loadString(yaml, "<retargeting>"),
                                           ControlContext{&world_, qp_.options()}));
@@ -244,6 +253,12 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
     if (current_->pair == ContactPair::RobotEnvironment) current_->surface = secondSurface;
   }
   if (e.isMake()) {
+    // An articulated object let go of earlier is planned again once grasped.
+    if (world_.entity(secondId).kind() == EntityKind::Articulated &&
+        !world_.entity(secondId).inQp() && qp_.options().mode == ControllerMode::MultiRobot) {
+      world_.entity(secondId).setInQp(true);
+      world_.touch();
+    }
     mode_ = Mode::Adding;
     stateName_ = fmt::format("adding {}/{}:{}", e.firstSurface(), second, secondSurface);
     // Onto the environment (floor, table) anywhere within the surface will do: only the gap
@@ -279,6 +294,11 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
           "{2}\n"
           "target_surface: {3}\nweight: {4}\nstiffness: {5}\ndimensions: {6}\n",
           e.link, r, second, secondSurface, opt_.approachWeight, stiffness, dims));
+      if (e.pair == ContactPair::RobotEnvironment && opt_.approachHoldWeight > 0)
+        addTask(fmt::format(
+            "type: transform\nname: hold_{0}\nentity: {1}\nframe: {0}\ncomponents: position\n"
+            "dimensions: [1, 1, 0, 0, 0, 0]\nweight: {2}\nstiffness: {3}\n",
+            e.link, r, opt_.approachHoldWeight, stiffness));
     }
     closing_ = opt_.approachStandoff <= 0;
     if (!closing_)
@@ -306,6 +326,20 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
   supportPolygonOf(remaining, hull_);
   comOverride_ = polygonCentroid(hull_);
   if (removalRobotOnly_) rebuildComTask();
+  if (e.pair == ContactPair::RobotObject && springTorque(secondId) > opt_.removalUnloadTorque) {
+    // The spring's load is on the grasp: close the object in on its rest first.
+    const Entity& o = world_.entity(secondId);
+    std::string joints;
+    for (const JointSpring& sp : o.springs())
+      joints +=
+          fmt::format("{}{}: {}", joints.empty() ? "" : ", ", o.model().dofName(sp.dof), sp.rest);
+    addTask(
+        fmt::format("type: posture\nname: unload_{}\nentity: {}\njoints: {{{}}}\nweight: "
+                    "{}\nstiffness: {}\n",
+                    second, second, joints, opt_.removalUnloadWeight, opt_.removalUnloadStiffness));
+    log(fmt::format("{}: easing {} back (spring torque {:.1f} N m)", e.describe(), second,
+                    springTorque(secondId)));
+  }
   stateName_ = fmt::format("removing {}/{}", e.link, second);
   log(fmt::format("{}: pause, move the {} CoM over {{{}}}", e.describe(),
                   removalRobotOnly_ ? "robot's" : "multi-robot", fmt::join(remaining, ", ")));
@@ -396,13 +430,20 @@ void RetargetingFsm::stepEvent() {
   Eigen::Vector3d vel;
   const Eigen::Vector3d c = comNow(comEntities(removalRobotOnly_), &vel);
   const double margin = polygonMargin(hull_, c.head<2>());
+  const int held = e.pair == ContactPair::RobotObject ? world_.entityId(e.object) : -1;
+  const bool unloaded = held < 0 || !qp_.findTask("unload_" + e.object) ||
+                        springTorque(held) <= opt_.removalUnloadTorque;
   if (margin >= std::min(opt_.removalMargin, 0.5 * polygonMargin(hull_, polygonCentroid(hull_))) &&
-      vel.head<2>().norm() < opt_.removalSpeed) {
+      vel.head<2>().norm() < opt_.removalSpeed && unloaded) {
+    qp_.removeTask("unload_" + e.object);
     finishEvent();
   } else if (elapsed > opt_.removalTimeout) {
     failure_ = fmt::format(
         "{}: the CoM did not reach the next support polygon in {:.1f} s (margin {:.1f} mm)",
         e.describe(), opt_.removalTimeout, 1000 * margin);
+    if (!unloaded)
+      failure_ += fmt::format(", or {} was not eased back (spring torque {:.1f} N m)", e.object,
+                              springTorque(held));
   }
 }
 
@@ -425,6 +466,7 @@ void RetargetingFsm::finishEvent() {
   if (e.isMake()) {
     qp_.removeTask("approach_" + (e.pair == ContactPair::ObjectEnvironment ? e.object : e.link));
     qp_.removeTask("align_" + e.link);
+    qp_.removeTask("hold_" + e.link);
     // Grasps are planned with margin: a lower friction than the real one, and, once two
     // robot surfaces hold the object (one alone has nothing to squeeze against), a least grip.
     world_.addContact(
@@ -502,6 +544,16 @@ void RetargetingFsm::finishEvent() {
       if (!stillHeld)
         comObjects_.erase(std::remove(comObjects_.begin(), comObjects_.end(), b),
                           comObjects_.end());
+      // A released articulated object (a door) leaves the plan where it is: nothing acts on
+      // it there any more, and its spring would swing the planned leaf, and the retreat's
+      // target on its handle, away from the real one.
+      if (!stillHeld && world_.entity(b).kind() == EntityKind::Articulated &&
+          world_.entity(b).inQp()) {
+        Entity& o = world_.entity(b);
+        o.assignState(o.q(), Eigen::VectorXd::Zero(o.nv()));
+        o.setInQp(false);
+        world_.touch();
+      }
     }
     comOverride_.reset();
     if (removalRobotOnly_ || e.pair == ContactPair::RobotObject) {
@@ -558,9 +610,35 @@ Eigen::Vector2d RetargetingFsm::humanComOffsetReference() const {
   return psi;
 }
 
+void RetargetingFsm::setLiveSource(std::unique_ptr<MocapSource> source, double startTime) {
+  live_ = std::move(source);
+  liveT0_ = startTime;
+  motion_.reserve(1 << 14);
+}
+
+MocapStreamStats RetargetingFsm::liveStats() const {
+  return live_ ? live_->stats() : MocapStreamStats{};
+}
+
+void RetargetingFsm::pollLive(double dt) {
+  bool any = false;
+  while (auto f = live_->next(0.0)) {
+    f->time -= liveT0_;  // the demonstration starts at 0, like a file's
+    any = motion_.append(*f) || any;
+  }
+  liveSilent_ = any ? 0.0 : liveSilent_ + dt;
+  if (!live_->finished() && liveSilent_ > opt_.liveTimeout)
+    failure_ = fmt::format("live mocap '{}': no frame for {:.1f} s (demo time {:.2f} s)",
+                           live_->info().name, liveSilent_, demoTime_);
+}
+
 void RetargetingFsm::update(double dt) {
   time_ += dt;
   if (!failure_.empty()) return;
+  if (live_) {
+    pollLive(dt);
+    if (!failure_.empty()) return;
+  }
 
   if (!finished_) {
     if (mode_ == Mode::Tracking) {
@@ -569,8 +647,11 @@ void RetargetingFsm::update(double dt) {
              failure_.empty())
         beginEvent(events_.events[nextEvent_]);
       if (mode_ == Mode::Tracking) {
+        if (live_ && demoTime_ + dt * opt_.speed > motion_.duration() && !live_->finished())
+          ++liveWaits_;  // the stream is behind: hold the last frame received
         demoTime_ = std::min(demoTime_ + dt * opt_.speed, motion_.duration());
-        if (demoTime_ >= motion_.duration() && nextEvent_ >= events_.events.size()) {
+        if (demoTime_ >= motion_.duration() && nextEvent_ >= events_.events.size() &&
+            (!live_ || live_->finished())) {
           afterEnd_ += dt;
           if (afterEnd_ >= opt_.settleTime) {
             finished_ = true;
@@ -686,7 +767,8 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
                                                 MultiRobotQp& controller, PluginRegistry& registry,
                                                 int robot) {
   n.checkKeys({"source", "events", "retargeting", "speed", "com_reference", "com", "tracking",
-               "approach", "removal", "friction", "grip_force", "grip_depth", "settle_time"});
+               "approach", "removal", "friction", "grip_force", "grip_depth", "settle_time",
+               "live_timeout"});
   FsmOptions o;
   o.speed = n.getPositive("speed", 1.0);
   o.comReference =
@@ -714,7 +796,8 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
     o.trackWeights[s] = tr["weights"].getNonNegative(s);
   const ConfigNode ap = n["approach"];
   ap.checkKeys({"weight", "stiffness", "tolerance", "slide_tolerance", "angle_tolerance", "timeout",
-                "standoff", "environment_stiffness", "touch_force"});
+                "standoff", "environment_stiffness", "touch_force", "hold_weight"});
+  o.approachHoldWeight = ap.getNonNegative("hold_weight", o.approachHoldWeight);
   o.approachTouchForce = ap.getPositive("touch_force", o.approachTouchForce);
   o.approachEnvironmentStiffness =
       ap.get<double>("environment_stiffness", o.approachEnvironmentStiffness);
@@ -726,7 +809,11 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
   o.approachSlideTolerance = ap.getPositive("slide_tolerance", o.approachSlideTolerance);
   o.approachTimeout = ap.getPositive("timeout", o.approachTimeout);
   const ConfigNode rm = n["removal"];
-  rm.checkKeys({"margin", "speed", "timeout"});
+  rm.checkKeys(
+      {"margin", "speed", "timeout", "unload_torque", "unload_weight", "unload_stiffness"});
+  o.removalUnloadTorque = rm.getNonNegative("unload_torque", o.removalUnloadTorque);
+  o.removalUnloadWeight = rm.getNonNegative("unload_weight", o.removalUnloadWeight);
+  o.removalUnloadStiffness = rm.getNonNegative("unload_stiffness", o.removalUnloadStiffness);
   o.removalMargin = rm.getNonNegative("margin", o.removalMargin);
   o.removalSpeed = rm.getPositive("speed", o.removalSpeed);
   o.removalTimeout = rm.getPositive("timeout", o.removalTimeout);
@@ -736,8 +823,23 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
 
   o.settleTime = n.getNonNegative("settle_time", o.settleTime);
 
+  o.liveTimeout = n.getPositive("live_timeout", o.liveTimeout);
   auto source = registry.createMocapSource(n.required("source"));
-  HumanMotion motion = readAll(*source);
+  HumanMotion motion;
+  double liveStart = 0;
+  if (source->isLive()) {
+    // The calibration needs a first frame: wait for the sender.
+    auto first = source->next(o.liveTimeout);
+    if (!first)
+      n["source"].fail(
+          fmt::format("live mocap '{}': no frame within {:.0f} s (is the sender running?)",
+                      source->info().name, o.liveTimeout));
+    liveStart = first->time;
+    first->time = 0;
+    motion = HumanMotion(source->info().name, source->info().frameRate, {*first});
+  } else {
+    motion = readAll(*source);
+  }
   ContactEventFile events;
   try {
     events = loadContactEventFile(n.resolvePath(n.get<std::string>("events")));
@@ -757,8 +859,10 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
         throw ConfigError(fmt::format("{}: the scenario has no entity '{}' (add it under objects:)",
                                       e.location, ent));
   }
-  return std::make_unique<RetargetingFsm>(world, controller, registry, robot, std::move(motion),
-                                          std::move(events), std::move(map), o);
+  auto fsm = std::make_unique<RetargetingFsm>(world, controller, registry, robot, std::move(motion),
+                                              std::move(events), std::move(map), o);
+  if (source->isLive()) fsm->setLiveSource(std::move(source), liveStart);
+  return fsm;
 }
 
 }  // namespace mrqp

@@ -138,6 +138,13 @@ HumanMotion::HumanMotion(std::string name, double frameRate, std::vector<HumanFr
   }
 }
 
+bool HumanMotion::append(const HumanFrame& frame) {
+  checkFrameFinite(frame, name_);
+  if (!frames_.empty() && !(frame.time > frames_.back().time)) return false;
+  frames_.push_back(frame);
+  return true;
+}
+
 double HumanMotion::duration() const {
   return frames_.empty() ? 0.0 : frames_.back().time - frames_.front().time;
 }

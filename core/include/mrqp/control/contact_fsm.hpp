@@ -5,6 +5,7 @@
 /// the free-tracking set E2 and the manipulation set E3 at contact events.
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "mrqp/control/world.hpp"
 #include "mrqp/mocap/contact_events.hpp"
 #include "mrqp/mocap/human_motion.hpp"
+#include "mrqp/mocap/mocap_source.hpp"
 #include "mrqp/plugin/registry.hpp"
 
 namespace mrqp {
@@ -46,11 +48,21 @@ struct FsmOptions {
   /// `approachAngleTolerance`.
   double approachTolerance = 0.005, approachSlideTolerance = 0.03, approachAngleTolerance = 0.05;
   double approachTimeout = 5.0;
+  /// Weight holding a robot link's horizontal position (world x y) where it is while it is
+  /// brought onto an environment surface: a hand put on a table must land where the human's
+  /// did, not drift off the edge (0: free, fine on a floor).
+  double approachHoldWeight = 0.0;
   double approachTouchForce = 10.0;  ///< Sensed force (N) that completes a closing approach.
   /// First stop this far along the target's normal (pre-contact), then close in (m); a
   /// released link likewise first moves this far away along the normal before tracking.
   double approachStandoff = 0.04;
   double removalMargin = 0.02, removalSpeed = 0.05, removalTimeout = 5.0;
+  /// Letting go of an articulated object on a spring (a door held open): first ease it back
+  /// towards the spring's rest until the spring's torque is below `removalUnloadTorque`
+  /// (N m), so that no sprung load is on the hand when the QP stops planning it (a hooked
+  /// finger would otherwise be yanked). Infinite (the default): let go at once.
+  double removalUnloadTorque = std::numeric_limits<double>::infinity();
+  double removalUnloadWeight = 3000, removalUnloadStiffness = 9;
   double friction =
       0.5;  ///< Friction the QP assumes for contacts it makes (keep below the real one).
   double gripForce = 15.0;  ///< Least normal force of each robot-object contact (N).
@@ -58,6 +70,9 @@ struct FsmOptions {
   /// squeeze by their servo stiffness times this depth.
   double gripDepth = 0.0;
   double settleTime = 1.0;  ///< After the last frame, keep tracking it this long.
+  /// Live sources: how long to wait for the first frame, and for the next one before the
+  /// run gives up (s).
+  double liveTimeout = 10.0;
 };
 
 /// Statistics of one phase (between two contact events) for the report.
@@ -84,6 +99,18 @@ class RetargetingFsm {
   /// One control tick, before the QP: advances or pauses the demonstration, handles contact
   /// events, sets task targets. Throws nothing; a stuck event sets failure().
   void update(double dt);
+
+  /// Takes the demonstration from a live source (LCM): frames are appended as they arrive
+  /// and buffered while a contact event pauses the demonstration; the demonstration time
+  /// never runs past the last frame received (the robot holds while it waits), and the
+  /// run ends when the sender ends the stream. `startTime`: the source time of the first
+  /// frame (already in the motion, at 0).
+  void setLiveSource(std::unique_ptr<MocapSource> source, double startTime);
+  /// The live source's counts (received, duplicates, reordered, late, missing, malformed),
+  /// and the ticks spent waiting for frames.
+  MocapStreamStats liveStats() const;
+  long liveWaitTicks() const { return liveWaits_; }
+  bool isLive() const { return static_cast<bool>(live_); }
 
   bool finished() const { return finished_; }
   /// Non-empty when an event could not complete (approach or removal timed out).
@@ -146,6 +173,8 @@ class RetargetingFsm {
   Eigen::Vector2d humanComOffsetReference() const;
   Task& addTask(const std::string& yaml);
   void erase(std::vector<std::string>& v, const std::string& s);
+  /// Summed |torque| of an entity's joint springs at its current configuration (N m).
+  double springTorque(int entity) const;
 
   World& world_;
   MultiRobotQp& qp_;
@@ -180,6 +209,10 @@ class RetargetingFsm {
   mutable std::vector<Eigen::Vector2d> pts_, hull_;
   std::function<double(int, int)> touch_;
   ObjectEstimator estimate_;
+  std::unique_ptr<MocapSource> live_;
+  double liveT0_ = 0, liveSilent_ = 0;
+  long liveWaits_ = 0;
+  void pollLive(double dt);
   Eigen::VectorXd estQ_, estV_;
   void reestimateObject(int object);
 };

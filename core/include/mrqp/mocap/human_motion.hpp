@@ -64,6 +64,11 @@ class HumanMotion {
   /// The pose at time t (clamped to the recording), interpolated between frames
   /// (linear in position, slerp in orientation). Allocation-free.
   void sample(double t, HumanFrame& out) const;
+  /// Appends a frame that arrived from a live stream; false (and nothing added) when it
+  /// does not come after the last one. Throws DataError on non-finite poses.
+  bool append(const HumanFrame& frame);
+  /// Reserves room for `frames` frames, so that a live stream appends without allocating.
+  void reserve(std::size_t frames) { frames_.reserve(frames); }
 
  private:
   std::string name_;

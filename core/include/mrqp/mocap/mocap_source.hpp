@@ -50,6 +50,8 @@ class MocapSource {
   virtual std::optional<HumanFrame> next(double timeoutSeconds = 0.0) = 0;
   /// Counts of what the stream did (live sources fill all of them).
   virtual MocapStreamStats stats() const { return {}; }
+  /// Live sources: whether the sender ended the stream and every frame was delivered.
+  virtual bool finished() const { return false; }
 };
 
 /// Reads every frame of a finite source into a HumanMotion.

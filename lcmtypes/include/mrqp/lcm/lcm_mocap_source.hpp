@@ -51,7 +51,7 @@ class LcmMocapSource final : public MocapSource {
   MocapStreamStats stats() const override;
 
   /// Whether the sender ended the stream (stream_end) and every frame was delivered.
-  bool finished() const;
+  bool finished() const override;
   /// Malformed messages by reason ("truncated", "foreign", "schema mismatch", "not finite").
   std::map<std::string, long> malformedByReason() const;
   /// Frames dropped because the consumer fell behind by the buffer capacity (also missing).

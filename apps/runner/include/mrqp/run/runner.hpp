@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "mrqp/mocap/mocap_source.hpp"
+
 #include "mrqp/run/scenario.hpp"
 
 namespace mrqp {
@@ -71,6 +73,11 @@ struct RunSummary {
   /// Free excursion along x of each robot surface that left its support (Fig. 7): (min, max).
   std::map<std::string, std::pair<double, double>> freeExcursionX;
   double demoTime = 0;  ///< Demonstration time reached.
+  /// A live demonstration (mrqp run --live): what the stream did, and the control ticks the
+  /// demonstration waited for frames.
+  bool live = false;
+  MocapStreamStats liveStats;
+  long liveWaitTicks = 0;
   /// Normal load of each robot contact over the run, by contact name ("LeftHand/table"): what
   /// the QP planned and what the simulator measured between that surface's link and the
   /// other entity. A support the QP plans but leaves unloaded is no support at all, so the
