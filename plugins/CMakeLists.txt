@@ -1,4 +1,5 @@
 add_subdirectory(mocap)
+add_subdirectory(event_detector)
 if(MRQP_BUILD_LCM)
   add_subdirectory(telemetry)
   add_subdirectory(mocap_lcm)

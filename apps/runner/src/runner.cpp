@@ -288,6 +288,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   solveTimes.reserve(static_cast<std::size_t>(steps));
   tickTimes.reserve(static_cast<std::size_t>(steps));
   std::vector<double> peak(static_cast<std::size_t>(nj), 0.0);
+  std::vector<double> peakHolding(static_cast<std::size_t>(nj), 0.0);
   std::map<std::string, std::pair<double, double>> trackSumMax;  // sum of squares, max
   std::map<std::string, int> trackCount;
   // Opened goals: the simulated joint's configuration index and the largest angle it reached
@@ -479,6 +480,14 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     for (int j = 0; j < nj && j < applied.size(); ++j)
       peak[static_cast<std::size_t>(j)] =
           std::max(peak[static_cast<std::size_t>(j)], std::abs(applied[j]));
+    bool grasping = false;
+    for (const Contact& c : w.contacts())
+      grasping = grasping ||
+                 (c.entityA == robot && (w.entity(c.entityB).kind() == EntityKind::Object ||
+                                         w.entity(c.entityB).kind() == EntityKind::Articulated));
+    for (int j = 0; j < nj && j < applied.size() && grasping; ++j)
+      peakHolding[static_cast<std::size_t>(j)] =
+          std::max(peakHolding[static_cast<std::size_t>(j)], std::abs(applied[j]));
     for (std::size_t gi = 0; gi < openedJoint.size(); ++gi) {
       if (openedJoint[gi] < 0) continue;
       Eigen::VectorXd qo, vo;
@@ -762,6 +771,12 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   std::sort(sum.torques.begin(), sum.torques.end(), [](const TorquePeak& a, const TorquePeak& b) {
     return a.peak / a.limit > b.peak / b.limit;
   });
+  for (int j = 0; j < nj; ++j)
+    sum.torquesHolding.push_back({rm.dofName(first + j), peakHolding[static_cast<std::size_t>(j)],
+                                  rm.effortLimit()[first + j]});
+  std::sort(
+      sum.torquesHolding.begin(), sum.torquesHolding.end(),
+      [](const TorquePeak& a, const TorquePeak& b) { return a.peak / a.limit > b.peak / b.limit; });
   for (const auto& [name, sm] : trackSumMax) {
     const Task* t = qp.findTask(name);
     const double fin =
@@ -805,6 +820,10 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   for (const auto& t : s.torques)
     tq.push_back({{"joint", t.joint}, {"peak_Nm", t.peak}, {"limit_Nm", t.limit}});
   j["peak_torques"] = tq;
+  json tqh = json::array();
+  for (const auto& t : s.torquesHolding)
+    tqh.push_back({{"joint", t.joint}, {"peak_Nm", t.peak}, {"limit_Nm", t.limit}});
+  j["peak_torques_holding"] = tqh;
   json goals = json::array();
   for (const auto& g : s.goals)
     goals.push_back({{"goal", g.text}, {"met", g.met}, {"value", g.value}});
@@ -871,6 +890,13 @@ void printSummary(std::ostream& out, const RunSummary& s) {
     out << fmt::format("    {:<14} {:7.2f} / {:6.1f} N m ({:.0f} %)\n", s.torques[i].joint,
                        s.torques[i].peak, s.torques[i].limit,
                        100 * s.torques[i].peak / s.torques[i].limit);
+  if (!s.torquesHolding.empty() && s.torquesHolding[0].peak > 0) {
+    out << "  peak torques while holding:\n";
+    for (std::size_t i = 0; i < s.torquesHolding.size() && i < 6; ++i)
+      out << fmt::format("    {:<14} {:7.2f} / {:6.1f} N m ({:.0f} %)\n", s.torquesHolding[i].joint,
+                         s.torquesHolding[i].peak, s.torquesHolding[i].limit,
+                         100 * s.torquesHolding[i].peak / s.torquesHolding[i].limit);
+  }
   for (const auto& g : s.goals)
     out << fmt::format("  goal: {} -> {} ({:.4f})\n", g.text, g.met ? "met" : "NOT met", g.value);
   if (!s.phases.empty()) {

@@ -1,5 +1,9 @@
 #include "mrqp/plugin/plugin.hpp"
 
+#include <fmt/format.h>
+
+#include "mrqp/error.hpp"
+
 namespace mrqp {
 
 const char* toString(PluginKind kind) {
@@ -12,6 +16,12 @@ const char* toString(PluginKind kind) {
     case PluginKind::EventDetector: return "event detector";
   }
   return "plugin";
+}
+
+void PluginRegistrar::addEventDetector(TypeInfo info, EventDetectorFactory /*factory*/) {
+  throw PluginError(
+      fmt::format("event detector type '{}': this registrar does not accept event detectors",
+                  info.name));
 }
 
 }  // namespace mrqp

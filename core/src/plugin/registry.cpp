@@ -1,5 +1,7 @@
 #include "mrqp/plugin/registry.hpp"
 
+#include "mrqp/mocap/event_detector.hpp"
+
 #include <dlfcn.h>
 #include <fmt/format.h>
 
@@ -225,6 +227,18 @@ std::unique_ptr<TelemetrySink> PluginRegistry::createTelemetrySink(const ConfigN
   return sink;
 }
 
+std::unique_ptr<ContactEventDetector> PluginRegistry::createEventDetector(
+    const ConfigNode& node) const {
+  const auto& e = lookup(eventDetectors_, PluginKind::EventDetector, node);
+  auto detector = e.factory(node);
+  if (!detector) node.fail(fmt::format("event detector type '{}' failed to build", e.info.name));
+  return detector;
+}
+
+void PluginRegistry::addEventDetector(TypeInfo info, EventDetectorFactory factory) {
+  add(eventDetectors_, PluginKind::EventDetector, std::move(info), std::move(factory));
+}
+
 void PluginRegistry::addTelemetrySink(TypeInfo info, TelemetrySinkFactory factory) {
   add(sinks_, PluginKind::TelemetrySink, std::move(info), std::move(factory));
 }
@@ -253,6 +267,8 @@ std::vector<RegisteredType> PluginRegistry::types() const {
   for (const auto& [n, e] : mocapSources_)
     out.push_back({PluginKind::MocapSource, e.info, e.library});
   for (const auto& [n, e] : sinks_) out.push_back({PluginKind::TelemetrySink, e.info, e.library});
+  for (const auto& [n, e] : eventDetectors_)
+    out.push_back({PluginKind::EventDetector, e.info, e.library});
   return out;
 }
 

@@ -51,6 +51,7 @@ class Constraint;
 struct ControlContext;
 class TelemetrySink;
 struct TelemetryContext;
+class ContactEventDetector;
 
 /// Builds a solver from its YAML node (already checked against TypeInfo::params).
 using SolverFactory = std::function<std::unique_ptr<QpSolver>(const ConfigNode&)>;
@@ -64,6 +65,10 @@ using TelemetrySinkFactory =
     std::function<std::unique_ptr<TelemetrySink>(const ConfigNode&, const TelemetryContext&)>;
 /// Builds a mocap source from its YAML node (already checked against TypeInfo::params).
 using MocapSourceFactory = std::function<std::unique_ptr<MocapSource>(const ConfigNode&)>;
+/// Builds a contact-event detector from its YAML node (already checked against
+/// TypeInfo::params).
+using EventDetectorFactory =
+    std::function<std::unique_ptr<ContactEventDetector>(const ConfigNode&)>;
 
 /// Handed to a plugin's entry point to register its types. Registration only records
 /// factories; nothing is constructed until a configuration asks for the type by name.
@@ -80,6 +85,10 @@ class PluginRegistrar {
   virtual void addMocapSource(TypeInfo info, MocapSourceFactory factory) = 0;
   /// Registers a telemetry sink type.
   virtual void addTelemetrySink(TypeInfo info, TelemetrySinkFactory factory) = 0;
+  /// Registers a contact-event detector type. Declared last and not pure, so that plugins
+  /// built before it existed keep their vtable slots and other registrars need not define
+  /// it (the default throws PluginError naming the type).
+  virtual void addEventDetector(TypeInfo info, EventDetectorFactory factory);
 };
 
 /// What `mrqp_plugin_entry` returns.

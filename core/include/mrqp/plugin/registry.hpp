@@ -12,6 +12,8 @@
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/control/telemetry.hpp"
+// ContactEventDetector: mrqp/mocap/event_detector.hpp (not included here: its scene types
+// would clash with the renderer's in files that include both).
 #include "mrqp/mocap/mocap_source.hpp"
 #include "mrqp/qp/constraint.hpp"
 #include "mrqp/qp/task.hpp"
@@ -74,6 +76,10 @@ class PluginRegistry final : public PluginRegistrar {
   /// Creates the mocap source described by `node` (`type:` plus parameters); errors as
   /// for createSolver.
   std::unique_ptr<MocapSource> createMocapSource(const ConfigNode& node) const;
+  /// Creates the contact-event detector described by `node` (`type:` plus parameters);
+  /// errors as for createSolver.
+  std::unique_ptr<ContactEventDetector> createEventDetector(const ConfigNode& node) const;
+  void addEventDetector(TypeInfo info, EventDetectorFactory factory) override;
 
   void addSolver(TypeInfo info, SolverFactory factory) override;
   void addMocapSource(TypeInfo info, MocapSourceFactory factory) override;
@@ -107,6 +113,7 @@ class PluginRegistry final : public PluginRegistrar {
   std::map<std::string, Entry<TaskFactory>> tasks_;
   std::map<std::string, Entry<ConstraintFactory>> constraints_;
   std::map<std::string, Entry<TelemetrySinkFactory>> sinks_;
+  std::map<std::string, Entry<EventDetectorFactory>> eventDetectors_;
 };
 
 }  // namespace mrqp

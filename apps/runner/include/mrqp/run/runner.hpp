@@ -51,6 +51,9 @@ struct RunSummary {
   int qpFailures = 0;
   std::vector<TaskTracking> tracking;
   std::vector<TorquePeak> torques;  ///< Sorted by peak / limit, largest first.
+  /// The same, over the ticks in which a robot surface holds an object or an articulated
+  /// one (a door's handle): the effort of the manipulation, without the approach's.
+  std::vector<TorquePeak> torquesHolding;
   double solveP50 = 0, solveP90 = 0, solveP99 = 0, solveMax = 0;  ///< Seconds.
   double tickP50 = 0, tickP99 = 0;
   struct GoalResult {

@@ -1,0 +1,118 @@
+// The door opening (configs/door_open.yaml) in closed loop with Bullet: the demonstration is
+// retargeted, the right gripper grasps the handle (Algorithm 1's contact addition), pulls
+// the leaf open on its hinge and lets go; a stiffer hinge spring takes more effort from the
+// arm that pulls.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+#include "mrqp/error.hpp"
+#include "mrqp/run/runner.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+using ::testing::HasSubstr;
+
+const fs::path kConfig = fs::path(MRQP_SOURCE_DIR) / "configs" / "door_open.yaml";
+
+RunSummary runDoor(std::vector<std::string> set) {
+  auto s = loadScenario(kConfig, set);
+  RunOptions o;
+  o.snapshots = false;
+  return runScenario(*s, o);
+}
+
+bool hasEvent(const RunSummary& r, const std::string& text) {
+  return std::any_of(r.events.begin(), r.events.end(),
+                     [&](const std::string& e) { return e.find(text) != std::string::npos; });
+}
+
+double peakTorque(const std::vector<TorquePeak>& torques, const std::string& joint) {
+  for (const TorquePeak& t : torques)
+    if (t.joint == joint) return t.peak;
+  ADD_FAILURE() << "no torque reported for " << joint;
+  return 0;
+}
+
+// The three runs are shared by the tests below: each takes several seconds.
+const RunSummary& runAt(int stiffness) {
+  static std::map<int, RunSummary> runs;
+  auto it = runs.find(stiffness);
+  if (it == runs.end())
+    it = runs.emplace(stiffness, runDoor({"objects.door.stiffness=" + std::to_string(stiffness)}))
+             .first;
+  return it->second;
+}
+
+class DoorOpen : public ::testing::TestWithParam<int> {};
+
+TEST_P(DoorOpen, TheDoorIsPulledOpenAndReleased) {
+  const RunSummary& r = runAt(GetParam());
+  ASSERT_TRUE(r.success) << r.reason << "\n" << r.firstFailure;
+  EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_TRUE(r.goals[0].met) << r.goals[0].text << " " << r.goals[0].value;
+  EXPECT_GE(r.goals[0].value, 0.3);
+  // The whole demonstration was played (13 s, paused at the grasp and the release).
+  EXPECT_GT(r.demoTime, 12.9);
+  // Algorithm 1 made the grasp after the approach and broke it with a lift-off.
+  for (const char* e : {"make robot-object RightGripper/door:Handle at 4.5 s: pause, approach",
+                        "make robot-object RightGripper/door:Handle at 4.5 s: done",
+                        "break robot-object RightGripper/door:Handle at 9.5 s: contact removed",
+                        "break robot-object RightGripper/door:Handle at 9.5 s: done"})
+    EXPECT_TRUE(hasEvent(r, e)) << "missing transition: " << e;
+}
+
+INSTANTIATE_TEST_SUITE_P(Stiffness, DoorOpen, ::testing::Values(0, 10, 100),
+                         [](const auto& info) { return "k" + std::to_string(info.param); });
+
+TEST(DoorOpenAdapts, AStifferDoorTakesMoreEffortFromThePullingArm) {
+  // The QP plans the leaf with its spring, so a stiffer door is pulled harder (and opened
+  // less far: the hand follows the human's only softly). The pull is horizontal: it loads
+  // the shoulder's roll and yaw and the elbow, while the shoulder's pitch mostly carries the
+  // arm. Peaks while the handle is held, so that the approach (the same in every run) and
+  // the release do not hide the pull.
+  double last = 0, lastAngle = 10;
+  for (int k : {0, 10, 100}) {
+    const RunSummary& r = runAt(k);
+    ASSERT_TRUE(r.success) << "k = " << k << ": " << r.reason;
+    const double arm = peakTorque(r.torquesHolding, "R_SHOULDER_R") +
+                       peakTorque(r.torquesHolding, "R_SHOULDER_Y") +
+                       peakTorque(r.torquesHolding, "R_ELBOW_P");
+    std::cout << "door k = " << k << ": opened to " << r.goals[0].value
+              << " rad; right shoulder roll + yaw + elbow peak torque while holding " << arm
+              << " N m (whole run: shoulder pitch " << peakTorque(r.torques, "R_SHOULDER_P")
+              << ", roll " << peakTorque(r.torques, "R_SHOULDER_R") << ", yaw "
+              << peakTorque(r.torques, "R_SHOULDER_Y") << ", elbow "
+              << peakTorque(r.torques, "R_ELBOW_P") << " N m)\n";
+    EXPECT_GT(arm, last) << "k = " << k;
+    EXPECT_LE(r.goals[0].value, lastAngle + 1e-9) << "k = " << k;
+    last = arm;
+    lastAngle = r.goals[0].value;
+  }
+}
+
+TEST(DoorOpenConfig, BadGoalsAreNamed) {
+  try {
+    runDoor({"goals=[{opened: {object: door, angel: 0.3}}]"});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("angel"));
+  }
+  try {
+    runDoor({"goals=[{opened: {object: door, joint: door_hinj, angle: 0.3}}]"});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("door_hinj"));
+  }
+}
+
+}  // namespace
+}  // namespace mrqp
