@@ -1,5 +1,6 @@
 #include "collision_shapes.hpp"
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -70,6 +71,9 @@ bool ShapeFactory::meshBounds(const std::string& file, Eigen::Vector3d& lower,
   lower = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   upper = -lower;
   Assimp::Importer importer;
+  // URDF meshes are expressed in the link frame as written: without this assimp turns a
+  // Collada Z_UP file (JVRC-1's meshes) into its own Y-up convention, a quarter turn off.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // Baking the node transforms puts every vertex in the file's root frame, which is the
   // frame the URDF places.
   const aiScene* scene =
