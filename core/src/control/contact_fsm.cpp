@@ -377,6 +377,8 @@ void RetargetingFsm::stepEvent() {
       if (gap < 2 * opt_.approachTolerance && slide < opt_.approachSlideTolerance &&
           ang < opt_.approachAngleTolerance) {
         closing_ = true;
+        bestGap_ = gap;
+        lastProgress_ = elapsed;
         qp_.findTask(name)->setTarget(Eigen::VectorXd::Zero(1), Eigen::VectorXd(),
                                       Eigen::VectorXd());
         log(fmt::format("{}: aligned at {:.0f} mm, closing in", e.describe(),
@@ -396,8 +398,19 @@ void RetargetingFsm::stepEvent() {
         touch_ && e.pair == ContactPair::ObjectEnvironment
             ? touch_(world_.entityId(entityOf(e, false)), world_.entityId(entityOf(e, true)))
             : 0.0;
-    if (gap < opt_.approachTolerance && slide < opt_.approachSlideTolerance &&
+    if (gap < bestGap_ - 0.0005) {
+      bestGap_ = gap;
+      lastProgress_ = elapsed;
+    }
+    // An object set down that has settled just short of the tolerance (the other tasks hold
+    // it a millimetre off the table) is as good as down, rather than waiting for the timeout.
+    // Not for hands or feet: they close in slowly and must really touch.
+    const bool settled = e.pair == ContactPair::ObjectEnvironment &&
+                         gap < 1.5 * opt_.approachTolerance && elapsed - lastProgress_ > 1.0;
+    if ((gap < opt_.approachTolerance || settled) && slide < opt_.approachSlideTolerance &&
         ang < opt_.approachAngleTolerance) {
+      if (gap >= opt_.approachTolerance)
+        log(fmt::format("{}: settled {:.1f} mm from the surface", e.describe(), 1000 * gap));
       finishEvent();
     } else if (touched > opt_.approachTouchForce && slide < opt_.approachSlideTolerance &&
                ang < 2 * opt_.approachAngleTolerance) {

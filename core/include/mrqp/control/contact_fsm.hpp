@@ -199,7 +199,8 @@ class RetargetingFsm {
   std::optional<Eigen::Vector2d> comOverride_;
   Eigen::Vector2d comError_ = Eigen::Vector2d::Zero();
   bool removalRobotOnly_ = false;
-  bool closing_ = false;        // approach past its standoff stage
+  bool closing_ = false;                   // approach past its standoff stage
+  double bestGap_ = 0, lastProgress_ = 0;  // closing: least gap so far, and when it was reached
   bool onEnvironment_ = false;  // approaching an environment surface (in-plane position free)
   std::map<std::string, SE3> trackOffset_;  // latched when tracking (re)starts
   std::map<std::string, double> trackSince_;
