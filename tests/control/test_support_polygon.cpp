@@ -27,7 +27,9 @@ TEST(SupportPolygon, TwoFeetGiveTheirBoundingRectangle) {
       std::vector<Eigen::Vector2d> hull;
       convexHull(pts, hull);
       // Below the 1 nm grid, noise must not add vertices; at 1 nm it may, harmlessly.
-      if (noise < 1e-10) ASSERT_EQ(hull.size(), 4u) << "noise " << noise;
+      if (noise < 1e-10) {
+        ASSERT_EQ(hull.size(), 4u) << "noise " << noise;
+      }
       EXPECT_NEAR(polygonMargin(hull, Eigen::Vector2d(0.02, 0.0)), 0.11, 1e-6) << "noise " << noise;
       const Eigen::Vector2d c = polygonCentroid(hull);
       EXPECT_NEAR(c.x(), 0.02, 1e-6);

@@ -71,7 +71,10 @@ TEST_P(DoorOpen, TheDoorIsPulledOpenAndReleased) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Stiffness, DoorOpen, ::testing::Values(0, 10, 100),
-                         [](const auto& info) { return "k" + std::to_string(info.param); });
+                         // (append, not "k" + to_string: GCC 12 warns falsely on that)
+                         [](const auto& info) {
+                           return std::string("k").append(std::to_string(info.param));
+                         });
 
 TEST(DoorOpenAdapts, AStifferDoorTakesMoreEffortFromThePullingArm) {
   // The QP plans the leaf with its spring, so a stiffer door is pulled harder (and opened

@@ -22,7 +22,8 @@ using ::testing::HasSubstr;
 
 const fs::path kConfigs = fs::path(MRQP_SOURCE_DIR) / "configs";
 
-RunSummary runConfig(const std::string& name, std::vector<std::string> set, std::unique_ptr<Scenario>* keep = nullptr) {
+RunSummary runConfig(const std::string& name, std::vector<std::string> set,
+                     std::unique_ptr<Scenario>* keep = nullptr) {
   auto s = loadScenario(kConfigs / (name + ".yaml"), set);
   RunOptions o;
   o.snapshots = false;
@@ -46,20 +47,28 @@ TEST_P(Runs, SucceedsForThreeSimulatedSeconds) {
   EXPECT_NEAR(r.baseHeightEnd, r.baseHeightStart, 0.01);
   for (const auto& g : r.goals) {
     EXPECT_TRUE(g.met) << g.text << " (" << g.value << ")";
-    if (c.config == "reach") EXPECT_LT(g.value, 0.01);
+    if (c.config == "reach") {
+      EXPECT_LT(g.value, 0.01);
+    }
   }
-  if (c.config == "box_hold") ASSERT_EQ(r.goals.size(), 1u);
+  if (c.config == "box_hold") {
+    ASSERT_EQ(r.goals.size(), 1u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, Runs,
-                         ::testing::Values(Case{"stand", "bullet"}, Case{"stand", "ode"}, Case{"reach", "bullet"},
-                                           Case{"reach", "ode"}, Case{"box_hold", "bullet"}, Case{"box_hold", "ode"}),
-                         [](const auto& info) { return info.param.config + "_" + info.param.backend; });
+                         ::testing::Values(Case{"stand", "bullet"}, Case{"stand", "ode"},
+                                           Case{"reach", "bullet"}, Case{"reach", "ode"},
+                                           Case{"box_hold", "bullet"}, Case{"box_hold", "ode"}),
+                         [](const auto& info) {
+                           return info.param.config + "_" + info.param.backend;
+                         });
 
 TEST(Runs, AHardPushIsReportedAsAFall) {
   for (const char* backend : {"bullet", "ode"}) {
-    const RunSummary r = runConfig("stand", {std::string("sim.backend=") + backend, "duration=3",
-                                             "disturbances=[{time: 0.5, duration: 0.3, force: [450, 0, 0]}]"});
+    const RunSummary r =
+        runConfig("stand", {std::string("sim.backend=") + backend, "duration=3",
+                            "disturbances=[{time: 0.5, duration: 0.3, force: [450, 0, 0]}]"});
     EXPECT_FALSE(r.success) << backend;
     EXPECT_THAT(r.reason, HasSubstr("fell at t = ")) << backend;
   }
@@ -67,7 +76,8 @@ TEST(Runs, AHardPushIsReportedAsAFall) {
 
 TEST(Runs, AMildPushIsSurvived) {
   // The same check passes a push the robot can take: it tells the two apart.
-  const RunSummary r = runConfig("stand", {"duration=3", "disturbances=[{time: 0.5, duration: 0.3, force: [60, 0, 0]}]"});
+  const RunSummary r = runConfig(
+      "stand", {"duration=3", "disturbances=[{time: 0.5, duration: 0.3, force: [60, 0, 0]}]"});
   EXPECT_TRUE(r.success) << r.reason;
   EXPECT_EQ(r.events.size(), 1u);
 }
@@ -116,16 +126,19 @@ std::pair<int, std::string> mrqp(const std::string& args) {
 TEST(RunCommand, ExitStatusSaysSuccessFailureOrBadInput) {
   const fs::path tmp = fs::temp_directory_path() / ("mrqp_runcmd_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
-  auto [ok, okOut] = mrqp("run " + (kConfigs / "stand.yaml").string() + " --out " + (tmp / "ok").string() +
-                          " --no-snapshots --set duration=0.5");
+  auto [ok, okOut] = mrqp("run " + (kConfigs / "stand.yaml").string() + " --out " +
+                          (tmp / "ok").string() + " --no-snapshots --set duration=0.5");
   EXPECT_EQ(ok, 0) << okOut;
   EXPECT_TRUE(fs::exists(tmp / "ok/summary.json"));
-  auto [fell, fellOut] = mrqp("run " + (kConfigs / "stand.yaml").string() + " --out " + (tmp / "fell").string() +
-                              " --no-snapshots --set duration=2 --set 'disturbances=[{time: 0.2, duration: 0.4, force: [500, 0, 0]}]'");
+  auto [fell, fellOut] =
+      mrqp("run " + (kConfigs / "stand.yaml").string() + " --out " + (tmp / "fell").string() +
+           " --no-snapshots --set duration=2 --set 'disturbances=[{time: 0.2, duration: 0.4, "
+           "force: [500, 0, 0]}]'");
   EXPECT_EQ(fell, 1) << fellOut;
   EXPECT_THAT(fellOut, HasSubstr("FAILURE (fell at t = "));
   const fs::path bad = tmp / "bad.yaml";
-  std::ofstream(bad) << "scenario: bad\nrobot:\n  module: " << (kConfigs / "../models/mrqp_humanoid/robot.yaml").string()
+  std::ofstream(bad) << "scenario: bad\nrobot:\n  module: "
+                     << (kConfigs / "../models/mrqp_humanoid/robot.yaml").string()
                      << "\n  postur: half_sitting\n";
   auto [badRc, badOut] = mrqp("run " + bad.string());
   EXPECT_EQ(badRc, 2) << badOut;
