@@ -363,6 +363,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     for (auto& sink : sinks) sink->begin(info);
   }
   std::vector<std::string> tickTransitions;
+  std::vector<std::unique_ptr<Data>> objectData(static_cast<std::size_t>(w.numEntities()));
   for (int k = 0; k < steps && !failed; ++k) {
     tickTransitions.clear();
     const double t = k * dtc;
@@ -388,22 +389,6 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       Data& ctrlData = const_cast<Entity&>(re0).data();
       const Eigen::Vector3d ctrlCom = centerOfMass(rm, ctrlData, re0.q());
       fsm->setComError((simCom - ctrlCom).head<2>());
-      if (std::getenv("MRQP_DEBUG_BALANCE") && k % 10 == 0 &&
-          t > std::atof(std::getenv("MRQP_DEBUG_BALANCE"))) {
-        forwardKinematics(rm, simData, qs);
-        const Eigen::Vector3d lf =
-            updateFramePlacement(rm, simData, rm.frameId("LeftFoot")).translation();
-        const Eigen::Vector3d rf =
-            updateFramePlacement(rm, simData, rm.frameId("RightFoot")).translation();
-        const Eigen::Vector3d rfc = ctrlData.framePlacement(rm.frameId("RightFoot")).translation();
-        std::cerr << fmt::format(
-            "t {:.2f} simCoM ({:.3f} {:.3f} {:.3f}) ctrlCoM ({:.3f} {:.3f} {:.3f}) ref ({:.3f} "
-            "{:.3f}) LF ({:.3f} {:.3f} {:.3f}) RF sim ({:.3f} {:.3f} {:.3f}) ctrl ({:.3f} {:.3f} "
-            "{:.3f}) tilt {:.3f}\n",
-            t, simCom.x(), simCom.y(), simCom.z(), ctrlCom.x(), ctrlCom.y(), ctrlCom.z(),
-            fsm->comReference().x(), fsm->comReference().y(), lf.x(), lf.y(), lf.z(), rf.x(),
-            rf.y(), rf.z(), rfc.x(), rfc.y(), rfc.z(), tiltOf(qs));
-      }
       fsm->update(dtc);
       for (const std::string& tr : fsm->takeTransitions()) {
         sum.events.push_back(tr);
@@ -571,35 +556,6 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
         failed = true;
       }
     }
-    if (std::getenv("MRQP_DEBUG_CONTACTS") &&
-        k % (std::getenv("MRQP_DEBUG_EVERY") ? std::atoi(std::getenv("MRQP_DEBUG_EVERY")) : 40) ==
-            0) {
-      for (const ContactReport& c : sim.contacts())
-        if (c.entityA >= 0 && c.entityB >= 0 && c.force.norm() > 0.5)
-          std::cerr << fmt::format(
-              "t {:.2f} sim contact {}:{} - {}:{} force ({:.1f} {:.1f} {:.1f}) at ({:.3f} {:.3f} "
-              "{:.3f})\n",
-              time, c.entityA, c.linkA, c.entityB, c.linkB, c.force.x(), c.force.y(), c.force.z(),
-              c.point.x(), c.point.y(), c.point.z());
-      for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci)
-        if (w.contact(ci).entityA == robot &&
-            w.entity(w.contact(ci).entityB).kind() == EntityKind::Object)
-          std::cerr << fmt::format("t {:.2f} planned {} wrench {:.1f} {:.1f} {:.1f}\n", time,
-                                   w.contact(ci).name, qp.contactWrench(ci)[0],
-                                   qp.contactWrench(ci)[1], qp.contactWrench(ci)[2]);
-    }
-    if (std::getenv("MRQP_DEBUG_OBJECTS") && k % 20 == 0)
-      for (int oi = 0; oi < w.numEntities(); ++oi) {
-        if (w.entity(oi).kind() != EntityKind::Object) continue;
-        Eigen::VectorXd qo, vo;
-        sim.state(mirror.index[static_cast<std::size_t>(oi)], qo, vo);
-        const Eigen::VectorXd& qc = w.entity(oi).q();
-        const Eigen::Quaterniond a(qo[6], qo[3], qo[4], qo[5]), b(qc[6], qc[3], qc[4], qc[5]);
-        std::cerr << fmt::format(
-            "t {:.2f} {} sim ({:.3f} {:.3f} {:.3f}) ctrl ({:.3f} {:.3f} {:.3f}) angle {:.3f} rad\n",
-            time, w.entity(oi).name(), qo[0], qo[1], qo[2], qc[0], qc[1], qc[2],
-            a.angularDistance(b));
-      }
     // Planned grasps (robot surface on an object) must hold in the simulator too.
     for (const Contact& c : w.contacts()) {
       if (failed || c.entityA != robot || w.entity(c.entityB).kind() != EntityKind::Object)
@@ -613,7 +569,9 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       Eigen::VectorXd qo, vo;
       sim.state(mirror.index[static_cast<std::size_t>(c.entityB)], qo, vo);
       const Model& om = w.entity(c.entityB).model();
-      Data od(om);
+      auto& odp = objectData[static_cast<std::size_t>(c.entityB)];
+      if (!odp) odp = std::make_unique<Data>(om);  // once per object, not per tick
+      Data& od = *odp;
       forwardKinematics(om, od, qo);
       forwardKinematics(rm, simData, qs);
       const double gap =
@@ -846,9 +804,14 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   j["free_excursion_x"] = ex;
   if (s.live) {
     const MocapStreamStats& m = s.liveStats;
-    j["live_mocap"] = {{"received", m.received}, {"delivered", m.delivered}, {"duplicates", m.duplicates},
-                       {"reordered", m.reordered}, {"late", m.late}, {"missing", m.missing},
-                       {"malformed", m.malformed}, {"wait_ticks", s.liveWaitTicks}};
+    j["live_mocap"] = {{"received", m.received},
+                       {"delivered", m.delivered},
+                       {"duplicates", m.duplicates},
+                       {"reordered", m.reordered},
+                       {"late", m.late},
+                       {"missing", m.missing},
+                       {"malformed", m.malformed},
+                       {"wait_ticks", s.liveWaitTicks}};
   }
   json loads = json::object();
   for (const auto& [name, l] : s.contactLoads)
@@ -910,10 +873,11 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   }
   if (s.live) {
     const MocapStreamStats& m = s.liveStats;
-    out << fmt::format("  live mocap: {} frames received, {} delivered, {} duplicates, {} reordered, {} late, "
-                       "{} missing, {} malformed; waited for frames {} ticks\n",
-                       m.received, m.delivered, m.duplicates, m.reordered, m.late, m.missing, m.malformed,
-                       s.liveWaitTicks);
+    out << fmt::format(
+        "  live mocap: {} frames received, {} delivered, {} duplicates, {} reordered, {} late, "
+        "{} missing, {} malformed; waited for frames {} ticks\n",
+        m.received, m.delivered, m.duplicates, m.reordered, m.late, m.missing, m.malformed,
+        s.liveWaitTicks);
   }
   for (const auto& [surface, mm] : s.freeExcursionX)
     out << fmt::format("  free {} moved from {:+.3f} to {:+.3f} m along x\n", surface, mm.first,
