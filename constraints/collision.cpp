@@ -78,11 +78,14 @@ class CollisionConstraint final : public Constraint {
   void layoutChanged(const VariableLayout& layout) override {
     sets_.clear();
     slots_.clear();
+    findCarriers();
     ConstraintRows set;
     set.reset(ConstraintRows::Type::Inequality, static_cast<int>(pairs_.size()));
     // One block per entity that is in the QP, shared by every row involving it.
     for (const Pair& p : pairs_)
-      for (int e : {shapes_[p.a].entity, shapes_[p.b].entity}) {
+      for (int shapeEntity : {shapes_[p.a].entity, shapes_[p.b].entity}) {
+        const auto carrier = carriers_.find(shapeEntity);
+        const int e = carrier == carriers_.end() ? shapeEntity : carrier->second.entity;
         if (slots_.count(e)) continue;
         if (auto b = layout.accelerationBlock(e)) slots_[e] = set.addBlock(layout, *b);
       }
@@ -164,24 +167,51 @@ class CollisionConstraint final : public Constraint {
     int slotA = -1, slotB = -1;
   };
 
+  // An object the QP leaves out (single-robot mode) but the robot holds moves rigidly with
+  // the holding body: its shapes are kept clear through that body's motion.
+  struct Carrier {
+    int entity = -1, body = 0;
+  };
+  void findCarriers() {
+    carriers_.clear();
+    for (int i = 0; i < static_cast<int>(world_.contacts().size()); ++i) {
+      if (!world_.contactOneSided(i)) continue;
+      const Contact& c = world_.contact(i);
+      const bool aPlanned = world_.entity(c.entityA).inQp();
+      const int held = aPlanned ? c.entityB : c.entityA;
+      const int by = aPlanned ? c.entityA : c.entityB;
+      const Model& m = world_.entity(by).model();
+      const int body = aPlanned ? m.frame(m.surface(c.surfaceA).frame).body : c.bodyB;
+      if (carriers_.count(held)) continue;
+      carriers_[held] = {by, body};
+      if (!jacobians_.count(by)) jacobians_[by] = Matrix6Xd::Zero(6, world_.entity(by).nv());
+    }
+  }
+
   int slotOf(std::size_t shape) const {
-    auto it = slots_.find(shapes_[shape].entity);
+    const int e = shapes_[shape].entity;
+    const auto carrier = carriers_.find(e);
+    auto it = slots_.find(carrier == carriers_.end() ? e : carrier->second.entity);
     return it == slots_.end() ? -1 : it->second;
   }
 
   // Adds sign · nᵀ J of the witness point to the row, and its velocity and bias terms.
   void accumulate(const Shape& s, int slot, const Eigen::Vector3d& point, const Eigen::Vector3d& n,
                   double sign, Eigen::Index row, double& rate, double& bias) {
-    const Entity& e = world_.entity(s.entity);
-    if (e.nv() == 0 || s.body == 0) return;
+    const auto carrier = carriers_.find(s.entity);
+    const bool carried = carrier != carriers_.end();
+    const int entity = carried ? carrier->second.entity : s.entity;
+    const int body = carried ? carrier->second.body : s.body;
+    const Entity& e = world_.entity(entity);
+    if (e.nv() == 0 || body == 0) return;
     const Model& m = e.model();
-    rate += sign * n.dot(pointVelocity(m, e.data(), s.body, point).head<3>());
-    bias += sign * n.dot(pointClassicalAcceleration(m, e.data(), s.body, point).head<3>());
+    rate += sign * n.dot(pointVelocity(m, e.data(), body, point).head<3>());
+    bias += sign * n.dot(pointClassicalAcceleration(m, e.data(), body, point).head<3>());
     if (slot < 0) return;
-    Matrix6Xd& J = jacobians_.find(s.entity)->second;
-    pointJacobian(m, e.data(), s.body, point, J);
+    Matrix6Xd& J = jacobians_.find(entity)->second;
+    pointJacobian(m, e.data(), body, point, J);
     Eigen::MatrixXd& C = sets_.front().coefficients(slot);
-    for (int k : m.supportDofs(s.body)) C(row, k) += sign * n.dot(J.col(k).head<3>());
+    for (int k : m.supportDofs(body)) C(row, k) += sign * n.dot(J.col(k).head<3>());
   }
 
   void addShape(const ConfigNode& at, Shape shape) {
@@ -344,6 +374,7 @@ class CollisionConstraint final : public Constraint {
   std::vector<Shape> shapes_;
   std::vector<Pair> pairs_;
   std::map<int, int> slots_;            // entity -> block slot in the row set
+  std::map<int, Carrier> carriers_;     // held entity left out of the QP -> what holds it
   std::map<int, Matrix6Xd> jacobians_;  // entity -> point Jacobian workspace
 };
 

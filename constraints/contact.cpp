@@ -30,11 +30,14 @@ class ContactConstraint final : public Constraint {
       const Contact& c = world_.contact(f.owner);
       auto a = layout.accelerationBlock(c.entityA);
       auto b = layout.accelerationBlock(c.entityB);
-      if (!a && !b) continue;
+      // A grip on an object the QP leaves out has forces but no motion to agree with.
+      if ((!a && !b) || world_.contactOneSided(f.owner)) continue;
       ConstraintRows set;
       set.reset(ConstraintRows::Type::Equality, 6);
       Part part{f.owner, a ? set.addBlock(layout, *a) : -1, b ? set.addBlock(layout, *b) : -1};
-      for (int r = 0; r < 6; ++r) set.rowNames()[static_cast<std::size_t>(r)] = fmt::format("{}[{}] {}", name(), c.name, axes[r]);
+      for (int r = 0; r < 6; ++r)
+        set.rowNames()[static_cast<std::size_t>(r)] =
+            fmt::format("{}[{}] {}", name(), c.name, axes[r]);
       sets_.push_back(std::move(set));
       parts_.push_back(part);
     }
@@ -47,7 +50,8 @@ class ContactConstraint final : public Constraint {
       const ContactKinematics& k = world_.contactKinematics(p.contact);
       if (p.slotA >= 0) set.coefficients(p.slotA) = k.JA;
       if (p.slotB >= 0) set.coefficients(p.slotB) = -k.JB;
-      set.lower() = -(k.biasA - k.biasB) - damping_ * (k.velocityA - k.velocityB) - stiffness_ * k.drift;
+      set.lower() =
+          -(k.biasA - k.biasB) - damping_ * (k.velocityA - k.velocityB) - stiffness_ * k.drift;
     }
   }
 
@@ -65,10 +69,12 @@ class ContactConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_contact") {
   registrar.addConstraint(
-      {"contact", "No-slip contact between the surfaces of every contact (robot, objects, environment)",
+      {"contact",
+       "No-slip contact between the surfaces of every contact (robot, objects, environment)",
        {{"name", "string", "contact", "unique name in the controller"},
         {"damping", "number", "20", "gain on the relative velocity of the surfaces (1/s)"},
-        {"stiffness", "number", "100", "gain on the drift from the pose latched at contact (1/s^2)"}}},
+        {"stiffness", "number", "100",
+         "gain on the drift from the pose latched at contact (1/s^2)"}}},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
         return std::make_unique<mrqp::ContactConstraint>(c, ctx);
       });

@@ -52,10 +52,12 @@ struct LimitMonitor {
       const Entity& e = w.entity(i);
       const Model& m = e.model();
       nan = nan || !e.q().allFinite() || !e.v().allFinite() || !e.tau().allFinite();
-      for (int k : e.actuatedDofs()) torque = std::max(torque, std::abs(e.tau()[k]) - m.effortLimit()[k]);
+      for (int k : e.actuatedDofs())
+        torque = std::max(torque, std::abs(e.tau()[k]) - m.effortLimit()[k]);
       for (int k = m.firstActuatedDof(); k < e.nv(); ++k) {
         const int iq = m.body(m.dofBody(k)).idxQ;
-        joint = std::max({joint, m.lowerPositionLimit()[iq] - e.q()[iq], e.q()[iq] - m.upperPositionLimit()[iq]});
+        joint = std::max({joint, m.lowerPositionLimit()[iq] - e.q()[iq],
+                          e.q()[iq] - m.upperPositionLimit()[iq]});
       }
     }
   }
@@ -117,17 +119,21 @@ TEST_P(Formulation, HandReachesTargetThirtyCentimetresAwayWithFeetFixed) {
   const Eigen::Vector3d start = r.data().framePlacement(m.frameId("RightHand")).translation();
   const Eigen::Vector3d target = start + Eigen::Vector3d(0.22, 0.07, 0.20);
   ASSERT_NEAR((target - start).norm(), 0.30, 0.01);
-  const SE3 lf0 = r.data().framePlacement(m.frameId("LeftFoot")), rf0 = r.data().framePlacement(m.frameId("RightFoot"));
-  s->addTask(fmt::format("type: transform\nname: reach\nentity: robot\nframe: RightHand\ncomponents: position\n"
-                         "weight: 100\nstiffness: 30\ntarget: {{xyz: [{}, {}, {}]}}\n",
-                         target.x(), target.y(), target.z()));
+  const SE3 lf0 = r.data().framePlacement(m.frameId("LeftFoot")),
+            rf0 = r.data().framePlacement(m.frameId("RightFoot"));
+  s->addTask(fmt::format(
+      "type: transform\nname: reach\nentity: robot\nframe: RightHand\ncomponents: position\n"
+      "weight: 100\nstiffness: 30\ntarget: {{xyz: [{}, {}, {}]}}\n",
+      target.x(), target.y(), target.z()));
   LimitMonitor mon;
   double worstMargin = 1, footDrift = 0;
   run(*s, 3.0, mon, [&] {
     worstMargin = std::min(worstMargin, supportMargin(*s, robotCom(*s)));
     const Data& d = r.data();
-    footDrift = std::max({footDrift, (d.framePlacement(m.frameId("LeftFoot")).translation() - lf0.translation()).norm(),
-                          (d.framePlacement(m.frameId("RightFoot")).translation() - rf0.translation()).norm()});
+    footDrift = std::max(
+        {footDrift,
+         (d.framePlacement(m.frameId("LeftFoot")).translation() - lf0.translation()).norm(),
+         (d.framePlacement(m.frameId("RightFoot")).translation() - rf0.translation()).norm()});
   });
   mon.expectClean();
   s->world.updateDynamics();
@@ -153,9 +159,12 @@ BoxHold graspBox(Scene& s, double mass, LimitMonitor& mon) {
   TableParams tp;
   tp.height = centre.z() - bp.size.z() / 2;
   tp.topSize = Eigen::Vector2d(0.3, 0.4);
-  h.table = s.world.addEntity(Entity("table", std::make_shared<const Model>(makeTable("table", tp).placedAt(
-                                                   SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.36, 0, 0)))),
-                                     EntityKind::Environment));
+  h.table = s.world.addEntity(
+      Entity("table",
+             std::make_shared<const Model>(
+                 makeTable("table", tp)
+                     .placedAt(SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.36, 0, 0)))),
+             EntityKind::Environment));
   Entity box("box", std::make_shared<const Model>(makeBox("box", bp)), EntityKind::Object);
   Eigen::VectorXd qb = box.model().neutralConfiguration();
   qb.head<3>() = centre;
@@ -164,22 +173,28 @@ BoxHold graspBox(Scene& s, double mass, LimitMonitor& mon) {
   s.world.addContact({"box", "Bottom", "table", "Top", 0.8, 0.0, ""});
   s.qp->setMode(s.qp->options().mode);  // the new object joins the QP per the mode
   for (const char* side : {"Left", "Right"})
-    s.addTask(fmt::format("type: surface_transform\nname: approach_{0}\nentity: robot\nsurface: {0}Hand\n"
-                          "target_entity: box\ntarget_surface: {0}\nweight: 3000\nstiffness: 25\n"
-                          "dimensions: [1, 1, 1, 1, 1, 0.2]\n", side));
+    s.addTask(
+        fmt::format("type: surface_transform\nname: approach_{0}\nentity: robot\nsurface: {0}Hand\n"
+                    "target_entity: box\ntarget_surface: {0}\nweight: 3000\nstiffness: 25\n"
+                    "dimensions: [1, 1, 1, 1, 1, 0.2]\n",
+                    side));
   run(s, 3.0, mon, [] {});
   if (std::getenv("MRQP_DEBUG_APPROACH")) {
     for (const char* side : {"Left", "Right"})
-      std::cerr << side << " error " << s.qp->findTask(fmt::format("approach_{}", side))->error().transpose() << "\n";
+      std::cerr << side << " error "
+                << s.qp->findTask(fmt::format("approach_{}", side))->error().transpose() << "\n";
     const Entity& r = s.world.entity(s.robot);
     for (int k = 6; k < r.nv(); ++k) {
       const int iq = r.model().body(r.model().dofBody(k)).idxQ;
-      std::cerr << r.model().dofName(k) << " " << r.q()[iq] << " [" << r.model().lowerPositionLimit()[iq] << ", "
-                << r.model().upperPositionLimit()[iq] << "]\n";
+      std::cerr << r.model().dofName(k) << " " << r.q()[iq] << " ["
+                << r.model().lowerPositionLimit()[iq] << ", " << r.model().upperPositionLimit()[iq]
+                << "]\n";
     }
   }
   for (const char* side : {"Left", "Right"})
-    h.approachError = std::max(h.approachError, s.qp->findTask(fmt::format("approach_{}", side))->error().head<3>().norm());
+    h.approachError =
+        std::max(h.approachError,
+                 s.qp->findTask(fmt::format("approach_{}", side))->error().head<3>().norm());
   for (const char* side : {"Left", "Right"}) {
     s.world.addContact({"robot", fmt::format("{}Hand", side), "box", side, 0.8, 0.0, ""});
     s.qp->removeTask(fmt::format("approach_{}", side));
@@ -187,7 +202,9 @@ BoxHold graspBox(Scene& s, double mass, LimitMonitor& mon) {
   s.world.removeContact("Bottom/table");
   // Balance the robot with the box: the multi-robot CoM.
   s.qp->removeTask("com");
-  s.addTask("type: com\nentities: [robot, box]\nreference: support_polygon\nweight: 1000\nstiffness: 20\n");
+  s.addTask(
+      "type: com\nentities: [robot, box]\nreference: support_polygon\nweight: 1000\nstiffness: "
+      "20\n");
   return h;
 }
 
@@ -235,22 +252,21 @@ HeavyHold holdHeavyBox(double dt, ControllerMode mode) {
   Entity& robot = s->world.entity(s->robot);
   const int palm = robot.model().frameId("LeftHand");
   s->world.updateDynamics();
-  // The box keeps its pose relative to the left palm (kinematically, once it is out of the QP).
-  const SE3 palmToBox = robot.data().framePlacement(palm).inverse() * SE3(
-      Eigen::Quaterniond(box.q()[6], box.q()[3], box.q()[4], box.q()[5]).toRotationMatrix(), box.q().head<3>());
+  auto boxPose = [&] {
+    return SE3(
+        Eigen::Quaterniond(box.q()[6], box.q()[3], box.q()[4], box.q()[5]).toRotationMatrix(),
+        box.q().head<3>());
+  };
+  const SE3 palmToBox = robot.data().framePlacement(palm).inverse() * boxPose();
   s->qp->setMode(mode);
   Eigen::Vector3d ref = Eigen::Vector3d::Zero();
-  run(*s, 2.0, mon, [&] {
-    if (mode == ControllerMode::SingleRobot) {
-      const SE3 M = robot.data().framePlacement(palm) * palmToBox;
-      Eigen::VectorXd q = box.q();
-      q.head<3>() = M.translation();
-      q.segment<4>(3) = Eigen::Quaterniond(M.rotation()).coeffs();
-      box.assignState(q, Eigen::VectorXd::Zero(6));
-    }
-  });
+  run(*s, 2.0, mon, [] {});
   mon.expectClean();
   s->world.updateDynamics();
+  // Out of the QP, the box is carried by the palm holding it: it keeps its grasp pose.
+  const SE3 rel = robot.data().framePlacement(palm).inverse() * boxPose();
+  EXPECT_LT((rel.translation() - palmToBox.translation()).norm(), 1e-3);
+  EXPECT_LT(log3(rel.rotation() * palmToBox.rotation().transpose()).norm(), 1e-3);
   Eigen::Vector3d com;
   s->world.combinedCom({s->robot, h.box}, com);
   (void)ref;
@@ -271,8 +287,8 @@ TEST_P(Formulation, EightKilogramBoxNeedsTheMultiRobotCom) {
   RecordProperty("multi_robot_com_error_m", std::to_string(multi.comError));
   RecordProperty("single_robot_com_error_m", std::to_string(single.comError));
   std::cout << "robot+box CoM from the support centre: multi-robot " << multi.comError * 1000
-            << " mm (margin " << multi.margin * 1000 << " mm), single-robot " << single.comError * 1000
-            << " mm (margin " << single.margin * 1000 << " mm)\n";
+            << " mm (margin " << multi.margin * 1000 << " mm), single-robot "
+            << single.comError * 1000 << " mm (margin " << single.margin * 1000 << " mm)\n";
   EXPECT_GT(multi.margin, 0.05);
   EXPECT_LT(multi.comError, 0.01);
   // Single-robot mode balances the robot alone: the box's 8 kg pull the true CoM forward.
@@ -288,33 +304,40 @@ std::pair<double, double> openDoor(double dt, double k) {
   LimitMonitor mon;
   DoorParams dp;
   dp.handleHeight = 0.85;
-  Model door = makeDoor("door", dp).placedAt(SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.45, -0.94, 0)));
+  Model door = makeDoor("door", dp)
+                   .placedAt(SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.45, -0.94, 0)));
   Entity d("door", std::make_shared<const Model>(std::move(door)), EntityKind::Articulated);
   d.setSprings({{0, k, 1.0, 0.0}});
   const int di = s->world.addEntity(std::move(d));
   s->qp->setMode(ControllerMode::MultiRobot);
-  s->addTask("type: surface_transform\nname: approach\nentity: robot\nsurface: RightGripper\n"
-             "target_entity: door\ntarget_surface: Handle\nweight: 3000\nstiffness: 25\n"
-             "dimensions: [1, 1, 1, 1, 1, 0.1]\n");
+  s->addTask(
+      "type: surface_transform\nname: approach\nentity: robot\nsurface: RightGripper\n"
+      "target_entity: door\ntarget_surface: Handle\nweight: 3000\nstiffness: 25\n"
+      "dimensions: [1, 1, 1, 1, 1, 0.1]\n");
   run(*s, 3.0, mon, [] {});
   EXPECT_LT(s->qp->findTask("approach")->error().head<3>().norm(), 3e-3) << "k = " << k;
   s->world.addContact({"robot", "RightGripper", "door", "Handle", 1.0, 0.0, ""});
   s->qp->removeTask("approach");
-  s->addTask("type: posture\nname: open\nentity: door\njoints: {door_hinge: 0.25}\nweight: 300\nstiffness: 9\n");
+  s->addTask(
+      "type: posture\nname: open\nentity: door\njoints: {door_hinge: 0.25}\nweight: "
+      "300\nstiffness: 9\n");
   int tick = 0;
   run(*s, 4.0, mon, [&] {
     if (std::getenv("MRQP_DEBUG_DOOR") && tick++ % 100 == 0)
       std::cerr << "t " << s->world.time() << " door q " << s->world.entity(di).q()[0] << " qdd "
-                << s->world.entity(di).qdd()[0] << " task err " << s->qp->findTask("open")->error().transpose()
-                << " desired " << s->qp->findTask("open")->rows().desired().transpose() << " layout " << s->qp->layout().size() << "\n";
+                << s->world.entity(di).qdd()[0] << " task err "
+                << s->qp->findTask("open")->error().transpose() << " desired "
+                << s->qp->findTask("open")->rows().desired().transpose() << " layout "
+                << s->qp->layout().size() << "\n";
   });
   mon.expectClean();
   const Entity& r = s->world.entity(s->robot);
   if (std::getenv("MRQP_DEBUG_DOOR"))
     for (int k = 6; k < r.nv(); ++k) {
       const int iq = r.model().body(r.model().dofBody(k)).idxQ;
-      std::cerr << r.model().dofName(k) << " " << r.q()[iq] << " [" << r.model().lowerPositionLimit()[iq] << ", "
-                << r.model().upperPositionLimit()[iq] << "] tau " << r.tau()[k] << "\n";
+      std::cerr << r.model().dofName(k) << " " << r.q()[iq] << " ["
+                << r.model().lowerPositionLimit()[iq] << ", " << r.model().upperPositionLimit()[iq]
+                << "] tau " << r.tau()[k] << "\n";
     }
   const double ankle = std::abs(r.tau()[r.model().body(r.model().jointId("R_ANKLE_P")).idxV]) +
                        std::abs(r.tau()[r.model().body(r.model().jointId("L_ANKLE_P")).idxV]);
@@ -325,7 +348,8 @@ TEST_P(Formulation, PushingAStifferDoorTakesMoreAnkleTorque) {
   std::vector<double> torques;
   for (double k : {0.0, 10.0, 100.0}) {
     const auto [ankle, angle] = openDoor(GetParam(), k);
-    std::cout << "door k = " << k << ": angle " << angle << " rad, ankle pitch torque " << ankle << " N m\n";
+    std::cout << "door k = " << k << ": angle " << angle << " rad, ankle pitch torque " << ankle
+              << " N m\n";
     EXPECT_NEAR(angle, 0.25, 0.02) << "k = " << k;
     torques.push_back(ankle);
   }
@@ -334,7 +358,9 @@ TEST_P(Formulation, PushingAStifferDoorTakesMoreAnkleTorque) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Periods, Formulation, ::testing::Values(0.005, 0.001),
-                         [](const auto& info) { return info.param == 0.005 ? std::string("5ms") : std::string("1ms"); });
+                         [](const auto& info) {
+                           return info.param == 0.005 ? std::string("5ms") : std::string("1ms");
+                         });
 
 }  // namespace
 }  // namespace mrqp

@@ -110,8 +110,24 @@ std::vector<int> RetargetingFsm::comEntities(bool robotOnly) const {
   std::vector<int> ids{robot_};
   if (!robotOnly)
     for (int o : comObjects_)
-      if (world_.entity(o).inQp()) ids.push_back(o);
+      if (world_.entity(o).inQp() && !restsOnEnvironment(o)) ids.push_back(o);
   return ids;
+}
+
+std::string RetargetingFsm::movingName(const ContactEvent& e) {
+  return e.pair == ContactPair::ObjectEnvironment ? e.object : e.link;
+}
+
+bool RetargetingFsm::restsOnEnvironment(int object) const {
+  // The contact being broken no longer counts: its removal is what moves the combined CoM.
+  const bool lifting = current_ && current_->pair == ContactPair::ObjectEnvironment &&
+                       !current_->isMake() && world_.findEntity(current_->object) == object;
+  if (lifting) return false;
+  for (const Contact& c : world_.contacts()) {
+    const int other = c.entityA == object ? c.entityB : c.entityB == object ? c.entityA : -1;
+    if (other >= 0 && world_.entity(other).kind() == EntityKind::Environment) return true;
+  }
+  return false;
 }
 
 Eigen::Vector3d RetargetingFsm::comNow(const std::vector<int>& ids, Eigen::Vector3d* vel) const {
@@ -252,6 +268,12 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
                                        : current_->environmentSurface;
     if (current_->pair == ContactPair::RobotEnvironment) current_->surface = secondSurface;
   }
+  // A controller that does not plan the object (single-robot mode) has nothing to move
+  // when it meets or leaves the environment: the event is only recorded.
+  if (e.pair == ContactPair::ObjectEnvironment && !world_.entity(world_.entityId(first)).inQp()) {
+    finishEvent();
+    return;
+  }
   if (e.isMake()) {
     // An articulated object let go of earlier is planned again once grasped.
     if (world_.entity(secondId).kind() == EntityKind::Articulated &&
@@ -309,10 +331,6 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
     log(fmt::format("{}: pause, approach", e.describe()));
     return;
   }
-  if (e.pair == ContactPair::ObjectEnvironment) {
-    finishEvent();
-    return;
-  }
   mode_ = Mode::Removing;
   removalRobotOnly_ = e.pair == ContactPair::RobotObject;
   std::vector<std::string> remaining = e1_;
@@ -325,7 +343,9 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
   world_.updateDynamics();
   supportPolygonOf(remaining, hull_);
   comOverride_ = polygonCentroid(hull_);
-  if (removalRobotOnly_) rebuildComTask();
+  // Lifting an object off the environment adds its mass to the balance: the combined CoM is
+  // brought over the feet before the environment lets go, as for any removal.
+  if (removalRobotOnly_ || e.pair == ContactPair::ObjectEnvironment) rebuildComTask();
   if (e.pair == ContactPair::RobotObject && springTorque(secondId) > opt_.removalUnloadTorque) {
     // The spring's load is on the grasp: close the object in on its rest first.
     const Entity& o = world_.entity(secondId);
@@ -340,7 +360,7 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
     log(fmt::format("{}: easing {} back (spring torque {:.1f} N m)", e.describe(), second,
                     springTorque(secondId)));
   }
-  stateName_ = fmt::format("removing {}/{}", e.link, second);
+  stateName_ = fmt::format("removing {}/{}", movingName(e), second);
   log(fmt::format("{}: pause, move the {} CoM over {{{}}}", e.describe(),
                   removalRobotOnly_ ? "robot's" : "multi-robot", fmt::join(remaining, ", ")));
 }
@@ -426,10 +446,12 @@ void RetargetingFsm::stepEvent() {
     return;
   }
   if (mode_ == Mode::Retreating) {
-    const Task* t = qp_.findTask("retreat_" + e.link);
+    const std::string name = "retreat_" + movingName(e);
+    const Task* t = qp_.findTask(name);
     if (t && t->error().size() >= 6 && std::abs(t->error()[2]) < 0.25 * opt_.approachStandoff) {
-      qp_.removeTask("retreat_" + e.link);
-      setTracking(e.link, true);
+      qp_.removeTask(name);
+      qp_.removeTask("hold_" + movingName(e));
+      if (e.pair != ContactPair::ObjectEnvironment) setTracking(e.link, true);
       endEvent();
     } else if (elapsed > opt_.approachTimeout) {
       failure_ = fmt::format("{}: the link did not lift off its surface in {:.1f} s{}",
@@ -494,7 +516,8 @@ void RetargetingFsm::finishEvent() {
         for (int i : holding) world_.setContactMinNormalForce(i, opt_.gripForce);
       // The new contact's anchor a little inside the object: position-controlled hands
       // then squeeze it through their servos.
-      if (opt_.gripDepth > 0 && world_.contacts().back().kind == ContactKind::Unilateral)
+      if (opt_.gripDepth > 0 && world_.contacts().back().kind == ContactKind::Unilateral &&
+          world_.contactInQp(static_cast<int>(world_.contacts().size()) - 1))
         world_.shiftContactAnchor(static_cast<int>(world_.contacts().size()) - 1,
                                   Eigen::Vector3d(0, 0, opt_.gripDepth));
     }
@@ -510,13 +533,18 @@ void RetargetingFsm::finishEvent() {
         rebuildComTask();
       }
       setTracking(e.link, true);
+      // An object the QP does not plan (single-robot mode) is held by position alone: the
+      // tracked palm goes the grip depth into it, as the planned anchor would.
+      if (!world_.contactInQp(static_cast<int>(world_.contacts().size()) - 1) && opt_.gripDepth > 0)
+        trackOffset_[e.link] =
+            trackOffset_[e.link] * SE3(Eigen::Matrix3d::Identity(), {0, 0, opt_.gripDepth});
     }
   } else {
     if (auto c = findContact())
       world_.removeContact(*c);
     else
       log(fmt::format("{}: no such contact in the world (ignored)", e.describe()));
-    const bool retreat = e.pair != ContactPair::ObjectEnvironment && opt_.approachStandoff > 0;
+    const bool retreat = opt_.approachStandoff > 0 && world_.entity(a).inQp();
     if (e.pair == ContactPair::RobotEnvironment) {
       erase(e1_, e.link);
       e2_.push_back(e.link);
@@ -530,13 +558,23 @@ void RetargetingFsm::finishEvent() {
     if (retreat) {
       // Lift off along the normal first: dragging a sole or a palm sideways while it still
       // touches pushes the robot (or the object) around.
-      addTask(
-          fmt::format("type: surface_transform\nname: retreat_{0}\nentity: {1}\nsurface: "
-                      "{0}\ntarget_entity: {2}\n"
-                      "target_surface: {3}\noffset: {4}\nweight: {5}\nstiffness: {6}\ndimensions: "
-                      "[1, 1, 1, 1, 1, 0.1]\n",
-                      e.link, world_.entity(robot_).name(), second, secondSurface,
-                      opt_.approachStandoff, opt_.approachWeight, opt_.approachStiffness));
+      // An object lifted off the floor goes straight up and level, too: in the plan it is free
+      // at once, and the balance would otherwise drag it along the floor towards the feet.
+      // Off the environment (floor, table) the surface keeps its place within it, not the
+      // surface's centre: the sideways position is held where it lifts off.
+      const bool offEnvironment = world_.entity(b).kind() == EntityKind::Environment;
+      addTask(fmt::format(
+          "type: surface_transform\nname: retreat_{0}\nentity: {1}\nsurface: {2}\n"
+          "target_entity: {3}\ntarget_surface: {4}\noffset: {5}\nweight: {6}\nstiffness: {7}\n"
+          "dimensions: {8}\n",
+          movingName(e), first, firstSurface, second, secondSurface, opt_.approachStandoff,
+          opt_.approachWeight, opt_.approachStiffness,
+          offEnvironment ? "[0, 0, 1, 1, 1, 0]" : "[1, 1, 1, 1, 1, 0.1]"));
+      if (offEnvironment)
+        addTask(fmt::format(
+            "type: transform\nname: hold_{0}\nentity: {1}\nframe: {2}\ncomponents: position\n"
+            "dimensions: [1, 1, 0, 0, 0, 0]\nweight: {3}\nstiffness: {4}\n",
+            movingName(e), first, firstSurface, opt_.approachWeight, opt_.approachStiffness));
     } else if (e.pair != ContactPair::ObjectEnvironment) {
       setTracking(e.link, true);
     }
@@ -575,7 +613,7 @@ void RetargetingFsm::finishEvent() {
     }
     if (retreat) {
       mode_ = Mode::Retreating;
-      stateName_ = fmt::format("retreating {}", e.link);
+      stateName_ = fmt::format("retreating {}", movingName(e));
       eventStart_ = time_;
       log(fmt::format("{}: contact removed, lifting off", e.describe()));
       return;

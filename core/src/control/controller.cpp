@@ -14,10 +14,12 @@ double seconds(Clock::time_point a, Clock::time_point b) {
 
 }  // namespace
 
-MultiRobotQp::MultiRobotQp(World& world, std::unique_ptr<QpSolver> solver, ControllerOptions options)
+MultiRobotQp::MultiRobotQp(World& world, std::unique_ptr<QpSolver> solver,
+                           ControllerOptions options)
     : world_(world), solver_(std::move(solver)), options_(options) {
   if (!solver_) throw Error("controller: no QP solver");
-  if (!(options_.dt > 0)) throw Error(fmt::format("controller: dt must be positive, got {}", options_.dt));
+  if (!(options_.dt > 0))
+    throw Error(fmt::format("controller: dt must be positive, got {}", options_.dt));
   assembler_.setRegularization(options_.accelerationRegularization, options_.forceRegularization);
   setMode(options_.mode);
 }
@@ -65,7 +67,8 @@ Task* MultiRobotQp::findTask(std::string_view name) {
 
 Constraint& MultiRobotQp::addConstraint(std::unique_ptr<Constraint> constraint) {
   if (findConstraint(constraint->name()))
-    throw Error(fmt::format("controller: a constraint named '{}' already exists", constraint->name()));
+    throw Error(
+        fmt::format("controller: a constraint named '{}' already exists", constraint->name()));
   constraint->start();
   constraints_.push_back(std::move(constraint));
   listsChanged_ = true;
@@ -99,12 +102,14 @@ void MultiRobotQp::rebuildLayout() {
     layout_.addBlock(VariableBlock::Kind::Acceleration, i, e.nv(), e.name(), std::move(cols));
   }
   for (int c = 0; c < static_cast<int>(world_.contacts().size()); ++c) {
-    if (!world_.contactInQp(c)) continue;
+    if (!world_.contactInQp(c) && !world_.contactOneSided(c)) continue;
     const Contact& ct = world_.contact(c);
     std::vector<std::string> cols;
     for (int p = 0; p < ct.numPoints(); ++p)
-      for (int g = 0; g < ct.generatorsPerPoint(); ++g) cols.push_back(fmt::format("p{}.g{}", p, g));
-    layout_.addBlock(VariableBlock::Kind::ContactForce, c, ct.numGenerators(), ct.name, std::move(cols));
+      for (int g = 0; g < ct.generatorsPerPoint(); ++g)
+        cols.push_back(fmt::format("p{}.g{}", p, g));
+    layout_.addBlock(VariableBlock::Kind::ContactForce, c, ct.numGenerators(), ct.name,
+                     std::move(cols));
   }
   taskView_.clear();
   constraintView_.clear();
@@ -120,7 +125,8 @@ void MultiRobotQp::rebuildLayout() {
   solver_->reset();
   wrenches_.assign(world_.contacts().size(), Vector6d::Zero());
   pointForces_.clear();
-  for (const Contact& c : world_.contacts()) pointForces_.push_back(Matrix3Xd::Zero(3, c.numPoints()));
+  for (const Contact& c : world_.contacts())
+    pointForces_.push_back(Matrix3Xd::Zero(3, c.numPoints()));
   int maxNv = 0;
   for (int i = 0; i < world_.numEntities(); ++i) maxNv = std::max(maxNv, world_.entity(i).nv());
   scratchTau_.setZero(maxNv);
@@ -157,11 +163,11 @@ const TickReport& MultiRobotQp::tick() {
     std::string rows;
     for (const QpRowRef& r : solution_.conflict)
       rows += (rows.empty() ? "" : "; ") + assembler_.description().describe(r);
-    report_.failure = fmt::format("QP {} at t = {:.3f} s ({} variables, {} equalities, {} inequalities){}{}",
-                                  toString(report_.status), world_.time(), layout_.size(),
-                                  assembler_.problem().numEqualities(),
-                                  assembler_.problem().numInequalities(),
-                                  rows.empty() ? "" : "; offending rows: ", rows);
+    report_.failure =
+        fmt::format("QP {} at t = {:.3f} s ({} variables, {} equalities, {} inequalities){}{}",
+                    toString(report_.status), world_.time(), layout_.size(),
+                    assembler_.problem().numEqualities(), assembler_.problem().numInequalities(),
+                    rows.empty() ? "" : "; offending rows: ", rows);
     for (int i = 0; i < world_.numEntities(); ++i) world_.entity(i).mutableQdd().setZero();
   }
   return report_;

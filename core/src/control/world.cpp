@@ -156,10 +156,54 @@ bool World::contactInQp(int i) const {
   return in(c.entityA) && in(c.entityB);
 }
 
+bool World::contactOneSided(int i) const {
+  const Contact& c = contact(i);
+  auto planned = [&](int e) { return entity(e).inQp() && entity(e).nv() > 0; };
+  auto leftOut = [&](int e) { return !entity(e).inQp() && entity(e).nv() > 0; };
+  return (planned(c.entityA) && leftOut(c.entityB)) || (leftOut(c.entityA) && planned(c.entityB));
+}
+
 void World::updateDynamics() {
   for (Entity& e : entities_)
     if (e.nv() > 0) computeAllTerms(e.model(), e.data(), e.q(), e.v());
+  carryHeldObjects();
   for (int i = 0; i < static_cast<int>(contacts_.size()); ++i) updateContact(i);
+}
+
+// Nothing integrates an object the QP leaves out, yet a robot surface holding it carries it
+// along: its state follows the holding surface through the grasp's anchor, so that contacts
+// and collision pairs see it where the hands take it.
+void World::carryHeldObjects() {
+  for (int i = 0; i < static_cast<int>(contacts_.size()); ++i) {
+    const Contact& c = contacts_[static_cast<std::size_t>(i)];
+    if (!contactOneSided(i) || !entity(c.entityA).inQp()) continue;
+    Entity& o = entity(c.entityB);
+    const Model& om = o.model();
+    if (!om.hasFloatingBase() || c.bodyB != 1) continue;
+    // The first holding contact decides (later ones of the same object are skipped).
+    bool first = true;
+    for (int k = 0; k < i && first; ++k)
+      first = !(contactOneSided(k) && contacts_[static_cast<std::size_t>(k)].entityB == c.entityB);
+    // Not while it still rests on the environment: the hands close on it where it lies.
+    for (const Contact& r : contacts_)
+      first =
+          first && !(r.entityA == c.entityB && entity(r.entityB).kind() == EntityKind::Environment);
+    if (!first) continue;
+    const Entity& a = entity(c.entityA);
+    const int fa = a.model().surface(c.surfaceA).frame;
+    const SE3 base = a.data().framePlacement(fa) * c.anchor.inverse();
+    const Vector6d twist =
+        pointVelocity(a.model(), a.data(), a.model().frame(fa).body, base.translation());
+    carryQ_ = o.q();
+    carryV_ = o.v();
+    const Eigen::Quaterniond quat(base.rotation());
+    carryQ_.head<3>() = base.translation();
+    carryQ_.segment<4>(3) << quat.x(), quat.y(), quat.z(), quat.w();
+    carryV_.head<3>() = base.rotation().transpose() * twist.head<3>();
+    carryV_.segment<3>(3) = base.rotation().transpose() * twist.tail<3>();
+    o.assignState(carryQ_, carryV_);
+    computeAllTerms(om, o.data(), o.q(), o.v());
+  }
 }
 
 const SE3& World::surfacePlacement(int entityIndex, int surface) const {

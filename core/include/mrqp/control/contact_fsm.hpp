@@ -163,6 +163,10 @@ class RetargetingFsm {
   void setTracking(const std::string& surface, bool on);
   void rebuildComTask();
   std::vector<int> comEntities(bool robotOnly) const;
+  // True while the environment still carries `object` (it then stays out of the balance CoM).
+  bool restsOnEnvironment(int object) const;
+  // What an event moves onto or off its surface: the robot's link, or the object.
+  static std::string movingName(const ContactEvent& e);
   std::string entityOf(const ContactEvent& e, bool second) const;
   SE3 robotSurfacePose(const std::string& surface) const;
   Eigen::Vector3d robotFramePosition(const std::string& frame) const;

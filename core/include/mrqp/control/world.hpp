@@ -45,6 +45,10 @@ class World {
   void setContactMinNormalForce(int i, double force);
   /// Whether a contact takes part in the QP (both entities in it, or fixed).
   bool contactInQp(int i) const;
+  /// True when only one side of contact `i` is planned: the other is an object left out of the
+  /// QP (single-robot mode). The planned side still gets the contact's forces (a grip on
+  /// something the controller does not model) but no kinematic rows.
+  bool contactOneSided(int i) const;
 
   /// Marks the topology changed (e.g. after Entity::setInQp).
   void touch() { ++version_; }
@@ -68,10 +72,12 @@ class World {
 
  private:
   void updateContact(int i);
+  void carryHeldObjects();
 
   std::vector<Entity> entities_;
   std::vector<Contact> contacts_;
   std::vector<ContactKinematics> kinematics_;
+  Eigen::VectorXd carryQ_, carryV_;  // workspace of carryHeldObjects()
   unsigned long version_ = 0;
   double time_ = 0;
 };
