@@ -46,8 +46,14 @@ demonstration:
   retargeting: ../models/mrqp_humanoid/retarget.yaml
   com_reference: support_polygon
   com: {weight: 1000, stiffness: 30, filter_time: 0.3, feedback: 1.0}
-  tracking: {weight: 100, stiffness: 30, orientation_weight: 0.3, weights: {RightFoot: 100}}
+  # The hands carrying the box are tracked harder than the free foot: a heavier box then
+  # takes its balance more from the foot pushed back (the paper's Fig. 7) than from the box's
+  # path.
+  tracking: {weight: 100, stiffness: 30, orientation_weight: 0.3, weights: {RightFoot: 100, LeftHand: 200, RightHand: 200}}
   grip_depth: 0.005
+  # Grasps are planned for less friction than the palms have (0.64 in the simulator): the
+  # squeeze then holds the box through the jolts of the lift and of the single stance.
+  friction: 0.4
   approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.01, angle_tolerance: 0.015, timeout: 6}
   removal: {margin: 0.035, speed: 0.05, timeout: 5}
 goals:

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "mrqp/error.hpp"
 #include "mrqp/run/runner.hpp"
@@ -66,9 +68,39 @@ TEST_P(BoxLift, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   EXPECT_LT(r.maxBaseError, 0.1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Masses, BoxLift, ::testing::Values(0.35, 3.0), [](const auto& info) {
-  return info.param < 1 ? std::string("kg0_35") : std::string("kg3");
+INSTANTIATE_TEST_SUITE_P(Masses, BoxLift, ::testing::Values(0.35, 3.0, 8.0), [](const auto& info) {
+  return info.param < 1 ? std::string("kg0_35")
+                        : "kg" + std::to_string(static_cast<int>(info.param));
 });
+
+// The paper's Fig. 7: the heavier the box, the further back the free foot goes to keep the
+// combined CoM over the stance foot (the demonstration, made with 0.35 kg, is the same).
+TEST(BoxLiftAdaptation, HeavierBoxesPushTheFreeFootFurtherBack) {
+  std::vector<double> back;
+  for (double mass : {0.35, 3.0, 8.0}) {
+    const RunSummary r = runBoxLift({"objects.box.mass=" + std::to_string(mass)});
+    ASSERT_TRUE(r.success) << mass << " kg: " << r.reason;
+    ASSERT_TRUE(r.freeExcursionX.count("RightFoot"));
+    back.push_back(r.freeExcursionX.at("RightFoot").first);
+  }
+  // Measured: -0.391, -0.399 and -0.414 m behind where the foot left the floor.
+  EXPECT_LT(back[1], back[0] - 0.003) << back[0] << " " << back[1];
+  EXPECT_LT(back[2], back[1] - 0.005) << back[1] << " " << back[2];
+  EXPECT_LT(back[2], back[0] - 0.015) << back[0] << " " << back[2];
+}
+
+// Without the box in its dynamics (single-robot mode) the controller neither squeezes for
+// its weight nor balances it: the 8 kg box that the multi-robot QP carries (above) is lost.
+TEST(BoxLiftAdaptation, SingleRobotQpFailsWithTheHeavyBox) {
+  const RunSummary r =
+      runBoxLift({"objects.box.mass=8", "controller.mode=single-robot", "duration=14"});
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.reason.find("dropped box") != std::string::npos ||
+              r.reason.find("fell") != std::string::npos)
+      << r.reason;
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_FALSE(r.goals[0].met);
+}
 
 TEST(BoxLiftConfig, BadDemonstrationKeysAreNamed) {
   try {

@@ -486,7 +486,7 @@
     <child link="CHEST_P_LINK"/>
     <origin xyz="0 0 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.35" upper="1.3" velocity="4" effort="100"/>
+    <limit lower="-0.35" upper="1.3" velocity="4" effort="160"/>
     <dynamics damping="0.2" friction="0"/>
   </joint>
   <link name="CHEST_P_LINK">
@@ -691,7 +691,7 @@
     <child link="R_SHOULDER_R_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.7" upper="0.6" velocity="6" effort="50"/>
+    <limit lower="-1.7" upper="0.6" velocity="6" effort="80"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="R_SHOULDER_R_LINK">
@@ -941,7 +941,7 @@
     <child link="L_SHOULDER_R_LINK"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="1.7" velocity="6" effort="50"/>
+    <limit lower="-0.6" upper="1.7" velocity="6" effort="80"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="L_SHOULDER_R_LINK">
