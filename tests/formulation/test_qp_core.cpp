@@ -87,6 +87,9 @@ TEST(QpCore, InfeasibleTickNamesTheOffendingRowsAndLeavesNoGarbage) {
   EXPECT_THAT(r.failure, HasSubstr("offending rows: "));
   EXPECT_THAT(r.failure, HasSubstr("torque_limits[robot/"));
   EXPECT_THAT(r.failure, HasSubstr("normal force >= 5000 N"));
+  // A family of rows (an entity's dynamics, a contact's generators) is one entry.
+  EXPECT_THAT(r.failure, HasSubstr("dynamics[robot] root.vx (+2 alike)"));
+  EXPECT_LT(r.failure.size(), 2000u);
   EXPECT_EQ(s->world.entity(s->robot).qdd().norm(), 0.0);
   std::cout << r.failure << "\n";
 }

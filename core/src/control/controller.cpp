@@ -1,5 +1,8 @@
 #include "mrqp/control/controller.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include <fmt/format.h>
 
 #include "mrqp/error.hpp"
@@ -160,9 +163,7 @@ const TickReport& MultiRobotQp::tick() {
     if (!report_.failure.empty()) report_.failure.clear();
     scatter();
   } else {
-    std::string rows;
-    for (const QpRowRef& r : solution_.conflict)
-      rows += (rows.empty() ? "" : "; ") + assembler_.description().describe(r);
+    const std::string rows = summarizeConflict();
     report_.failure =
         fmt::format("QP {} at t = {:.3f} s ({} variables, {} equalities, {} inequalities){}{}",
                     toString(report_.status), world_.time(), layout_.size(),
@@ -171,6 +172,52 @@ const TickReport& MultiRobotQp::tick() {
     for (int i = 0; i < world_.numEntities(); ++i) world_.entity(i).mutableQdd().setZero();
   }
   return report_;
+}
+
+namespace {
+
+// Rows of one family (a contact's cone generators, an entity's dynamics rows) share the
+// part of their description before the point or generator index.
+std::string rowFamily(const std::string& d) {
+  if (const auto b = d.find("] "); b != std::string::npos && d.find('[') < b)
+    return d.substr(0, b + 1);
+  for (std::size_t p = d.find(".p"); p != std::string::npos; p = d.find(".p", p + 1))
+    if (p + 2 < d.size() && std::isdigit(static_cast<unsigned char>(d[p + 2])))
+      return d.substr(0, p);
+  return d;
+}
+
+}  // namespace
+
+std::string MultiRobotQp::summarizeConflict() const {
+  // The violated row first, then the active rows it depends on, a family per entry (its
+  // first row, and how many alike): a conflict at a humanoid's grasp spans a hundred rows.
+  constexpr std::size_t kMaxFamilies = 14;
+  std::vector<std::pair<std::string, int>> families;  // first description, rows alike
+  std::vector<std::string> keys;
+  for (const QpRowRef& r : solution_.conflict) {
+    const std::string d = assembler_.description().describe(r);
+    const std::string key = rowFamily(d);
+    const auto it = std::find(keys.begin(), keys.end(), key);
+    if (it == keys.end()) {
+      keys.push_back(key);
+      families.push_back({d, 0});
+    } else {
+      ++families[static_cast<std::size_t>(it - keys.begin())].second;
+    }
+  }
+  std::string out;
+  int hidden = 0;
+  for (std::size_t i = 0; i < families.size(); ++i) {
+    if (i >= kMaxFamilies) {
+      hidden += 1 + families[i].second;
+      continue;
+    }
+    out += (out.empty() ? "" : "; ") + families[i].first;
+    if (families[i].second > 0) out += fmt::format(" (+{} alike)", families[i].second);
+  }
+  if (hidden > 0) out += fmt::format("; and {} more rows (the written QP lists them all)", hidden);
+  return out;
 }
 
 void MultiRobotQp::scatter() {

@@ -21,7 +21,7 @@ enum class ControllerMode { MultiRobot, SingleRobot };
 
 /// Controller settings (YAML `controller:`).
 struct ControllerOptions {
-  double dt = 0.005;                       ///< Control period (s).
+  double dt = 0.005;  ///< Control period (s).
   ControllerMode mode = ControllerMode::MultiRobot;
   double accelerationRegularization = 1e-7;
   double forceRegularization = 1e-6;
@@ -74,8 +74,12 @@ class MultiRobotQp {
 
   /// Wrench on A of contact `i` (world axes, about the origin of A's surface frame) and
   /// the forces at each contact point (3 × points), from the last solution.
-  const Vector6d& contactWrench(int contact) const { return wrenches_[static_cast<std::size_t>(contact)]; }
-  const Matrix3Xd& contactPointForces(int contact) const { return pointForces_[static_cast<std::size_t>(contact)]; }
+  const Vector6d& contactWrench(int contact) const {
+    return wrenches_[static_cast<std::size_t>(contact)];
+  }
+  const Matrix3Xd& contactPointForces(int contact) const {
+    return pointForces_[static_cast<std::size_t>(contact)];
+  }
 
   const VariableLayout& layout() const { return layout_; }
   const QpAssembler& assembler() const { return assembler_; }
@@ -84,6 +88,8 @@ class MultiRobotQp {
  private:
   void rebuildLayout();
   void scatter();
+  // The failed solve's conflicting rows for a message, grouped by family.
+  std::string summarizeConflict() const;
 
   World& world_;
   std::unique_ptr<QpSolver> solver_;
