@@ -63,6 +63,12 @@ TEST_P(BoxLift, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   // While on one leg the free foot went back behind where it left the floor (Fig. 7).
   ASSERT_TRUE(r.freeExcursionX.count("RightFoot"));
   EXPECT_LT(r.freeExcursionX.at("RightFoot").first, -0.25);
+  // Both grasps held the box in the simulator from its lift-off to its set-down (measured:
+  // at most 18 / 43 / 43 mm at 0.35 / 3 / 8 kg; a hand 0.1 m off the box is a drop).
+  for (const char* hand : {"LeftHand/box", "RightHand/box"}) {
+    ASSERT_TRUE(r.graspSlip.count(hand)) << hand;
+    EXPECT_LT(r.graspSlip.at(hand).translation, 0.06) << hand;
+  }
   // Per-phase tracking was recorded, and the carried hands stayed on the box.
   EXPECT_GE(r.phases.size(), 8u);
   EXPECT_LT(r.maxBaseError, 0.1);

@@ -364,6 +364,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   }
   std::vector<std::string> tickTransitions;
   std::vector<std::unique_ptr<Data>> objectData(static_cast<std::size_t>(w.numEntities()));
+  std::map<std::string, SE3> graspStart;  // a grasp's surface on the object at lift-off
   for (int k = 0; k < steps && !failed; ++k) {
     tickTransitions.clear();
     const double t = k * dtc;
@@ -574,10 +575,19 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       Data& od = *odp;
       forwardKinematics(om, od, qo);
       forwardKinematics(rm, simData, qs);
-      const double gap =
-          (updateFramePlacement(om, od, om.surface(c.surfaceB).frame).translation() -
-           updateFramePlacement(rm, simData, rm.surface(c.surfaceA).frame).translation())
-              .norm();
+      const SE3 onObject = updateFramePlacement(om, od, om.surface(c.surfaceB).frame);
+      const SE3 held = updateFramePlacement(rm, simData, rm.surface(c.surfaceA).frame);
+      const double gap = (onObject.translation() - held.translation()).norm();
+      const SE3 rel = onObject.inverse() * held;
+      const SE3& start = graspStart.try_emplace(c.name, rel).first->second;
+      auto& slip = sum.graspSlip[c.name];
+      const double moved = (rel.translation() - start.translation()).norm();
+      if (moved > slip.translation) {
+        slip.translation = moved;
+        slip.time = time;
+      }
+      slip.rotation =
+          std::max(slip.rotation, log3(rel.rotation() * start.rotation().transpose()).norm());
       if (gap > 0.1) {
         sum.reason = fmt::format(
             "dropped {} at t = {:.2f} s: its surface {} is {:.2f} m from the robot's {}",
@@ -802,6 +812,12 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   for (const auto& [surface, mm] : s.freeExcursionX)
     ex[surface] = {{"min_x_m", mm.first}, {"max_x_m", mm.second}};
   j["free_excursion_x"] = ex;
+  json slips = json::object();
+  for (const auto& [name, sl] : s.graspSlip)
+    slips[name] = {{"max_translation_m", sl.translation},
+                   {"max_rotation_rad", sl.rotation},
+                   {"max_translation_time_s", sl.time}};
+  j["grasp_slip"] = slips;
   if (s.live) {
     const MocapStreamStats& m = s.liveStats;
     j["live_mocap"] = {{"received", m.received},
@@ -882,6 +898,11 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   for (const auto& [surface, mm] : s.freeExcursionX)
     out << fmt::format("  free {} moved from {:+.3f} to {:+.3f} m along x\n", surface, mm.first,
                        mm.second);
+  for (const auto& [name, sl] : s.graspSlip)
+    out << fmt::format(
+        "  grasp {} slipped on the carried object: {:.1f} mm (largest at t = {:.2f} s), {:.1f} "
+        "deg\n",
+        name, 1000 * sl.translation, sl.time, sl.rotation * 180 / std::numbers::pi);
   if (!s.contactLoads.empty()) {
     out << "  robot contact loads (normal force, N: planned by the QP / simulated):\n";
     for (const auto& [name, l] : s.contactLoads) {

@@ -75,7 +75,15 @@ struct RunSummary {
   std::vector<Phase> phases;
   /// Free excursion along x of each robot surface that left its support (Fig. 7): (min, max).
   std::map<std::string, std::pair<double, double>> freeExcursionX;
-  double demoTime = 0;  ///< Demonstration time reached.
+  /// How far a grasp of a carried object slipped in the simulator, from the robot surface's
+  /// pose on the object when the object left the environment (largest values).
+  struct GraspSlip {
+    double translation = 0;  ///< m
+    double rotation = 0;     ///< rad
+    double time = 0;         ///< when the translation was largest (s)
+  };
+  std::map<std::string, GraspSlip> graspSlip;  ///< by contact name
+  double demoTime = 0;                         ///< Demonstration time reached.
   /// A live demonstration (mrqp run --live): what the stream did, and the control ticks the
   /// demonstration waited for frames.
   bool live = false;
