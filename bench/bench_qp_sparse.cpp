@@ -1,10 +1,13 @@
 // The sparse QP solver on block-sparse problems (2–4 entities, n = 150–400) and on
 // warm-started WBC sequences (n = 70, 130), beside the dense active-set solver when built.
 //
-// BlockSparse cycles through 4 random instances of each shape; their coupling rows differ,
-// so every solve also analyzes a new sparsity pattern. BlockSparseSamePattern cycles through
-// 4 cost vectors of one instance, so the pattern stays cached as in a control loop. Both
-// reset the warm start before every solve (cold solves). WbcSequence solves a slowly
+// BlockSparse cycles through 4 random instances of each shape; their coupling rows differ.
+// The sparse solver analyzes the union of patterns that differ a little (as contacts that
+// come and go do), so after the warm-up its solves reuse one analysis of that union.
+// BlockSparseNewPattern gives every solve a fresh solver (constructed outside the timing):
+// each pays a whole analysis and the workspace sizing. BlockSparseSamePattern cycles
+// through 4 cost vectors of one instance, so the pattern stays cached as in a control loop.
+// All reset the warm start before every solve (cold solves). WbcSequence solves a slowly
 // varying sequence in order with warm starts. Medians over 5 repetitions are reported.
 
 #include <benchmark/benchmark.h>
@@ -90,6 +93,27 @@ void solveBlock(benchmark::State& state) {
 }
 
 template <class Solver>
+void solveBlockFresh(benchmark::State& state) {
+  const auto& problems =
+      blockProblems(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  QpSolution sol;
+  std::size_t k = 0;
+  int failures = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto solver = std::make_unique<Solver>();
+    state.ResumeTiming();
+    solver->solve(problems[k++ % problems.size()], sol);
+    failures += sol.status != QpStatus::Optimal;
+    benchmark::DoNotOptimize(sol.x.data());
+    state.PauseTiming();
+    solver.reset();
+    state.ResumeTiming();
+  }
+  state.counters["failures"] = failures;
+}
+
+template <class Solver>
 void solveWbc(benchmark::State& state) {
   const auto& seq = wbcProblems(static_cast<int>(state.range(0)));
   Solver solver;
@@ -129,6 +153,7 @@ BENCHMARK(solveBlock<SparseQpSolver, false>)->Name("BlockSparse/sparse")->Apply(
 BENCHMARK(solveBlock<SparseQpSolver, true>)
     ->Name("BlockSparseSamePattern/sparse")
     ->Apply(blockArgs);
+BENCHMARK(solveBlockFresh<SparseQpSolver>)->Name("BlockSparseNewPattern/sparse")->Apply(blockArgs);
 BENCHMARK(solveWbc<SparseQpSolver>)->Name("WbcSequence/sparse")->Apply(wbcArgs);
 #ifdef MRQP_BENCH_WITH_DENSE
 BENCHMARK(solveBlock<DenseActiveSetSolver, false>)
@@ -136,6 +161,9 @@ BENCHMARK(solveBlock<DenseActiveSetSolver, false>)
     ->Apply(blockArgs);
 BENCHMARK(solveBlock<DenseActiveSetSolver, true>)
     ->Name("BlockSparseSamePattern/dense-active-set")
+    ->Apply(blockArgs);
+BENCHMARK(solveBlockFresh<DenseActiveSetSolver>)
+    ->Name("BlockSparseNewPattern/dense-active-set")
     ->Apply(blockArgs);
 BENCHMARK(solveWbc<DenseActiveSetSolver>)->Name("WbcSequence/dense-active-set")->Apply(wbcArgs);
 #endif

@@ -1,4 +1,5 @@
-# The `sparse` QP solver: OSQP-style ADMM with polishing on SuiteSparse AMD + LDL.
+# The `sparse` QP solver: OSQP-style ADMM with polishing on a supernodal LDLᵀ (SuiteSparse
+# AMD ordering and LDL's elimination tree, Eigen dense kernels).
 # SuiteSparse 5.x ships neither a CMake config nor a pkg-config file on Debian.
 find_path(MRQP_SUITESPARSE_INCLUDE_DIR ldl.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(MRQP_LDL_LIBRARY ldl REQUIRED)

@@ -1,11 +1,14 @@
 #include "kkt_system.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace mrqp::sparse_detail {
 
-bool KktSystem::build(const SparseQpData& data, const std::vector<int>& rows,
-                      const KktSystem* orderFrom) {
+bool KktSystem::build(const SparseQpData& data, const std::vector<int>& rows) {
   built_ = false;
   factored_ = false;
+  shared_ = nullptr;
   rows_ = rows;
   const int n = data.n;
   const int na = static_cast<int>(rows.size());
@@ -61,21 +64,7 @@ bool KktSystem::build(const SparseQpData& data, const std::vector<int>& rows,
     pattern_.rowIdx[q] = n + t;
   }
 
-  const std::vector<int>* ordering = nullptr;
-  if (orderFrom != nullptr && orderFrom->built_ &&
-      orderFrom->size() == n + static_cast<int>(data.m)) {
-    rowPos_.assign(data.m, -1);
-    for (int t = 0; t < na; ++t) rowPos_[rows[t]] = t;
-    ordering_.clear();
-    for (int v : orderFrom->symbolic_.permutation()) {
-      if (v < n)
-        ordering_.push_back(v);
-      else if (rowPos_[v - n] >= 0)
-        ordering_.push_back(n + rowPos_[v - n]);
-    }
-    ordering = &ordering_;
-  }
-  if (!symbolic_.analyze(pattern_, ordering)) return false;
+  if (!symbolic_.analyze(pattern_)) return false;
   for (int& s : slotP_) s = symbolic_.slot(s);
   for (int& s : slotXDiag_) s = symbolic_.slot(s);
   for (int& s : slotK_) s = symbolic_.slot(s);
@@ -85,28 +74,81 @@ bool KktSystem::build(const SparseQpData& data, const std::vector<int>& rows,
   return true;
 }
 
+void KktSystem::share(const SparseQpData& data, const std::vector<int>& rows,
+                      const KktSystem& full) {
+  // The workspace is sized for the analysis of `full`: a system that already shares it
+  // (full is rebuilt only after clear()) only changes its row subset.
+  const bool prepared = built_ && shared_ == &full;
+  rows_ = rows;
+  n_ = data.n;
+  shared_ = &full;
+  rowPos_.assign(data.m, -1);
+  for (std::size_t t = 0; t < rows.size(); ++t) rowPos_[rows[t]] = static_cast<int>(t);
+  expanded_.resize(full.size());
+  if (!prepared) numeric_.prepare(full.symbolic_);
+  factored_ = false;
+  built_ = true;
+}
+
 KktSystem::Result KktSystem::factorize(const SparseQpData& data, double xDiag,
                                        const double* rowDiag) {
+  // A shared system writes through the slots of the full one, all of whose rows are there.
+  const KktSystem& src = shared_ ? *shared_ : *this;
   std::vector<double>& v = numeric_.values();
-  for (int j = 0; j < n_; ++j) v[slotXDiag_[j]] = xDiag;
-  for (std::size_t p = 0; p < slotP_.size(); ++p) {
-    if (pDiagonal_[p])
-      v[slotP_[p]] += data.pScaled[p];
+  for (int j = 0; j < n_; ++j) v[src.slotXDiag_[j]] = xDiag;
+  for (std::size_t p = 0; p < src.slotP_.size(); ++p) {
+    if (src.pDiagonal_[p])
+      v[src.slotP_[p]] += data.pScaled[p];
     else
-      v[slotP_[p]] = data.pScaled[p];
+      v[src.slotP_[p]] = data.pScaled[p];
   }
   int k = 0;
-  for (std::size_t t = 0; t < rows_.size(); ++t) {
-    for (int e = data.rowPtr[rows_[t]]; e < data.rowPtr[rows_[t] + 1]; ++e) {
-      v[slotK_[k++]] = data.kScaled[data.rowSrc[e]];
+  for (std::size_t t = 0; t < src.rows_.size(); ++t) {
+    for (int e = data.rowPtr[src.rows_[t]]; e < data.rowPtr[src.rows_[t] + 1]; ++e) {
+      v[src.slotK_[k++]] = data.kScaled[data.rowSrc[e]];
     }
-    v[slotRowDiag_[t]] = -rowDiag[t];
+    double diag = kDecoupled;
+    if (!shared_)
+      diag = rowDiag[t];
+    else if (rowPos_[src.rows_[t]] >= 0)
+      diag = rowDiag[rowPos_[src.rows_[t]]];
+    v[src.slotRowDiag_[t]] = -diag;
   }
   factored_ = false;
-  if (!numeric_.factorize(symbolic_)) return Result::Singular;
+  // The rows a shared system leaves out are dropped exactly rather than perturbing the rest.
+  const double decouple = shared_ ? 0.5 * kDecoupled : std::numeric_limits<double>::infinity();
+  if (!numeric_.factorize(symbolic(), decouple)) return Result::Singular;
   if (numeric_.positivePivots() != n_) return Result::Indefinite;
   factored_ = true;
   return Result::Ok;
+}
+
+void KktSystem::solve(double* rhs, int count, int stride) {
+  solves_ += count;
+  if (!shared_) {
+    numeric_.solve(symbolic_, rhs, count, stride);
+    return;
+  }
+  // Rows left out have a zero right-hand side; their solution entries are dropped.
+  const int m = static_cast<int>(rowPos_.size());
+  const int full = n_ + m;
+  const auto need = static_cast<std::size_t>(full) * count;
+  if (expanded_.size() < need) expanded_.resize(need);
+  for (int c = 0; c < count; ++c) {
+    const double* b = rhs + static_cast<long>(c) * stride;
+    double* e = expanded_.data() + static_cast<long>(c) * full;
+    std::copy(b, b + n_, e);
+    for (int r = 0; r < m; ++r) e[n_ + r] = rowPos_[r] >= 0 ? b[n_ + rowPos_[r]] : 0.0;
+  }
+  numeric_.solve(shared_->symbolic_, expanded_.data(), count, full);
+  for (int c = 0; c < count; ++c) {
+    double* b = rhs + static_cast<long>(c) * stride;
+    const double* e = expanded_.data() + static_cast<long>(c) * full;
+    std::copy(e, e + n_, b);
+    for (int r = 0; r < m; ++r) {
+      if (rowPos_[r] >= 0) b[n_ + rowPos_[r]] = e[n_ + r];
+    }
+  }
 }
 
 }  // namespace mrqp::sparse_detail

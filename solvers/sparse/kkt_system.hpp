@@ -13,16 +13,20 @@ namespace mrqp::sparse_detail {
 /// One KKT matrix pattern (for a fixed row subset) with its factorization.
 class KktSystem {
  public:
-  /// Assembles the pattern for the rows `rows` of K (increasing) and analyzes it. With
-  /// `orderFrom` (a system over all rows of K), its fill-reducing order restricted to these
-  /// rows is used instead of a new AMD ordering: eliminating a subgraph in the induced order
-  /// fills no more than the full graph does. Returns false when the ordering fails.
-  bool build(const SparseQpData& data, const std::vector<int>& rows,
-             const KktSystem* orderFrom = nullptr);
+  /// Assembles the pattern for the rows `rows` of K (increasing) and analyzes it.
+  bool build(const SparseQpData& data, const std::vector<int>& rows);
+  /// A system over the rows `rows` of K (increasing) that shares the pattern and analysis of
+  /// `full` (a built system over all rows of K): the rows left out keep their place with a
+  /// diagonal of −kDecoupled, which decouples them (their multipliers come out ~1/kDecoupled
+  /// of their residual) and perturbs the others by that much, for iterative refinement to
+  /// remove. It saves the symbolic analysis of every new row subset. `full` must outlive
+  /// this system or be rebuilt only after clear().
+  void share(const SparseQpData& data, const std::vector<int>& rows, const KktSystem& full);
   /// Forgets the pattern.
   void clear() {
     built_ = false;
     factored_ = false;
+    shared_ = nullptr;
     rows_.clear();
   }
   /// Whether build() succeeded for the current data pattern.
@@ -32,7 +36,7 @@ class KktSystem {
   /// The rows of K in the matrix, in order.
   const std::vector<int>& rows() const { return rows_; }
   /// Order of the matrix: n + rows().size().
-  int size() const { return symbolic_.size(); }
+  int size() const { return n_ + static_cast<int>(rows_.size()); }
 
   /// Outcome of factorize().
   enum class Result : unsigned char {
@@ -44,11 +48,22 @@ class KktSystem {
   /// the diagonal of row t, then factorizes.
   Result factorize(const SparseQpData& data, double xDiag, const double* rowDiag);
   /// Solves in place with the last factorization (`rhs` has size() entries: x part first).
-  void solve(double* rhs) { numeric_.solve(symbolic_, rhs); }
+  void solve(double* rhs) { solve(rhs, 1, size()); }
+  /// Solves in place for `count` right-hand sides, column j at rhs + j·stride.
+  void solve(double* rhs, int count, int stride);
+  /// Number of right-hand sides solved for so far (never reset).
+  long solves() const { return solves_; }
+
+  /// Diagonal of the rows a shared system leaves out (see share()).
+  static constexpr double kDecoupled = 1e10;
 
  private:
+  const LdlSymbolic& symbolic() const { return shared_ ? shared_->symbolic_ : symbolic_; }
+
   bool built_ = false;
   bool factored_ = false;
+  const KktSystem* shared_ = nullptr;
+  long solves_ = 0;
   int n_ = 0;
   std::vector<int> rows_;
   UpperCsc pattern_;
@@ -58,7 +73,10 @@ class KktSystem {
   // of the selected rows (in row order), per selected row (diagonal).
   std::vector<int> slotP_, slotXDiag_, slotK_, slotRowDiag_;
   std::vector<char> pDiagonal_;
-  std::vector<int> ordering_, rowPos_;  // workspace of build()
+  // For a shared system: position of each row of K in rows(), or −1; and the expanded
+  // right-hand sides.
+  std::vector<int> rowPos_;
+  std::vector<double> expanded_;
 };
 
 }  // namespace mrqp::sparse_detail

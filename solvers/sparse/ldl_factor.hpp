@@ -1,8 +1,10 @@
 #pragma once
 /// @file
-/// Sparse LDLᵀ of symmetric quasi-definite matrices (SuiteSparse AMD + LDL), split into a
-/// symbolic part shared by several numeric factorizations of the same pattern.
+/// Supernodal sparse LDLᵀ of symmetric quasi-definite matrices (AMD ordering, SuiteSparse
+/// LDL's elimination tree, dense Eigen kernels per supernode), split into a symbolic part
+/// shared by several numeric factorizations of the same pattern.
 
+#include <limits>
 #include <vector>
 
 namespace mrqp::sparse_detail {
@@ -15,15 +17,18 @@ struct UpperCsc {
   std::vector<int> rowIdx;  ///< Row of each entry (≤ its column).
 };
 
-/// Fill-reducing ordering and elimination tree of one sparsity pattern.
+/// Fill-reducing ordering, elimination tree and supernodes of one sparsity pattern.
 ///
 /// analyze() maps every entry of the caller's pattern to a slot of the permuted matrix, so
-/// numeric factorizations are fed by a scatter and never see the permutation.
+/// numeric factorizations are fed by a scatter and never see the permutation. Columns of L
+/// with nested structure are grouped into supernodes (dense column blocks), relaxed so that
+/// a few explicit zeros buy larger blocks: constraint rows eliminated just before the
+/// variables they touch join those variables' block.
 class LdlSymbolic {
  public:
   /// Orders `pattern` with AMD (or takes `ordering`: pivot k is original index
-  /// ordering[k]) and computes the symbolic factorization. Returns false when AMD rejects
-  /// the pattern (it is invalid or memory ran out).
+  /// ordering[k]), postorders the elimination tree and finds the supernodes. Returns false
+  /// when AMD rejects the pattern (it is invalid or memory ran out).
   bool analyze(const UpperCsc& pattern, const std::vector<int>* ordering = nullptr);
   /// The fill-reducing order: pivot k is original index permutation()[k].
   const std::vector<int>& permutation() const { return perm_; }
@@ -34,21 +39,40 @@ class LdlSymbolic {
   int slot(int k) const { return slot_[k]; }
   /// Number of stored entries of the permuted matrix (= entries of the analyzed pattern).
   int numEntries() const { return static_cast<int>(rowIdx_.size()); }
-  /// Number of strictly lower entries of L.
-  int factorEntries() const { return n_ == 0 ? 0 : lp_[n_]; }
+  /// Number of supernodes.
+  int numSupernodes() const { return static_cast<int>(superFirst_.size()) - 1; }
+  /// Number of stored entries of the supernodal factor (explicit zeros included).
+  long factorEntries() const { return storage_; }
 
  private:
   friend class LdlNumeric;
+  void permute(const UpperCsc& pattern);
+  void buildLower();
+  // Finds the supernodes and their row structures; returns whether orderLeads() changed
+  // the order (the permuted pattern must then be rebuilt).
+  bool findSupernodes();
+  bool orderLeads(const std::vector<int>& childHead, const std::vector<int>& childNext);
+  // Storage offsets and the position of every entry in it.
+  void layout();
+
   int n_ = 0;
   std::vector<int> perm_;    // perm_[k]: original index of pivot k
   std::vector<int> colPtr_;  // permuted upper triangle
   std::vector<int> rowIdx_;
   std::vector<int> slot_;
-  std::vector<int> lp_;      // column starts of L
   std::vector<int> parent_;  // elimination tree
-  std::vector<int> lnz_;
-  std::vector<int> flag_;
-  std::vector<int> pinv_, next_;  // workspace of analyze()
+  std::vector<int> lnz_;     // entries of each column of L below the diagonal
+  // Supernode s holds pivots superFirst_[s] .. superFirst_[s + 1] − 1 and, below them, the
+  // rows superRows_[rowPtr_[s] .. rowPtr_[s + 1]) (increasing). Its block of L is stored
+  // column-major with leading dimension (columns + rows) from offset superStart_[s].
+  std::vector<int> superFirst_, rowPtr_, superRows_, owner_;
+  std::vector<long> superStart_;
+  std::vector<int> lead_;  // per supernode: leading columns with independent pivots
+  long storage_ = 0;
+  std::vector<long> entryPos_;  // per slot: position of the entry in the factor storage
+  int maxRows_ = 0;             // largest row count below a supernode
+  std::vector<int> lowPtr_, lowRow_, lowSlot_;  // lower triangle by columns, with slots
+  std::vector<int> pinv_, next_, flag_, work_;  // workspace of analyze()
 };
 
 /// One numeric LDLᵀ factorization on an LdlSymbolic pattern.
@@ -60,25 +84,31 @@ class LdlNumeric {
   /// Values of the permuted matrix, to be written through LdlSymbolic::slot().
   std::vector<double>& values() { return ax_; }
 
-  /// Factorizes the current values. Returns false on a zero or non-finite pivot.
-  bool factorize(const LdlSymbolic& symbolic);
+  /// Factorizes the current values (no pivoting). Pivots whose diagonal entry is at least
+  /// `decoupleAbove` in magnitude are decoupled: their off-diagonal entries are dropped, so
+  /// the factorization is exact for the matrix without them. Returns false on a zero or
+  /// non-finite pivot.
+  bool factorize(const LdlSymbolic& symbolic,
+                 double decoupleAbove = std::numeric_limits<double>::infinity());
   /// Number of positive pivots of the last factorization (its inertia, as the matrix is
   /// congruent to D).
   int positivePivots() const { return positive_; }
 
   /// Solves in place (`rhs` has size() entries, in the caller's original order).
-  void solve(const LdlSymbolic& symbolic, double* rhs);
+  void solve(const LdlSymbolic& symbolic, double* rhs) { solve(symbolic, rhs, 1, symbolic.n_); }
+  /// Solves in place for `count` right-hand sides, column j at rhs + j·stride.
+  void solve(const LdlSymbolic& symbolic, double* rhs, int count, int stride);
 
  private:
   std::vector<double> ax_;
-  std::vector<int> li_;
-  std::vector<double> lx_;
-  std::vector<double> d_;
-  std::vector<double> y_;
-  std::vector<int> pattern_;
-  std::vector<int> flag_;
-  std::vector<int> lnz_;
-  std::vector<double> work_;
+  std::vector<double> l_;       // supernodal blocks of L (unit diagonal not stored as 1)
+  std::vector<double> d_;       // pivots
+  std::vector<double> update_;  // dense update matrix of one supernode
+  std::vector<double> scaled_;  // L·D of one supernode
+  std::vector<double> work_;    // permuted right-hand sides
+  std::vector<double> gather_;
+  std::vector<int> map_;         // row → position within the target supernode
+  std::vector<char> decoupled_;  // per pivot, of the last factorize()
   int positive_ = 0;
 };
 

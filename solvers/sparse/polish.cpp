@@ -12,16 +12,21 @@ namespace mrqp {
 using namespace sparse_detail;
 
 // OSQP's guess: a side is active when the iterate is closer to it than its multiplier is
-// large (both scaled).
-void SparseQpSolver::Impl::guessActiveSet() {
+// large (both scaled). Before ADMM has converged (level > 0, the relative residual level
+// reached), multipliers within kGuessMargin·level·‖y‖∞ of zero are noise: such rows sit at
+// their bound in z but are mostly inactive at the solution, and leaving them out of the
+// guess saves the corrections that would drop them one round at a time (those truly active
+// come back as violated rows).
+void SparseQpSolver::Impl::guessActiveSet(double level) {
+  const double tau = data.m > 0 ? kGuessMargin * level * y.lpNorm<Eigen::Infinity>() : 0.0;
   for (int r = 0; r < data.m; ++r) {
     double lo = data.loScaled[r];
     double hi = data.hiScaled[r];
     if (lo == hi)
       active[r] = Act::Fixed;
-    else if (z[r] - lo < -y[r])
+    else if (z[r] - lo < -y[r] - tau)
       active[r] = Act::Lower;
-    else if (hi - z[r] < y[r])
+    else if (hi - z[r] < y[r] - tau)
       active[r] = Act::Upper;
     else
       active[r] = Act::Inactive;
@@ -87,8 +92,7 @@ void SparseQpSolver::Impl::reducedApply(const Eigen::VectorXd& s, Eigen::VectorX
 
 bool SparseQpSolver::Impl::factorPolishBase() {
   if (!polishKkt.built() || polishKkt.rows() != activeRows) {
-    ++stats.polishAnalyses;
-    if (!polishKkt.build(data, activeRows, &admmKkt)) return false;
+    polishKkt.share(data, activeRows, admmKkt);
   }
   ++stats.factorizations;
   if (polishKkt.factorize(data, kPolishDelta, polDiag.data()) != KktSystem::Result::Ok) {
@@ -127,7 +131,9 @@ bool SparseQpSolver::Impl::updateBorder() {
   }
   const int c = static_cast<int>(border.size());
   if (c > kMaxBorder) return false;
-  // Columns W = F⁻¹B of rows not seen before in this polishing run.
+  // Columns W = F⁻¹B of rows not seen before in this polishing run, solved for together
+  // (one pass over the factor for all of them).
+  const int firstNew = static_cast<int>(cachedBorder.size());
   for (int r : border) {
     if (borderSlot[r] >= 0) continue;
     if (static_cast<int>(cachedBorder.size()) >= 2 * kMaxBorder) return false;
@@ -143,7 +149,10 @@ bool SparseQpSolver::Impl::updateBorder() {
         col[data.rowCol[e]] = data.kScaled[data.rowSrc[e]];
       }
     }
-    polishKkt.solve(col.data());
+  }
+  const int numNew = static_cast<int>(cachedBorder.size()) - firstNew;
+  if (numNew > 0) {
+    polishKkt.solve(borderW.col(firstNew).data(), numNew, static_cast<int>(borderW.rows()));
   }
   // S = D_B − Bᵀ F⁻¹ B, with D_B = −δ for added rows (as in the base) and 0 for dropped ones
   // (their multiplier is pinned to zero, which removes their equation).
@@ -200,14 +209,14 @@ void SparseQpSolver::Impl::borderedSolve(Eigen::VectorXd& rhs) {
   }
 }
 
-bool SparseQpSolver::Impl::polish(QpSolution& sol, Guess guess) {
+bool SparseQpSolver::Impl::polish(QpSolution& sol, Guess guess, double level) {
   const int n = data.n;
   const int m = data.m;
   const Csc& K = data.K;
   if (guess == Guess::FromPrevious)
     restoreActiveSet();
   else if (guess == Guess::FromIterate)
-    guessActiveSet();
+    guessActiveSet(level);
   const double yIterMax = m > 0 ? y.lpNorm<Eigen::Infinity>() : 0.0;
   int lastChanges = m + 1;
   bool refactored = false;

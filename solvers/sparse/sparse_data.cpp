@@ -8,20 +8,30 @@ namespace mrqp::sparse_detail {
 void symmetricMultiply(const Csc& upper, const std::vector<double>& values, const double* x,
                        double* out) {
   std::fill(out, out + upper.cols, 0.0);
+  const int* rowIdx = upper.rowIdx.data();
+  const double* val = values.data();
   for (int j = 0; j < upper.cols; ++j) {
-    double xj = x[j];
+    const double xj = x[j];
+    int p = upper.colPtr[j];
+    int end = upper.colPtr[j + 1];
+    // Rows increase within a column, so a diagonal entry is the last one: the loop over
+    // the strict upper part needs no test per entry.
     double acc = 0.0;
-    for (int p = upper.colPtr[j]; p < upper.colPtr[j + 1]; ++p) {
-      int i = upper.rowIdx[p];
-      double v = values[p];
-      if (i == j) {
-        acc += v * xj;
-      } else {
-        out[i] += v * xj;
-        acc += v * x[i];
-      }
+    if (end > p && rowIdx[end - 1] == j) acc = val[--end] * xj;
+    double acc2 = 0.0;
+    for (; p + 1 < end; p += 2) {
+      const int i0 = rowIdx[p], i1 = rowIdx[p + 1];
+      const double v0 = val[p], v1 = val[p + 1];
+      out[i0] += v0 * xj;
+      out[i1] += v1 * xj;
+      acc += v0 * x[i0];
+      acc2 += v1 * x[i1];
     }
-    out[j] += acc;
+    if (p < end) {
+      out[rowIdx[p]] += val[p] * xj;
+      acc += val[p] * x[rowIdx[p]];
+    }
+    out[j] += acc + acc2;
   }
 }
 
@@ -205,6 +215,51 @@ Fill fillData(const QpProblem& qp, bool rebuild, SparseQpData& d) {
 
 // OSQP's guard on Ruiz factors: rows or columns that are (nearly) empty are left alone, and
 // no factor exceeds 1e4, so that one tiny or huge entry cannot dominate the scaling.
+// Number of entries of the union of the patterns of `a` and `b` (same shape).
+int unionSize(const Csc& a, const Csc& b) {
+  int count = 0;
+  for (int j = 0; j < a.cols; ++j) {
+    int p = a.colPtr[j], pe = a.colPtr[j + 1];
+    int q = b.colPtr[j], qe = b.colPtr[j + 1];
+    while (p < pe && q < qe) {
+      int ra = a.rowIdx[p], rb = b.rowIdx[q];
+      p += ra <= rb;
+      q += rb <= ra;
+      ++count;
+    }
+    count += (pe - p) + (qe - q);
+  }
+  return count;
+}
+
+// a = pattern union of a and b, keeping the values of a (entries only in b become zeros).
+void unite(Csc& a, const Csc& b, Csc& out) {
+  out.rows = a.rows;
+  out.cols = a.cols;
+  out.colPtr.assign(a.cols + 1, 0);
+  out.rowIdx.clear();
+  out.values.clear();
+  for (int j = 0; j < a.cols; ++j) {
+    int p = a.colPtr[j], pe = a.colPtr[j + 1];
+    int q = b.colPtr[j], qe = b.colPtr[j + 1];
+    while (p < pe || q < qe) {
+      int ra = p < pe ? a.rowIdx[p] : a.rows;
+      int rb = q < qe ? b.rowIdx[q] : a.rows;
+      if (ra <= rb) {
+        out.rowIdx.push_back(ra);
+        out.values.push_back(a.values[p++]);
+        q += rb == ra;
+      } else {
+        out.rowIdx.push_back(rb);
+        out.values.push_back(0.0);
+        ++q;
+      }
+    }
+    out.colPtr[j + 1] = static_cast<int>(out.rowIdx.size());
+  }
+  std::swap(a, out);
+}
+
 double limitNorm(double v) {
   if (v < 1e-4) return 1.0;
   return std::min(v, 1e4);
@@ -234,11 +289,27 @@ SparseQpData::Load SparseQpData::load(const QpProblem& qp) {
   Fill f = Fill::Mismatch;
   if (sameSizes) f = fillData(qp, false, *this);
   if (f == Fill::Mismatch) {
+    // The cached pattern, to be united with the new one when that costs little: patterns
+    // that alternate (contacts that come and go) then settle on their union after a few
+    // solves instead of being analyzed anew every time.
+    if (sameSizes) {
+      std::swap(oldP_, P);
+      std::swap(oldK_, K);
+      oldBoundRow_ = boundRow;
+    }
     n = static_cast<int>(nq);
     me = static_cast<int>(meq);
     mi = static_cast<int>(miq);
     f = fillData(qp, true, *this);
     result = Load::NewPattern;
+    if (f == Fill::Ok && sameSizes && boundRow == oldBoundRow_) {
+      const int newEntries = P.nnz() + K.nnz();
+      const int unitedEntries = unionSize(P, oldP_) + unionSize(K, oldK_);
+      if (unitedEntries - newEntries <= kUnionSlack * newEntries + 16) {
+        unite(P, oldP_, scratch_);
+        unite(K, oldK_, scratch_);
+      }
+    }
     if (f == Fill::Ok) buildRows();
   }
   if (f == Fill::Invalid) {
@@ -312,23 +383,31 @@ void SparseQpData::equilibrate(int iterations) {
     colP.setZero(n);
     colK.setZero(n);
     rowK.setZero(m);
+    // The norms of column j accumulate in registers: a running maximum in memory would
+    // chain every entry to the previous one through a store and a load.
     for (int j = 0; j < n; ++j) {
+      const double fj = rescale ? dt[j] * pFactor : 1.0;
+      double pj = 0.0;
       for (int p = P.colPtr[j]; p < P.colPtr[j + 1]; ++p) {
         int i = P.rowIdx[p];
         double v = pScaled[p];
-        if (rescale) pScaled[p] = v = v * dt[i] * dt[j] * pFactor;
+        if (rescale) pScaled[p] = v = v * dt[i] * fj;
         double a = std::abs(v);
-        colP[j] = std::max(colP[j], a);
+        pj = std::max(pj, a);
         colP[i] = std::max(colP[i], a);
       }
+      colP[j] = std::max(colP[j], pj);
+      const double gj = rescale ? dt[j] : 1.0;
+      double kj = 0.0;
       for (int p = K.colPtr[j]; p < K.colPtr[j + 1]; ++p) {
         int r = K.rowIdx[p];
         double v = kScaled[p];
-        if (rescale) kScaled[p] = v = v * et[r] * dt[j];
+        if (rescale) kScaled[p] = v = v * et[r] * gj;
         double a = std::abs(v);
-        colK[j] = std::max(colK[j], a);
+        kj = std::max(kj, a);
         rowK[r] = std::max(rowK[r], a);
       }
+      colK[j] = kj;
     }
   };
   if (iterations > 0) sweep(false, 1.0);

@@ -50,7 +50,10 @@ class SparseQpData {
 
   /// Reads `qp`. A new pattern that is a subset of the cached one counts as the same
   /// pattern (the missing entries are stored as zeros), so entries that become exactly zero
-  /// for a while do not cost a symbolic analysis.
+  /// for a while do not cost a symbolic analysis. A pattern that is not a subset but adds
+  /// few entries (at most kUnionSlack of them, same bounded variables) is replaced by its
+  /// union with the cached one, so that a few alternating patterns cost one analysis each
+  /// and then none.
   Load load(const QpProblem& qp);
   /// Forgets the cached pattern.
   void clear();
@@ -97,6 +100,11 @@ class SparseQpData {
 
  private:
   void buildRows();
+  // A new pattern is united with the cached one when that adds at most this fraction of
+  // its entries (see load()).
+  static constexpr double kUnionSlack = 0.05;
+  Csc oldP_, oldK_, scratch_;
+  std::vector<int> oldBoundRow_;
   // Workspace of residuals() and equilibrate().
   Eigen::VectorXd wx_, wx2_, wx3_, wm_, wm2_;
 };

@@ -258,6 +258,7 @@ void SparseQpSolver::Impl::writeConflict(QpSolution& sol) {
 
 void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
   stats = Stats{};
+  const long solvesBefore = admmKkt.solves() + polishKkt.solves();
   sol.conflict.clear();
   sol.iterations = 0;
   sol.objective = 0.0;
@@ -320,6 +321,7 @@ void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
   auto finish = [&](QpStatus status) {
     sol.status = status;
     stats.rho = rhoBar;
+    stats.solves = admmKkt.solves() + polishKkt.solves() - solvesBefore;
     if (status == QpStatus::Optimal) {
       haveWarm = true;
       wsX = sol.x;
@@ -372,7 +374,10 @@ void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
     }
     bool done = converged(opt.epsAbs, opt.epsRel);
     if (opt.polish && (done || converged(polishLevel, polishLevel) || iter == maxIter)) {
-      if (polish(sol, Guess::FromIterate)) {
+      // The first guess leaves out rows whose multiplier is within the residual level of
+      // zero (see guessActiveSet()); when that fails, OSQP's plain guess is tried as well.
+      if (polish(sol, Guess::FromIterate, done ? 0.0 : polishLevel) ||
+          (!done && polish(sol, Guess::FromIterate, 0.0))) {
         stats.polished = true;
         finish(QpStatus::Optimal);
         return;

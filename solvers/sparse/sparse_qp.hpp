@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The `sparse` QP solver: OSQP-style ADMM on SuiteSparse LDLᵀ, with polishing.
+/// The `sparse` QP solver: OSQP-style ADMM on a supernodal sparse LDLᵀ, with polishing.
 
 #include <memory>
 #include <string>
@@ -14,12 +14,12 @@ namespace mrqp {
 ///
 /// The constraints are stacked as `l' ≤ [A; C; I_b] x ≤ u'` (I_b: unit rows of the bounded
 /// variables only, equalities as l' = u'), the data are Ruiz-equilibrated, and each ADMM step
-/// solves the quasi-definite system `[H + σI, Kᵀ; K, −diag(1/ρ)]` with one sparse LDLᵀ
-/// factorization (AMD ordering; the symbolic analysis is redone only when the sparsity
-/// pattern of the dense input grows). Once the iterates are close, the active set is guessed
-/// from the multipliers and the equality-constrained KKT system of that set is solved
-/// exactly (polishing, with primal-dual active-set corrections by Schur-complement updates),
-/// so accepted solutions are accurate to round-off, not to ε. Where ADMM identifies the
+/// solves the quasi-definite system `[H + σI, Kᵀ; K, −diag(1/ρ)]` with one supernodal sparse
+/// LDLᵀ factorization (AMD ordering, dense kernels per supernode; the symbolic analysis is
+/// redone only when the sparsity pattern of the dense input grows). Once the iterates are close,
+/// the active set is guessed from the multipliers and the equality-constrained KKT system of that
+/// set is solved exactly (polishing, with primal-dual active-set corrections by Schur-complement
+/// updates), so accepted solutions are accurate to round-off, not to ε. Where ADMM identifies the
 /// active set too slowly, an interior-point solve on the same KKT pattern supplies it.
 /// docs/solvers.md ("sparse") describes the method, its options and measurements.
 class SparseQpSolver final : public QpSolver {
@@ -51,8 +51,8 @@ class SparseQpSolver final : public QpSolver {
   struct Stats {
     bool polished = false;         ///< The returned solution is the polished one.
     int polishAttempts = 0;        ///< Reduced KKT solves tried (including corrections).
-    int polishAnalyses = 0;        ///< Symbolic analyses of reduced KKT patterns.
     int factorizations = 0;        ///< Numeric LDLᵀ factorizations.
+    long solves = 0;               ///< Right-hand sides solved with a factorization.
     int factorizationsReused = 0;  ///< Polishing factorizations of earlier data reused.
     bool newPattern = false;       ///< The solve had to redo the symbolic analysis.
     bool warmStarted = false;      ///< The solve started from the previous solution.

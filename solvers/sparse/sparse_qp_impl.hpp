@@ -28,7 +28,9 @@ inline constexpr double kAdaptTolerance = 5.0;
 inline constexpr double kDivisionTol = 1e-10;
 // First residual level (relative to the data, like eps_rel) at which polishing is tried;
 // each failure tightens it tenfold.
-inline constexpr double kFirstPolishLevel = 3e-3;
+inline constexpr double kFirstPolishLevel = 1e-2;
+// The active-set guess at residual level L ignores multipliers below kGuessMargin·L·‖y‖∞.
+inline constexpr double kGuessMargin = 0.15;
 // Regularization of the reduced KKT system; iterative refinement removes its effect.
 inline constexpr double kPolishDelta = 1e-7;
 inline constexpr int kPolishRefinements = 12;
@@ -136,10 +138,10 @@ struct SparseQpSolver::Impl {
   bool primalInfeasible();
   bool dualInfeasible();
   bool adaptRho();
-  void guessActiveSet();
+  void guessActiveSet(double level = 0.0);
   void restoreActiveSet();
   void rememberActiveSet();
-  bool polish(QpSolution& sol, Guess guess);
+  bool polish(QpSolution& sol, Guess guess, double level = 0.0);
   bool factorPolishBase();
   void resetBase();
   double borderDot(int r, const double* v) const;
