@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "mrqp/run/runner.hpp"
+#include "scenario_runs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,16 +17,10 @@ namespace {
 
 const fs::path kConfig = fs::path(MRQP_SOURCE_DIR) / "configs" / "bag_retrieval.yaml";
 
-RunSummary runBagRetrieval(const std::vector<std::string>& set) {
-  auto s = loadScenario(kConfig, set);
-  RunOptions o;
-  o.snapshots = false;
-  return runScenario(*s, o);
-}
+using testing::hasEvent;
 
-bool hasEvent(const RunSummary& r, const std::string& text) {
-  return std::any_of(r.events.begin(), r.events.end(),
-                     [&](const std::string& e) { return e.find(text) != std::string::npos; });
+RunSummary runBagRetrieval(const std::vector<std::string>& set) {
+  return testing::runWithoutSnapshots(kConfig, set);
 }
 
 TEST(BagRetrieval, LeansOnTheTableAndLiftsTheBag) {

@@ -17,6 +17,7 @@
 #include <filesystem>
 
 #include "mrqp/run/runner.hpp"
+#include "scenario_runs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -33,16 +34,10 @@ std::string skipReason() {
          "development machine has, not a user's clone";
 }
 
-RunSummary runJvrc1(std::vector<std::string> set) {
-  auto s = loadScenario(kConfig, set);
-  RunOptions o;
-  o.snapshots = false;
-  return runScenario(*s, o);
-}
+using testing::hasEvent;
 
-bool hasEvent(const RunSummary& r, const std::string& text) {
-  return std::any_of(r.events.begin(), r.events.end(),
-                     [&](const std::string& e) { return e.find(text) != std::string::npos; });
+RunSummary runJvrc1(const std::vector<std::string>& set) {
+  return testing::runWithoutSnapshots(kConfig, set);
 }
 
 // Up to the grasp (4.5 s of demonstration) the robot follows the human while standing: the

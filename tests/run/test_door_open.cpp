@@ -12,6 +12,7 @@
 
 #include "mrqp/error.hpp"
 #include "mrqp/run/runner.hpp"
+#include "scenario_runs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,16 +23,10 @@ using ::testing::HasSubstr;
 
 const fs::path kConfig = fs::path(MRQP_SOURCE_DIR) / "configs" / "door_open.yaml";
 
-RunSummary runDoor(std::vector<std::string> set) {
-  auto s = loadScenario(kConfig, set);
-  RunOptions o;
-  o.snapshots = false;
-  return runScenario(*s, o);
-}
+using testing::hasEvent;
 
-bool hasEvent(const RunSummary& r, const std::string& text) {
-  return std::any_of(r.events.begin(), r.events.end(),
-                     [&](const std::string& e) { return e.find(text) != std::string::npos; });
+RunSummary runDoor(const std::vector<std::string>& set) {
+  return testing::runWithoutSnapshots(kConfig, set);
 }
 
 double peakTorque(const std::vector<TorquePeak>& torques, const std::string& joint) {
