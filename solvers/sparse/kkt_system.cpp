@@ -123,10 +123,10 @@ KktSystem::Result KktSystem::factorize(const SparseQpData& data, double xDiag,
   return Result::Ok;
 }
 
-void KktSystem::solve(double* rhs, int count, int stride) {
-  solves_ += count;
+void KktSystem::solve(double* rhs, int count, int stride, LdlNumeric::Half half) {
+  if (half != LdlNumeric::Half::Upper) solves_ += count;  // a split solve counts once
   if (!shared_) {
-    numeric_.solve(symbolic_, rhs, count, stride);
+    numeric_.solve(symbolic_, rhs, count, stride, half);
     return;
   }
   // Rows left out have a zero right-hand side; their solution entries are dropped.
@@ -140,7 +140,9 @@ void KktSystem::solve(double* rhs, int count, int stride) {
     std::copy(b, b + n_, e);
     for (int r = 0; r < m; ++r) e[n_ + r] = rowPos_[r] >= 0 ? b[n_ + rowPos_[r]] : 0.0;
   }
-  numeric_.solve(shared_->symbolic_, expanded_.data(), count, full);
+  // Either half keeps the rows left out at zero: they are decoupled, with a zero right-hand
+  // side, so dropping their entries is exact in each half too.
+  numeric_.solve(shared_->symbolic_, expanded_.data(), count, full, half);
   for (int c = 0; c < count; ++c) {
     double* b = rhs + static_cast<long>(c) * stride;
     const double* e = expanded_.data() + static_cast<long>(c) * full;

@@ -49,8 +49,16 @@ class KktSystem {
   Result factorize(const SparseQpData& data, double xDiag, const double* rowDiag);
   /// Solves in place with the last factorization (`rhs` has size() entries: x part first).
   void solve(double* rhs) { solve(rhs, 1, size()); }
-  /// Solves in place for `count` right-hand sides, column j at rhs + j·stride.
-  void solve(double* rhs, int count, int stride);
+  /// Solves in place for `count` right-hand sides, column j at rhs + j·stride; `half`
+  /// applies only one half of the solve (see LdlNumeric::Half).
+  void solve(double* rhs, int count, int stride, LdlNumeric::Half half = LdlNumeric::Half::Both);
+  /// Pivot of entry `i` (< size()) in the last factorization: with y = Lower half of b,
+  /// z = Lower half of c, bᵀ·M⁻¹·c = Σᵢ yᵢ zᵢ / pivot(i).
+  double pivot(int i) const {
+    if (!shared_) return numeric_.pivot(symbolic_, i);
+    const int full = i < n_ ? i : n_ + rows_[i - n_];
+    return numeric_.pivot(shared_->symbolic_, full);
+  }
   /// Number of right-hand sides solved for so far (never reset).
   long solves() const { return solves_; }
 

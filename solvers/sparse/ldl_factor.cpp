@@ -183,6 +183,7 @@ bool LdlSymbolic::analyze(const UpperCsc& pattern, const std::vector<int>* order
   permute(pattern);
   if (findSupernodes()) permute(pattern);
   layout();
+  for (int k = 0; k < n_; ++k) pinv_[perm_[k]] = k;
   return true;
 }
 
@@ -406,10 +407,18 @@ void LdlNumeric::prepare(const LdlSymbolic& s) {
   ax_.assign(s.rowIdx_.size(), 0.0);
   l_.assign(s.storage_, 0.0);
   d_.assign(n, 0.0);
+  // Scratch of factorize(): the leading pivots' columns and their scaled copies, the panel
+  // products of denseLdl(), and L_R·D of the update, whichever is largest. Sized tightly:
+  // for a fresh solver the untouched pages of this buffer cost as much as its use.
   long scratch = kPanel;
   for (int t = 0; t < s.numSupernodes(); ++t) {
-    long k = s.superFirst_[t + 1] - s.superFirst_[t];
-    scratch = std::max(scratch, 2 * k * (k + s.rowPtr_[t + 1] - s.rowPtr_[t]));
+    const long k = s.superFirst_[t + 1] - s.superFirst_[t];
+    const long r = s.rowPtr_[t + 1] - s.rowPtr_[t];
+    const long lead = s.lead_[t];
+    const long rest = k - lead;
+    if (rest > 0) scratch = std::max(scratch, lead * (k + r - lead + rest));
+    scratch = std::max(scratch, rest * std::min<long>(kPanel, rest));
+    scratch = std::max(scratch, r * k);
   }
   update_.assign(static_cast<long>(s.maxRows_) * s.maxRows_, 0.0);
   scaled_.assign(scratch, 0.0);
@@ -529,16 +538,19 @@ template <class X>
 void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
                 const std::vector<int>& rowPtr, const std::vector<int>& superRows,
                 const std::vector<long>& superStart, const double* l, const double* d,
-                double* gather, X& x) {
+                double* gather, X& x, LdlNumeric::Half half) {
   constexpr bool kVector = X::ColsAtCompileTime == 1;
   const int count = static_cast<int>(x.cols());
   const int ns = s.numSupernodes();
-  for (int t = 0; t < ns; ++t) {
+  for (int t = 0; t < ns && half != LdlNumeric::Half::Upper; ++t) {
     const int first = superFirst[t];
     const int k = superFirst[t + 1] - first;
     const int r = rowPtr[t + 1] - rowPtr[t];
     ConstMatrixMap a(l + superStart[t], k + r, k);
     auto xj = x.middleRows(first, k);
+    // A block still zero stays so and updates nothing: sparse right-hand sides (border
+    // columns of one row of K) only pay for the supernodes their entries reach.
+    if ((xj.array() == 0.0).all()) continue;
     if (k > 1) a.topRows(k).template triangularView<Eigen::UnitLower>().solveInPlace(xj);
     if (r == 0) continue;
     const int* rows = superRows.data() + rowPtr[t];
@@ -554,6 +566,7 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
       }
     }
   }
+  if (half == LdlNumeric::Half::Lower) return;
   Eigen::Map<const Eigen::ArrayXd> dd(d, x.rows());
   for (int c = 0; c < count; ++c) x.col(c).array() /= dd;
   for (int t = ns - 1; t >= 0; --t) {
@@ -583,7 +596,7 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
 
 }  // namespace
 
-void LdlNumeric::solve(const LdlSymbolic& s, double* rhs, int count, int stride) {
+void LdlNumeric::solve(const LdlSymbolic& s, double* rhs, int count, int stride, Half half) {
   const int n = s.n_;
   if (n == 0 || count <= 0) return;
   const auto need = static_cast<std::size_t>(n) * count;
@@ -599,17 +612,21 @@ void LdlNumeric::solve(const LdlSymbolic& s, double* rhs, int count, int stride)
   if (count == 1) {
     Eigen::Map<Eigen::VectorXd> x(work_.data(), n);
     substitute(s, s.superFirst_, s.rowPtr_, s.superRows_, s.superStart_, l_.data(), d_.data(),
-               gather_.data(), x);
+               gather_.data(), x, half);
   } else {
     MatrixMap x(work_.data(), n, count);
     substitute(s, s.superFirst_, s.rowPtr_, s.superRows_, s.superStart_, l_.data(), d_.data(),
-               gather_.data(), x);
+               gather_.data(), x, half);
   }
   for (int c = 0; c < count; ++c) {
     double* b = rhs + static_cast<long>(c) * stride;
     const double* xc = work_.data() + static_cast<long>(c) * n;
     for (int k = 0; k < n; ++k) b[s.perm_[k]] = xc[k];
   }
+}
+
+double LdlNumeric::pivot(const LdlSymbolic& s, int i) const {
+  return d_[s.pinv_[i]];
 }
 
 }  // namespace mrqp::sparse_detail

@@ -72,7 +72,8 @@ class LdlSymbolic {
   std::vector<long> entryPos_;  // per slot: position of the entry in the factor storage
   int maxRows_ = 0;             // largest row count below a supernode
   std::vector<int> lowPtr_, lowRow_, lowSlot_;  // lower triangle by columns, with slots
-  std::vector<int> pinv_, next_, flag_, work_;  // workspace of analyze()
+  std::vector<int> pinv_;                       // inverse of perm_ (after analyze())
+  std::vector<int> next_, flag_, work_;         // workspace of analyze()
 };
 
 /// One numeric LDLᵀ factorization on an LdlSymbolic pattern.
@@ -94,10 +95,17 @@ class LdlNumeric {
   /// congruent to D).
   int positivePivots() const { return positive_; }
 
+  /// Which part of the solve with P·A·Pᵀ = L·D·Lᵀ to apply: all of it, only y = L⁻¹·P·b
+  /// (returned as Pᵀ·y, in the original order), or only b ← Pᵀ·L⁻ᵀ·D⁻¹·P·b. Lower then
+  /// Upper is a whole solve; bᵀA⁻¹c = Σᵢ yᵢ zᵢ / pivot(i) for the Lower halves y, z of b, c.
+  enum class Half : unsigned char { Both, Lower, Upper };
   /// Solves in place (`rhs` has size() entries, in the caller's original order).
   void solve(const LdlSymbolic& symbolic, double* rhs) { solve(symbolic, rhs, 1, symbolic.n_); }
   /// Solves in place for `count` right-hand sides, column j at rhs + j·stride.
-  void solve(const LdlSymbolic& symbolic, double* rhs, int count, int stride);
+  void solve(const LdlSymbolic& symbolic, double* rhs, int count, int stride,
+             Half half = Half::Both);
+  /// Pivot (entry of D) of original index `i` in the last factorization.
+  double pivot(const LdlSymbolic& symbolic, int i) const;
 
  private:
   std::vector<double> ax_;

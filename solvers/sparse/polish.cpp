@@ -106,20 +106,11 @@ void SparseQpSolver::Impl::resetBase() {
   std::fill(basePos.begin(), basePos.end(), -1);
   for (std::size_t t = 0; t < activeRows.size(); ++t) basePos[activeRows[t]] = static_cast<int>(t);
   baseSize = data.n + static_cast<int>(activeRows.size());
+  for (int i = 0; i < baseSize; ++i) basePivInv[i] = 1.0 / polishKkt.pivot(i);
   border.clear();
   cachedBorder.clear();
+  std::fill(gramKnown.begin(), gramKnown.end(), 0);
   std::fill(borderSlot.begin(), borderSlot.end(), -1);
-}
-
-// b_rᵀ v for the border column of row r: its row of K̄ for an added row, the unit vector
-// of its multiplier for a dropped one.
-double SparseQpSolver::Impl::borderDot(int r, const double* v) const {
-  if (basePos[r] >= 0) return v[data.n + basePos[r]];
-  double acc = 0.0;
-  for (int e = data.rowPtr[r]; e < data.rowPtr[r + 1]; ++e) {
-    acc += data.kScaled[data.rowSrc[e]] * v[data.rowCol[e]];
-  }
-  return acc;
 }
 
 bool SparseQpSolver::Impl::updateBorder() {
@@ -131,7 +122,7 @@ bool SparseQpSolver::Impl::updateBorder() {
   }
   const int c = static_cast<int>(border.size());
   if (c > kMaxBorder) return false;
-  // Columns W = F⁻¹B of rows not seen before in this polishing run, solved for together
+  // Columns L⁻¹·P·B of rows not seen before in this polishing run, solved for together
   // (one pass over the factor for all of them).
   const int firstNew = static_cast<int>(cachedBorder.size());
   for (int r : border) {
@@ -150,16 +141,33 @@ bool SparseQpSolver::Impl::updateBorder() {
       }
     }
   }
+  // Only the lower half of the solve: with F = Pᵀ·L·D·Lᵀ·P, b_iᵀF⁻¹b_j = y_iᵀD⁻¹y_j for
+  // y = L⁻¹·P·b, so the Gram matrix of the columns y under D⁻¹ gives S, and borderedSolve()
+  // needs the columns y only (it splits its own solve around them). The products are
+  // computed when a pair is first in the border together and kept for the polishing run.
   const int numNew = static_cast<int>(cachedBorder.size()) - firstNew;
   if (numNew > 0) {
-    polishKkt.solve(borderW.col(firstNew).data(), numNew, static_cast<int>(borderW.rows()));
+    polishKkt.solve(borderW.col(firstNew).data(), numNew, static_cast<int>(borderW.rows()),
+                    LdlNumeric::Half::Lower);
   }
   // S = D_B − Bᵀ F⁻¹ B, with D_B = −δ for added rows (as in the base) and 0 for dropped ones
   // (their multiplier is pinned to zero, which removes their equation).
+  const auto piv = basePivInv.head(baseSize).array();
+  const Eigen::Index slots = borderGram.rows();
   auto s = borderS.topLeftCorner(c, c);
   for (int j = 0; j < c; ++j) {
-    const double* w = borderW.col(borderSlot[border[j]]).data();
-    for (int i = 0; i < c; ++i) s(i, j) = -borderDot(border[i], w);
+    const int b = borderSlot[border[j]];
+    for (int i = 0; i <= j; ++i) {
+      const int a = borderSlot[border[i]];
+      if (!gramKnown[a * slots + b]) {
+        const double g =
+            (borderW.col(a).head(baseSize).array() * piv * borderW.col(b).head(baseSize).array())
+                .sum();
+        borderGram(a, b) = borderGram(b, a) = g;
+        gramKnown[a * slots + b] = gramKnown[b * slots + a] = 1;
+      }
+      s(i, j) = s(j, i) = -borderGram(a, b);
+    }
     if (basePos[border[j]] < 0) s(j, j) -= kPolishDelta;
   }
   if (c > 0) {
@@ -182,18 +190,22 @@ void SparseQpSolver::Impl::borderedSolve(Eigen::VectorXd& rhs) {
     int r = baseRows[t];
     u[n + static_cast<Eigen::Index>(t)] = activePos[r] >= 0 ? rhs[n + activePos[r]] : 0.0;
   }
-  polishKkt.solve(u.data());
+  // u = F⁻¹(f − B·v) with v = S⁻¹(h − BᵀF⁻¹f), both through y₀ = L⁻¹·P·f (see
+  // updateBorder(): the border columns are held as L⁻¹·P·b).
+  polishKkt.solve(u.data(), 1, baseSize, LdlNumeric::Half::Lower);
   if (c > 0) {
     auto g = borderG.head(c);
+    const auto piv = basePivInv.head(baseSize).array();
     for (int k = 0; k < c; ++k) {
       int r = border[k];
       double h = basePos[r] < 0 ? rhs[n + activePos[r]] : 0.0;
-      g[k] = h - borderDot(r, u.data());
+      g[k] = h - (borderW.col(borderSlot[r]).head(baseSize).array() * piv * u.array()).sum();
     }
     borderSol.head(c) = borderLu.solve(g);
     for (int k = 0; k < c; ++k)
       u -= borderSol[k] * borderW.col(borderSlot[border[k]]).head(baseSize);
   }
+  polishKkt.solve(u.data(), 1, baseSize, LdlNumeric::Half::Upper);
   rhs.head(n) = u.head(n);
   for (std::size_t t = 0; t < activeRows.size(); ++t) {
     int r = activeRows[t];

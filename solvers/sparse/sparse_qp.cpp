@@ -51,6 +51,9 @@ bool SparseQpSolver::Impl::buildStructure() {
   cachedBorder.reserve(2 * kMaxBorder);
   borderW.setZero(n + m, 2 * kMaxBorder);
   borderS.setZero(kMaxBorder, kMaxBorder);
+  borderGram.setZero(2 * kMaxBorder, 2 * kMaxBorder);
+  gramKnown.assign(4 * kMaxBorder * kMaxBorder, 0);
+  basePivInv.setZero(n + m);
   borderG.setZero(kMaxBorder);
   borderSol.setZero(kMaxBorder);
   polWork.setZero(n + m);

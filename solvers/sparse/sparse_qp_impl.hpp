@@ -105,12 +105,16 @@ struct SparseQpSolver::Impl {
   } check;
 
   // Polishing workspace: the active set (and position of each row in it), the factorized
-  // base set, and the border of rows that differ from it with W = F⁻¹B and S = D − BᵀW.
+  // base set, and the border of rows that differ from it: its columns as Y = L⁻¹·P·B (the
+  // lower half of F⁻¹B), their Gram matrix YᵀD⁻¹Y (= BᵀF⁻¹B) per cached slot, D⁻¹ of the
+  // base factorization, and S = D_B − BᵀF⁻¹B.
   std::vector<Act> active;
   std::vector<int> activeRows, activePos;
   std::vector<int> basePos, border, borderSlot, cachedBorder;
   int baseSize = 0;
-  Eigen::MatrixXd borderW, borderS;
+  Eigen::MatrixXd borderW, borderS, borderGram;
+  Eigen::VectorXd basePivInv;
+  std::vector<char> gramKnown;  // per pair of cached slots: borderGram entry computed
   Eigen::VectorXd borderG, borderSol, polWork;
   Eigen::PartialPivLU<Eigen::MatrixXd> borderLu;
   double bestPolish = kInf;
@@ -144,7 +148,6 @@ struct SparseQpSolver::Impl {
   bool polish(QpSolution& sol, Guess guess, double level = 0.0);
   bool factorPolishBase();
   void resetBase();
-  double borderDot(int r, const double* v) const;
   bool updateBorder();
   void borderedSolve(Eigen::VectorXd& rhs);
   bool interiorPoint();
