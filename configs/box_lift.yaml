@@ -63,9 +63,12 @@ sim:
   dt: 0.001
   # Compliant arms: a grip is the QP's feed-forward torques, not millimetres of servo error
   # (stiff arms on a rigid box turn any mismatch into hundreds of newtons).
+  # The wrists' pitch and roll are nearly limp (full torque only 1 rad off): each palm then
+  # settles flat on its box face instead of riding on one edge of its pad, where the box
+  # turned 13-33 deg in the hands while carried (6-17 deg with limp wrists).
   servo:
     saturation: 0.004
-    joints: {"*SHOULDER*": 0.06, "*ELBOW*": 0.06, "*WRIST*": 0.06}
+    joints: {"*SHOULDER*": 0.06, "*ELBOW*": 0.06, "*WRIST_Y*": 0.06, "*WRIST_P*": 1.0, "*WRIST_R*": 1.0}
 snapshots:
   times: [4, 8, 11, 14]
   camera: {eye: [2.4, -2.6, 1.6], target: [0.4, 0.0, 0.5]}

@@ -59,10 +59,10 @@ TEST_P(BoxLift, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   ASSERT_TRUE(r.freeExcursionX.count("RightFoot"));
   EXPECT_LT(r.freeExcursionX.at("RightFoot").first, -0.25);
   // Both grasps held the box in the simulator from its lift-off to its set-down (measured:
-  // at most 18 / 43 / 43 mm at 0.35 / 3 / 8 kg; a hand 0.1 m off the box is a drop).
+  // at most 8 / 17 / 28 mm at 0.35 / 3 / 8 kg; a hand 0.1 m off the box is a drop).
   for (const char* hand : {"LeftHand/box", "RightHand/box"}) {
     ASSERT_TRUE(r.graspSlip.count(hand)) << hand;
-    EXPECT_LT(r.graspSlip.at(hand).translation, 0.06) << hand;
+    EXPECT_LT(r.graspSlip.at(hand).translation, 0.04) << hand;
   }
   // Per-phase tracking was recorded, and the carried hands stayed on the box.
   EXPECT_GE(r.phases.size(), 8u);
@@ -84,7 +84,7 @@ TEST(BoxLiftAdaptation, HeavierBoxesPushTheFreeFootFurtherBack) {
     ASSERT_TRUE(r.freeExcursionX.count("RightFoot"));
     back.push_back(r.freeExcursionX.at("RightFoot").first);
   }
-  // Measured: -0.391, -0.399 and -0.414 m behind where the foot left the floor.
+  // Measured: -0.392, -0.404 and -0.418 m behind where the foot left the floor.
   EXPECT_LT(back[1], back[0] - 0.003) << back[0] << " " << back[1];
   EXPECT_LT(back[2], back[1] - 0.005) << back[1] << " " << back[2];
   EXPECT_LT(back[2], back[0] - 0.015) << back[0] << " " << back[2];
