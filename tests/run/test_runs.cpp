@@ -146,5 +146,21 @@ TEST(RunCommand, ExitStatusSaysSuccessFailureOrBadInput) {
   fs::remove_all(tmp);
 }
 
+// The mrqp executable links the core and the simulator libraries together: a type defined
+// twice under one name (the demonstration scene's and the renderer's SceneEntity) crashed
+// `mrqp detect-events` in a destructor taken from the wrong library.
+TEST(DetectEventsCommand, ProposesTheBoxLiftEventsAndRejectsOtherFiles) {
+  const fs::path demos = fs::path(MRQP_SOURCE_DIR) / "demos";
+  auto [rc, out] = mrqp("detect-events " + (demos / "box_lift.bvh").string() + " --scene " +
+                        (demos / "box_lift.scene.yaml").string());
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_THAT(out, HasSubstr("proposed by the 'kinematic' event detector"));
+  EXPECT_THAT(out, HasSubstr("LeftHand"));
+  auto [badRc, badOut] = mrqp("detect-events " + (demos / "README.md").string() + " --scene " +
+                              (demos / "box_lift.scene.yaml").string());
+  EXPECT_EQ(badRc, 2) << badOut;
+  EXPECT_THAT(badOut, HasSubstr("README.md: expected a .bvh or .mvnx file"));
+}
+
 }  // namespace
 }  // namespace mrqp

@@ -318,7 +318,7 @@ struct Renderer::Impl {
     return item;
   }
 
-  void addEntity(Frame& frame, const SceneEntity& entity, std::size_t index) {
+  void addEntity(Frame& frame, const DrawnEntity& entity, std::size_t index) {
     if (!entity.model) throw Error(fmt::format("scene entity {} has no model", index));
     const Model& model = *entity.model;
     if (entity.q.size() != model.nq()) {

@@ -48,7 +48,7 @@ struct Camera {
 };
 
 /// One entity to draw: a model at a configuration (its visual geometry).
-struct SceneEntity {
+struct DrawnEntity {
   std::shared_ptr<const Model> model;
   Eigen::VectorXd q;
   std::optional<Eigen::Vector4d> tint;  ///< Replaces every colour when set.
@@ -63,7 +63,7 @@ struct SceneArrow {
 
 /// What to draw.
 struct Scene {
-  std::vector<SceneEntity> entities;
+  std::vector<DrawnEntity> entities;
   std::vector<SceneArrow> arrows;
   std::optional<Eigen::Vector3d> com;           ///< Drawn as a ball and its ground projection.
   std::vector<Eigen::Vector3d> supportPolygon;  ///< Drawn as a closed line on the ground.
