@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "motion_file.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/mocap/bvh.hpp"
 #include "mrqp/mocap/demonstrations.hpp"
@@ -32,20 +33,7 @@ struct DetectOptions {
 };
 
 HumanMotion loadMotion(const DetectOptions& o) {
-  const fs::path file(o.motion);
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".bvh") {
-    // The demos keep their mapping beside the BVH files; use it when none is given.
-    const fs::path beside = file.parent_path() / "xsens23.mapping.yaml";
-    const BvhMapping mapping = !o.mapping.empty()   ? loadBvhMapping(o.mapping)
-                               : fs::exists(beside) ? loadBvhMapping(beside)
-                                                    : xsensBvhMapping();
-    return toHumanMotion(readBvh(file), mapping, file.stem().string());
-  }
-  if (!o.mapping.empty()) throw ConfigError("--mapping applies to BVH files only");
-  if (ext == ".mvnx") return readMvnx(file).motion;
+  if (auto motion = readMotionFile(o.motion, o.mapping)) return std::move(*motion);
   throw ConfigError(fmt::format("{}: expected a .bvh or .mvnx file", o.motion));
 }
 
@@ -97,11 +85,7 @@ void addDetectEventsCommand(CLI::App& app, Action& action) {
   cmd->add_option("--scene", o->scene, "Scene YAML (environment surfaces and objects)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option(
-         "--mapping", o->mapping,
-         "BVH joint-to-segment mapping YAML (default: xsens23.mapping.yaml beside the BVH, else "
-         "joints named after the 23 segments)")
-      ->check(CLI::ExistingFile);
+  addMappingOption(*cmd, o->mapping);
   cmd->add_option("--out", o->out, "Write the events to this file instead of printing them");
   cmd->add_option("--detector", o->detector, "Event detector type")->capture_default_str();
   cmd->add_option("--set", o->params,

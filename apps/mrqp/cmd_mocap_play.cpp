@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "command.hpp"
+#include "motion_file.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/lcm/lcm_common.hpp"
 #include "mrqp/lcm/lcm_log.hpp"
@@ -89,20 +90,11 @@ HumanMotion load(const PlayOptions& o) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".bvh") {
-    BvhMapping mapping;
-    if (!o.mapping.empty()) {
-      mapping = loadBvhMapping(o.mapping);
-    } else if (fs::path beside = file.parent_path() / "xsens23.mapping.yaml"; fs::exists(beside)) {
-      mapping = loadBvhMapping(beside);
-    } else {
-      mapping = xsensBvhMapping();
-    }
-    return toHumanMotion(readBvh(file), mapping, file.stem().string());
+  if (ext == ".lcmlog" || ext == ".lcm" || ext == ".log") {
+    if (!o.mapping.empty()) throw ConfigError("--mapping applies to BVH files only");
+    return readMocapLog(o);
   }
-  if (!o.mapping.empty()) throw ConfigError("--mapping applies to BVH files only");
-  if (ext == ".mvnx") return readMvnx(file).motion;
-  if (ext == ".lcmlog" || ext == ".lcm" || ext == ".log") return readMocapLog(o);
+  if (auto motion = readMotionFile(file, o.mapping)) return std::move(*motion);
   throw ConfigError(fmt::format("{}: expected a .bvh, .mvnx or .lcmlog file", o.file));
 }
 
@@ -232,11 +224,7 @@ void addMocapPlayCommand(CLI::App& app, Action& action) {
   cmd->add_option("file", o->file, "BVH, MVNX, or an LCM log holding mocap_frame_t messages")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option(
-         "--mapping", o->mapping,
-         "BVH joint-to-segment mapping YAML (default: xsens23.mapping.yaml beside the BVH, else "
-         "joints named after the 23 segments)")
-      ->check(CLI::ExistingFile);
+  addMappingOption(*cmd, o->mapping);
   cmd->add_option("--url", o->url,
                   "LCM URL (default: LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
   cmd->add_option("--channel", o->channel, "Channel to publish on")->capture_default_str();
