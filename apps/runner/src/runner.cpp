@@ -562,11 +562,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       if (failed || c.entityA != robot || w.entity(c.entityB).kind() != EntityKind::Object)
         continue;
       // Only objects the robot alone carries can be dropped (not one resting on a table).
-      bool supported = false;
-      for (const Contact& o : w.contacts())
-        supported = supported || (o.entityA == c.entityB &&
-                                  w.entity(o.entityB).kind() == EntityKind::Environment);
-      if (supported) continue;
+      if (w.restsOnEnvironment(c.entityB)) continue;
       Eigen::VectorXd qo, vo;
       sim.state(mirror.index[static_cast<std::size_t>(c.entityB)], qo, vo);
       const Model& om = w.entity(c.entityB).model();

@@ -122,12 +122,7 @@ bool RetargetingFsm::restsOnEnvironment(int object) const {
   // The contact being broken no longer counts: its removal is what moves the combined CoM.
   const bool lifting = current_ && current_->pair == ContactPair::ObjectEnvironment &&
                        !current_->isMake() && world_.findEntity(current_->object) == object;
-  if (lifting) return false;
-  for (const Contact& c : world_.contacts()) {
-    const int other = c.entityA == object ? c.entityB : c.entityB == object ? c.entityA : -1;
-    if (other >= 0 && world_.entity(other).kind() == EntityKind::Environment) return true;
-  }
-  return false;
+  return !lifting && world_.restsOnEnvironment(object);
 }
 
 Eigen::Vector3d RetargetingFsm::comNow(const std::vector<int>& ids, Eigen::Vector3d* vel) const {

@@ -163,6 +163,14 @@ bool World::contactOneSided(int i) const {
   return (planned(c.entityA) && leftOut(c.entityB)) || (leftOut(c.entityA) && planned(c.entityB));
 }
 
+bool World::restsOnEnvironment(int e) const {
+  for (const Contact& c : contacts_) {
+    const int other = c.entityA == e ? c.entityB : c.entityB == e ? c.entityA : -1;
+    if (other >= 0 && other != e && entity(other).kind() == EntityKind::Environment) return true;
+  }
+  return false;
+}
+
 void World::updateDynamics() {
   for (Entity& e : entities_)
     if (e.nv() > 0) computeAllTerms(e.model(), e.data(), e.q(), e.v());
@@ -185,10 +193,7 @@ void World::carryHeldObjects() {
     for (int k = 0; k < i && first; ++k)
       first = !(contactOneSided(k) && contacts_[static_cast<std::size_t>(k)].entityB == c.entityB);
     // Not while it still rests on the environment: the hands close on it where it lies.
-    for (const Contact& r : contacts_)
-      first =
-          first && !(r.entityA == c.entityB && entity(r.entityB).kind() == EntityKind::Environment);
-    if (!first) continue;
+    if (!first || restsOnEnvironment(c.entityB)) continue;
     const Entity& a = entity(c.entityA);
     const int fa = a.model().surface(c.surfaceA).frame;
     const SE3 base = a.data().framePlacement(fa) * c.anchor.inverse();

@@ -49,6 +49,8 @@ class World {
   /// QP (single-robot mode). The planned side still gets the contact's forces (a grip on
   /// something the controller does not model) but no kinematic rows.
   bool contactOneSided(int i) const;
+  /// Whether a contact joins entity `e` to an environment entity (a box on the floor).
+  bool restsOnEnvironment(int e) const;
 
   /// Marks the topology changed (e.g. after Entity::setInQp).
   void touch() { ++version_; }
