@@ -259,7 +259,6 @@ HeavyHold holdHeavyBox(double dt, ControllerMode mode) {
   };
   const SE3 palmToBox = robot.data().framePlacement(palm).inverse() * boxPose();
   s->qp->setMode(mode);
-  Eigen::Vector3d ref = Eigen::Vector3d::Zero();
   run(*s, 2.0, mon, [] {});
   mon.expectClean();
   s->world.updateDynamics();
@@ -269,7 +268,6 @@ HeavyHold holdHeavyBox(double dt, ControllerMode mode) {
   EXPECT_LT(log3(rel.rotation() * palmToBox.rotation().transpose()).norm(), 1e-3);
   Eigen::Vector3d com;
   s->world.combinedCom({s->robot, h.box}, com);
-  (void)ref;
   std::vector<Eigen::Vector2d> pts, hull;
   supportPolygon(s->world, s->robot, pts, hull);
   HeavyHold out;
