@@ -5,9 +5,17 @@
 # repository) stands with its base 0.826 m high against the human's 0.920 m pelvis, so the
 # retargeting scales the human by 0.898 and the scene here is the demonstration's
 # (demos/box_lift.scene.yaml) scaled by the same ratio.
-# Status: the run does NOT complete. JVRC-1 follows the demonstration up to the grasp, then
-# squats toward the box during the hands' approach until its 100 N m waist, hips and knees
-# saturate, and falls back at t = 6.0 s (tests/run/test_box_lift_jvrc1.cpp asserts what works).
+# Status: the run does NOT complete. JVRC-1 squats with the human and its left hand makes its
+# grasp (6.5 s; the right one mostly too, 8.5-8.8 s), but the simulated palms hardly touch
+# the box (1 N or less on average) and the robot falls or drops the box at 9-10 s, before or
+# just after the lift-off (tests/run/test_box_lift_jvrc1.cpp asserts what works). The blocker
+# is the waist pitch: JVRC-1 carries 30 kg above it (16 kg of arms) on 100 N m, and every
+# squat that brings the palms onto the faces of a box on the floor 0.43 m ahead bends the
+# chest 75-100 deg and needs 80-95 N m there against gravity alone (a sagittal statics
+# sweep; the plan is at its 85 N m limit from 3.75 s on, most ticks): no margin is left to
+# balance or grasp.
+# The postures that need less (40-60 N m: legs nearly straight, trunk folded down past the
+# horizontal) put the head under the table top, and the way there sweeps it through the top.
 scenario: box_lift_jvrc1
 duration: 40.0          # upper bound: the run ends when the demonstration does
 robot:
@@ -54,10 +62,13 @@ controller:
         # guards the edge and the underside, while a box resting on the top (2 cm above
         # this volume) is allowed.
         - {name: table_top, entity: table, link: table, type: box, size: [0.539, 0.898, 0.02], origin: {xyz: [0, 0, 0.643]}}
+        # The whole 4 cm top, for the head: bent over the box, the head reaches the top's
+        # edge at its height, where the lower half alone does not guard it.
+        - {name: table_slab, entity: table, link: table, type: box, size: [0.539, 0.898, 0.04], origin: {xyz: [0, 0, 0.653]}}
       pairs:
         - {shape: box/box, entity: robot}
         - [box/box, table_top]
-        - [head, table_top]
+        - [head, table_slab]
   tasks:
     # The state machine adds the CoM task, the tracking tasks and the approach tasks.
     - {type: posture, entity: robot, posture: half_sitting, weight: 1, stiffness: 10}
@@ -66,17 +77,19 @@ demonstration:
   events: ../demos/box_lift.events.yaml
   retargeting: jvrc1/retarget.yaml
   com_reference: support_polygon
-  # JVRC-1's joints all stop at 100 N m: the human's deep squat with the trunk bent over the
-  # box saturates its knees, hips and waist pitch (the servos then give way and the robot
-  # sinks below its plan). So the CoM height does not follow the human's, and the hands
-  # track loosely (weight 10, not 100): pulled hard toward targets the robot cannot reach,
-  # they fold the trunk into its limits and knock the box over before the grasp.
-  com: {weight: 1000, stiffness: 30, filter_time: 0.3, feedback: 1.0, height_from_human: false}
+  # The CoM height follows the human's squat: with it held at standing height the robot
+  # stoops with straight legs and, once the CoM height is let go for the hands' approach,
+  # plunges into the squat and falls at 6 s. The hands track loosely (weight 10): JVRC-1's
+  # waist pitch is at its torque limit in the squat (see the Status above), and hands pulled
+  # toward the human's (weight 40 or 100) fold the trunk further and it falls at 4.7-4.9 s.
+  com: {weight: 1000, stiffness: 30, filter_time: 0.3, feedback: 1.0, height_from_human: true}
   tracking: {weight: 10, stiffness: 30, orientation_weight: 0.3, weights: {RightFoot: 100}}
   grip_depth: 0.005
   # standoff 0.08: the hands arrive far from the box (0.2-0.3 m); a wider pre-contact
-  # distance keeps their swing off the box's top edge.
-  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.01, angle_tolerance: 0.015, timeout: 6, standoff: 0.08}
+  # distance keeps their swing off the box's top edge. slide_tolerance 0.03 (the default):
+  # squatting with its hips and waist at their limits, the right hand stops 27 mm short of
+  # the face's centre, and its approach timed out with 0.01.
+  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08}
   removal: {margin: 0.035, speed: 0.05, timeout: 5}
 goals:
   - on: {object: box, surface: table/Top}

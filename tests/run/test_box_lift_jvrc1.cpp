@@ -3,13 +3,15 @@
 // configs/jvrc1/retarget.yaml onto the real robot model of ../shared/data/robots/jvrc1. The
 // model is not part of a user's clone, so the tests skip when it is absent.
 //
-// The whole lift does NOT succeed on JVRC-1 yet: every JVRC-1 joint stops at 100 N m, and
-// the deep squat the box on the floor asks for saturates its waist pitch, hips and knees in
-// the simulator (the servos give way and the robot sinks below its plan, then falls back at
-// t = 6.0 s, just as the left hand has aligned 8 cm from the box). These tests assert what
-// works: the model stands in Bullet (its Collada meshes collide where the URDF puts them),
-// the demonstration is followed without QP failures up to the grasp, and Algorithm 1 starts
-// the approach of the hands on the box.
+// The whole lift does NOT succeed on JVRC-1 yet: every JVRC-1 joint stops at 100 N m, and its
+// waist pitch carries 30 kg (16 kg of arms). Squatting with the human so that the palms reach
+// the faces of the box on the floor bends the chest 75-100 deg and needs 80-95 N m there
+// against gravity alone; the plan sits at its 85 N m limit from 3.75 s. The left grasp is
+// made (6.5 s), the right one mostly too, but the simulated palms hardly touch the box and it
+// is dropped, or the robot falls, at 9-10 s (configs/box_lift_jvrc1.yaml, Status). These tests
+// assert what works: the model stands in Bullet (its Collada meshes collide where the URDF
+// puts them), the demonstration is followed without QP failures up to the grasp, and
+// Algorithm 1 completes the left hand's grasp of the box without a fall.
 
 #include <gtest/gtest.h>
 
@@ -57,12 +59,14 @@ TEST(BoxLiftJvrc1, FollowsTheDemonstrationUpToTheGrasp) {
 
 // The whole demonstration: asserts the part that works (see the file comment). When the
 // lift succeeds, the goal and the remaining transitions of test_box_lift.cpp belong here.
-TEST(BoxLiftJvrc1, StartsTheGraspOfTheBox) {
+TEST(BoxLiftJvrc1, MakesTheLeftGraspOfTheBox) {
   if (!fs::exists(kUrdf)) GTEST_SKIP() << skipReason();
   const RunSummary r = runJvrc1({});
   EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
-  EXPECT_GT(r.simulatedTime, 5.5) << r.reason;
-  EXPECT_TRUE(hasEvent(r, "make robot-object LeftHand/box:Left at 4.5 s: pause, approach"));
+  // Measured: the left grasp is made at 6.53 s; the run ends at 9-10 s (a fall or the box
+  // dropped: past 8 s the outcome swings with the last bits of the arithmetic).
+  EXPECT_TRUE(hasEvent(r, "make robot-object LeftHand/box:Left at 4.5 s: done"));
+  EXPECT_GT(r.simulatedTime, 7.0) << r.reason;
   ASSERT_EQ(r.goals.size(), 1u);
   if (r.success) {
     EXPECT_TRUE(r.goals[0].met) << r.goals[0].text << " " << r.goals[0].value;
