@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "random_qp.hpp"
@@ -72,6 +73,27 @@ const std::vector<QpProblem>& wbcProblems(int n) {
   return v;
 }
 
+// Per-solve work of the sparse solver, reported beside its times.
+struct Work {
+  double factorizations = 0, polishAttempts = 0, solves = 0;
+  long count = 0;
+  template <class Solver>
+  void add(const Solver& solver) {
+    if constexpr (std::is_same_v<Solver, SparseQpSolver>) {
+      factorizations += solver.stats().factorizations;
+      polishAttempts += solver.stats().polishAttempts;
+      solves += static_cast<double>(solver.stats().solves);
+      ++count;
+    }
+  }
+  void report(benchmark::State& state) const {
+    if (count == 0) return;
+    state.counters["factorizations"] = factorizations / static_cast<double>(count);
+    state.counters["polish_attempts"] = polishAttempts / static_cast<double>(count);
+    state.counters["solves"] = solves / static_cast<double>(count);
+  }
+};
+
 template <class Solver, bool samePattern>
 void solveBlock(benchmark::State& state) {
   const int entities = static_cast<int>(state.range(0));
@@ -83,13 +105,16 @@ void solveBlock(benchmark::State& state) {
   for (const QpProblem& qp : problems) solver.solve(qp, sol);  // sizes the workspace
   std::size_t k = 0;
   int failures = 0;
+  Work work;
   for (auto _ : state) {
     solver.reset();
     solver.solve(problems[k++ % problems.size()], sol);
     failures += sol.status != QpStatus::Optimal;
+    work.add(solver);
     benchmark::DoNotOptimize(sol.x.data());
   }
   state.counters["failures"] = failures;
+  work.report(state);
 }
 
 template <class Solver>
@@ -99,18 +124,21 @@ void solveBlockFresh(benchmark::State& state) {
   QpSolution sol;
   std::size_t k = 0;
   int failures = 0;
+  Work work;
   for (auto _ : state) {
     state.PauseTiming();
     auto solver = std::make_unique<Solver>();
     state.ResumeTiming();
     solver->solve(problems[k++ % problems.size()], sol);
     failures += sol.status != QpStatus::Optimal;
+    work.add(*solver);
     benchmark::DoNotOptimize(sol.x.data());
     state.PauseTiming();
     solver.reset();
     state.ResumeTiming();
   }
   state.counters["failures"] = failures;
+  work.report(state);
 }
 
 template <class Solver>
