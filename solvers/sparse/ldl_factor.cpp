@@ -411,6 +411,7 @@ void LdlNumeric::prepare(const LdlSymbolic& s) {
   // products of denseLdl(), and L_R·D of the update, whichever is largest. Sized tightly:
   // for a fresh solver the untouched pages of this buffer cost as much as its use.
   long scratch = kPanel;
+  gatherRows_ = 0;
   for (int t = 0; t < s.numSupernodes(); ++t) {
     const long k = s.superFirst_[t + 1] - s.superFirst_[t];
     const long r = s.rowPtr_[t + 1] - s.rowPtr_[t];
@@ -419,12 +420,13 @@ void LdlNumeric::prepare(const LdlSymbolic& s) {
     if (rest > 0) scratch = std::max(scratch, lead * (k + r - lead + rest));
     scratch = std::max(scratch, rest * std::min<long>(kPanel, rest));
     scratch = std::max(scratch, r * k);
+    gatherRows_ = std::max(gatherRows_, static_cast<int>(k + r - lead));
   }
   update_.assign(static_cast<long>(s.maxRows_) * s.maxRows_, 0.0);
   scaled_.assign(scratch, 0.0);
   decoupled_.assign(n, 0);
   work_.assign(n, 0.0);
-  gather_.assign(s.maxRows_, 0.0);
+  gather_.assign(gatherRows_, 0.0);
   map_.assign(n, 0);
   positive_ = 0;
 }
@@ -434,6 +436,7 @@ bool LdlNumeric::factorize(const LdlSymbolic& s, double decoupleAbove) {
   positive_ = 0;
   std::fill(l_.begin(), l_.end(), 0.0);
   const bool decouple = decoupleAbove < std::numeric_limits<double>::infinity();
+  anyDecoupled_ = decouple;
   if (decouple) {
     for (int j = 0; j < n; ++j) {
       decoupled_[j] = 0;
@@ -533,12 +536,17 @@ bool LdlNumeric::factorize(const LdlSymbolic& s, double decoupleAbove) {
 namespace {
 
 // Forward and backward substitution with the supernodal factor on the columns of x (already
-// permuted). One right-hand side takes the vector kernels, several the matrix ones.
+// permuted). One right-hand side takes the vector kernels, several the matrix ones. The
+// leading pivots of a supernode are independent (its diagonal block is the identity there),
+// so they skip the triangular solve: their columns update the rest of the block by one
+// product, and a column decoupled by the factorization (`decoupled`, or null) is all zeros
+// and skipped.
 template <class X>
 void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
                 const std::vector<int>& rowPtr, const std::vector<int>& superRows,
-                const std::vector<long>& superStart, const double* l, const double* d,
-                double* gather, X& x, LdlNumeric::Half half) {
+                const std::vector<long>& superStart, const std::vector<int>& leads,
+                const char* decoupled, const double* l, const double* d, double* gather, X& x,
+                LdlNumeric::Half half) {
   constexpr bool kVector = X::ColsAtCompileTime == 1;
   const int count = static_cast<int>(x.cols());
   const int ns = s.numSupernodes();
@@ -546,23 +554,58 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
     const int first = superFirst[t];
     const int k = superFirst[t + 1] - first;
     const int r = rowPtr[t + 1] - rowPtr[t];
+    const int lead = leads[t];
+    const int rest = k - lead;
+    const int* rows = superRows.data() + rowPtr[t];
+    if constexpr (kVector) {
+      // Single pivots (bound rows, eliminated first) are most supernodes: no kernels.
+      if (k == 1) {
+        const double xi = x[first];
+        if (xi == 0.0 || (decoupled && decoupled[first])) continue;
+        const double* c = l + superStart[t] + 1;
+        for (int i = 0; i < r; ++i) x[rows[i]] -= c[i] * xi;
+        continue;
+      }
+    }
     ConstMatrixMap a(l + superStart[t], k + r, k);
     auto xj = x.middleRows(first, k);
     // A block still zero stays so and updates nothing: sparse right-hand sides (border
     // columns of one row of K) only pay for the supernodes their entries reach.
     if ((xj.array() == 0.0).all()) continue;
-    if (k > 1) a.topRows(k).template triangularView<Eigen::UnitLower>().solveInPlace(xj);
-    if (r == 0) continue;
-    const int* rows = superRows.data() + rowPtr[t];
+    // g = the block's columns times their solved values, for the rows below the pivots
+    // solved so far: first the leads' product over rows lead.., then the rest's over k..
     if constexpr (kVector) {
-      Eigen::Map<Eigen::VectorXd> g(gather, r);
-      g.noalias() = a.bottomRows(r) * xj;
-      for (int i = 0; i < r; ++i) x[rows[i]] -= g[i];
+      Eigen::Map<Eigen::VectorXd> g(gather, rest + r);
+      g.setZero();
+      for (int i = 0; i < lead; ++i) {
+        const double xi = xj[i];
+        if (xi == 0.0 || (decoupled && decoupled[first + i])) continue;
+        g.noalias() += xi * a.col(i).tail(rest + r);
+      }
+      if (rest > 0) {
+        auto xr = xj.tail(rest);
+        xr -= g.head(rest);
+        if (rest > 1)
+          a.block(lead, lead, rest, rest)
+              .template triangularView<Eigen::UnitLower>()
+              .solveInPlace(xr);
+        if (r > 0) g.tail(r).noalias() += a.block(k, lead, r, rest) * xr;
+      }
+      for (int i = 0; i < r; ++i) x[rows[i]] -= g[rest + i];
     } else {
-      MatrixMap g(gather, r, count);
-      g.noalias() = a.bottomRows(r) * xj;
+      MatrixMap g(gather, rest + r, count);
+      g.noalias() = a.block(lead, 0, rest + r, lead) * xj.topRows(lead);
+      if (rest > 0) {
+        auto xr = xj.bottomRows(rest);
+        xr -= g.topRows(rest);
+        if (rest > 1)
+          a.block(lead, lead, rest, rest)
+              .template triangularView<Eigen::UnitLower>()
+              .solveInPlace(xr);
+        if (r > 0) g.bottomRows(r).noalias() += a.block(k, lead, r, rest) * xr;
+      }
       for (int c = 0; c < count; ++c) {
-        for (int i = 0; i < r; ++i) x(rows[i], c) -= g(i, c);
+        for (int i = 0; i < r; ++i) x(rows[i], c) -= g(rest + i, c);
       }
     }
   }
@@ -573,24 +616,57 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
     const int first = superFirst[t];
     const int k = superFirst[t + 1] - first;
     const int r = rowPtr[t + 1] - rowPtr[t];
-    ConstMatrixMap a(l + superStart[t], k + r, k);
-    auto xj = x.middleRows(first, k);
-    if (r > 0) {
-      const int* rows = superRows.data() + rowPtr[t];
-      if constexpr (kVector) {
-        Eigen::Map<Eigen::VectorXd> g(gather, r);
-        for (int i = 0; i < r; ++i) g[i] = x[rows[i]];
-        xj.noalias() -= a.bottomRows(r).transpose() * g;
-      } else {
-        MatrixMap g(gather, r, count);
-        for (int c = 0; c < count; ++c) {
-          for (int i = 0; i < r; ++i) g(i, c) = x(rows[i], c);
-        }
-        xj.noalias() -= a.bottomRows(r).transpose() * g;
+    const int lead = leads[t];
+    const int rest = k - lead;
+    const int* rows = superRows.data() + rowPtr[t];
+    if constexpr (kVector) {
+      if (k == 1) {
+        if (decoupled && decoupled[first]) continue;
+        const double* c = l + superStart[t] + 1;
+        double acc = 0.0;
+        for (int i = 0; i < r; ++i) acc += c[i] * x[rows[i]];
+        x[first] -= acc;
+        continue;
       }
     }
-    if (k > 1)
-      a.topRows(k).transpose().template triangularView<Eigen::UnitUpper>().solveInPlace(xj);
+    ConstMatrixMap a(l + superStart[t], k + r, k);
+    auto xj = x.middleRows(first, k);
+    // The rows below the block first, then the rest's triangle, then the leads, whose
+    // columns reach both.
+    if constexpr (kVector) {
+      Eigen::Map<Eigen::VectorXd> g(gather, rest + r);
+      for (int i = 0; i < r; ++i) g[rest + i] = x[rows[i]];
+      if (rest > 0) {
+        auto xr = xj.tail(rest);
+        if (r > 0) xr.noalias() -= a.block(k, lead, r, rest).transpose() * g.tail(r);
+        if (rest > 1)
+          a.block(lead, lead, rest, rest)
+              .transpose()
+              .template triangularView<Eigen::UnitUpper>()
+              .solveInPlace(xr);
+        g.head(rest) = xr;
+      }
+      for (int i = 0; i < lead; ++i) {
+        if (decoupled && decoupled[first + i]) continue;
+        xj[i] -= a.col(i).tail(rest + r).dot(g);
+      }
+    } else {
+      MatrixMap g(gather, rest + r, count);
+      for (int c = 0; c < count; ++c) {
+        for (int i = 0; i < r; ++i) g(rest + i, c) = x(rows[i], c);
+      }
+      if (rest > 0) {
+        auto xr = xj.bottomRows(rest);
+        if (r > 0) xr.noalias() -= a.block(k, lead, r, rest).transpose() * g.bottomRows(r);
+        if (rest > 1)
+          a.block(lead, lead, rest, rest)
+              .transpose()
+              .template triangularView<Eigen::UnitUpper>()
+              .solveInPlace(xr);
+        g.topRows(rest) = xr;
+      }
+      xj.topRows(lead).noalias() -= a.block(lead, 0, rest + r, lead).transpose() * g;
+    }
   }
 }
 
@@ -601,8 +677,8 @@ void LdlNumeric::solve(const LdlSymbolic& s, double* rhs, int count, int stride,
   if (n == 0 || count <= 0) return;
   const auto need = static_cast<std::size_t>(n) * count;
   if (work_.size() < need) work_.resize(need);
-  if (gather_.size() < static_cast<std::size_t>(s.maxRows_) * count) {
-    gather_.resize(static_cast<std::size_t>(s.maxRows_) * count);
+  if (gather_.size() < static_cast<std::size_t>(gatherRows_) * count) {
+    gather_.resize(static_cast<std::size_t>(gatherRows_) * count);
   }
   for (int c = 0; c < count; ++c) {
     const double* b = rhs + static_cast<long>(c) * stride;
@@ -611,12 +687,14 @@ void LdlNumeric::solve(const LdlSymbolic& s, double* rhs, int count, int stride,
   }
   if (count == 1) {
     Eigen::Map<Eigen::VectorXd> x(work_.data(), n);
-    substitute(s, s.superFirst_, s.rowPtr_, s.superRows_, s.superStart_, l_.data(), d_.data(),
-               gather_.data(), x, half);
+    substitute(s, s.superFirst_, s.rowPtr_, s.superRows_, s.superStart_, s.lead_,
+               anyDecoupled_ ? decoupled_.data() : nullptr, l_.data(), d_.data(), gather_.data(), x,
+               half);
   } else {
     MatrixMap x(work_.data(), n, count);
-    substitute(s, s.superFirst_, s.rowPtr_, s.superRows_, s.superStart_, l_.data(), d_.data(),
-               gather_.data(), x, half);
+    substitute(s, s.superFirst_, s.rowPtr_, s.superRows_, s.superStart_, s.lead_,
+               anyDecoupled_ ? decoupled_.data() : nullptr, l_.data(), d_.data(), gather_.data(), x,
+               half);
   }
   for (int c = 0; c < count; ++c) {
     double* b = rhs + static_cast<long>(c) * stride;

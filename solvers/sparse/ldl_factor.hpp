@@ -117,6 +117,8 @@ class LdlNumeric {
   std::vector<double> gather_;
   std::vector<int> map_;         // row → position within the target supernode
   std::vector<char> decoupled_;  // per pivot, of the last factorize()
+  bool anyDecoupled_ = false;    // the last factorize() decoupled pivots (maybe none)
+  int gatherRows_ = 0;           // rows of a supernode below its leading pivots, at most
   int positive_ = 0;
 };
 

@@ -109,7 +109,6 @@ void SparseQpSolver::Impl::resetBase() {
   for (int i = 0; i < baseSize; ++i) basePivInv[i] = 1.0 / polishKkt.pivot(i);
   border.clear();
   cachedBorder.clear();
-  std::fill(gramKnown.begin(), gramKnown.end(), 0);
   std::fill(borderSlot.begin(), borderSlot.end(), -1);
 }
 
@@ -143,31 +142,27 @@ bool SparseQpSolver::Impl::updateBorder() {
   }
   // Only the lower half of the solve: with F = Pᵀ·L·D·Lᵀ·P, b_iᵀF⁻¹b_j = y_iᵀD⁻¹y_j for
   // y = L⁻¹·P·b, so the Gram matrix of the columns y under D⁻¹ gives S, and borderedSolve()
-  // needs the columns y only (it splits its own solve around them). The products are
-  // computed when a pair is first in the border together and kept for the polishing run.
+  // needs the columns y only (it splits its own solve around them). The products of the new
+  // columns with all cached ones are one matrix product, kept for the polishing run.
   const int numNew = static_cast<int>(cachedBorder.size()) - firstNew;
   if (numNew > 0) {
     polishKkt.solve(borderW.col(firstNew).data(), numNew, static_cast<int>(borderW.rows()),
                     LdlNumeric::Half::Lower);
+    const int slots = static_cast<int>(cachedBorder.size());
+    auto scaledNew = borderScaled.topLeftCorner(baseSize, numNew);
+    scaledNew =
+        basePivInv.head(baseSize).asDiagonal() * borderW.block(0, firstNew, baseSize, numNew);
+    borderGram.block(0, firstNew, slots, numNew).noalias() =
+        borderW.topLeftCorner(baseSize, slots).transpose() * scaledNew;
+    borderGram.block(firstNew, 0, numNew, firstNew) =
+        borderGram.block(0, firstNew, firstNew, numNew).transpose();
   }
   // S = D_B − Bᵀ F⁻¹ B, with D_B = −δ for added rows (as in the base) and 0 for dropped ones
   // (their multiplier is pinned to zero, which removes their equation).
-  const auto piv = basePivInv.head(baseSize).array();
-  const Eigen::Index slots = borderGram.rows();
   auto s = borderS.topLeftCorner(c, c);
   for (int j = 0; j < c; ++j) {
     const int b = borderSlot[border[j]];
-    for (int i = 0; i <= j; ++i) {
-      const int a = borderSlot[border[i]];
-      if (!gramKnown[a * slots + b]) {
-        const double g =
-            (borderW.col(a).head(baseSize).array() * piv * borderW.col(b).head(baseSize).array())
-                .sum();
-        borderGram(a, b) = borderGram(b, a) = g;
-        gramKnown[a * slots + b] = gramKnown[b * slots + a] = 1;
-      }
-      s(i, j) = s(j, i) = -borderGram(a, b);
-    }
+    for (int i = 0; i <= j; ++i) s(i, j) = s(j, i) = -borderGram(borderSlot[border[i]], b);
     if (basePos[border[j]] < 0) s(j, j) -= kPolishDelta;
   }
   if (c > 0) {

@@ -49,10 +49,12 @@ bool SparseQpSolver::Impl::buildStructure() {
   borderSlot.assign(m, -1);
   border.reserve(m);
   cachedBorder.reserve(2 * kMaxBorder);
-  borderW.setZero(n + m, 2 * kMaxBorder);
-  borderS.setZero(kMaxBorder, kMaxBorder);
-  borderGram.setZero(2 * kMaxBorder, 2 * kMaxBorder);
-  gramKnown.assign(4 * kMaxBorder * kMaxBorder, 0);
+  // Left uninitialized: every entry is written before it is read, and pages never written
+  // (most of them, when polishing needs few corrections) are never faulted in.
+  borderW.resize(n + m, 2 * kMaxBorder);
+  borderScaled.resize(n + m, kMaxBorder);
+  borderS.resize(kMaxBorder, kMaxBorder);
+  borderGram.resize(2 * kMaxBorder, 2 * kMaxBorder);
   basePivInv.setZero(n + m);
   borderG.setZero(kMaxBorder);
   borderSol.setZero(kMaxBorder);

@@ -30,7 +30,7 @@ inline constexpr double kDivisionTol = 1e-10;
 // each failure tightens it tenfold.
 inline constexpr double kFirstPolishLevel = 1e-2;
 // The active-set guess at residual level L ignores multipliers below kGuessMargin·L·‖y‖∞.
-inline constexpr double kGuessMargin = 0.15;
+inline constexpr double kGuessMargin = 0.3;
 // Regularization of the reduced KKT system; iterative refinement removes its effect.
 inline constexpr double kPolishDelta = 1e-7;
 inline constexpr int kPolishRefinements = 12;
@@ -106,15 +106,14 @@ struct SparseQpSolver::Impl {
 
   // Polishing workspace: the active set (and position of each row in it), the factorized
   // base set, and the border of rows that differ from it: its columns as Y = L⁻¹·P·B (the
-  // lower half of F⁻¹B), their Gram matrix YᵀD⁻¹Y (= BᵀF⁻¹B) per cached slot, D⁻¹ of the
-  // base factorization, and S = D_B − BᵀF⁻¹B.
+  // lower half of F⁻¹B), D⁻¹Y for the columns being added, their Gram matrix YᵀD⁻¹Y
+  // (= BᵀF⁻¹B) per cached slot, D⁻¹ of the base factorization, and S = D_B − BᵀF⁻¹B.
   std::vector<Act> active;
   std::vector<int> activeRows, activePos;
   std::vector<int> basePos, border, borderSlot, cachedBorder;
   int baseSize = 0;
-  Eigen::MatrixXd borderW, borderS, borderGram;
+  Eigen::MatrixXd borderW, borderScaled, borderS, borderGram;
   Eigen::VectorXd basePivInv;
-  std::vector<char> gramKnown;  // per pair of cached slots: borderGram entry computed
   Eigen::VectorXd borderG, borderSol, polWork;
   Eigen::PartialPivLU<Eigen::MatrixXd> borderLu;
   double bestPolish = kInf;
