@@ -27,6 +27,40 @@ if(MRQP_ENABLE_ASSERTIONS)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE} -O3")
 
+# Instruction set. Eigen's kernels (the sparse solver's supernodes, the dense solver's
+# updates, the dynamics) run twice as wide with AVX2 and FMA: the default is x86-64-v3 when
+# the compiler builds for it and this machine runs it, else the compiler's baseline. Set
+# MRQP_ARCH to another -march value (native, x86-64, ...) or to an empty string. mrqp::core
+# passes it on to what links it: Eigen's fixed-size types are laid out by it.
+if(NOT DEFINED MRQP_ARCH)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
+  check_cxx_source_runs([=[
+    #include <immintrin.h>
+    int main() {
+      volatile double a = 1.5, b = 2.0, c = 0.25;
+      __m256d v = _mm256_fmadd_pd(_mm256_set1_pd(a), _mm256_set1_pd(b), _mm256_set1_pd(c));
+      return _mm256_cvtsd_f64(v) == 3.25 ? 0 : 1;
+    }]=] MRQP_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(MRQP_HOST_RUNS_X86_64_V3)
+    set(arch_default x86-64-v3)
+  else()
+    set(arch_default "")
+  endif()
+  set(MRQP_ARCH "${arch_default}" CACHE STRING "-march of the build (empty: compiler default)")
+endif()
+set(MRQP_ARCH_FLAGS "")
+if(MRQP_ARCH)
+  set(MRQP_ARCH_FLAGS -march=${MRQP_ARCH})
+  add_compile_options(${MRQP_ARCH_FLAGS})
+endif()
+if(MRQP_ARCH)
+  message(STATUS "mrqp: building for -march=${MRQP_ARCH} (MRQP_ARCH)")
+else()
+  message(STATUS "mrqp: building for the compiler's default instruction set (MRQP_ARCH is empty)")
+endif()
+
 include(GNUInstallDirs)
 # Build-tree layout mirrors the install layout so the plugin loader finds plugins next to
 # libmrqp_core in both: <prefix>/lib/libmrqp_core.so and <prefix>/lib/mrqp/plugins/*.so.
@@ -49,6 +83,11 @@ add_library(mrqp_warnings INTERFACE)
 # GCC 12 reports a false -Wstringop-overflow inside fmt 9's own headers at -O3.
 target_compile_options(mrqp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers
                                                -Wno-stringop-overflow)
+# With AVX, GCC 12 warns about 4-wide loads from Eigen's 3-vector temporaries on paths of
+# fixed-size products that Eigen never takes for them (a known false -Warray-bounds).
+if(MRQP_ARCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mrqp_warnings INTERFACE -Wno-array-bounds)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(MrqpPlugin)

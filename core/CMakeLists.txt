@@ -41,6 +41,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(mrqp_core SHARED ${MRQP_CORE_SOURCES})
 add_library(mrqp::core ALIAS mrqp_core)
 set_target_properties(mrqp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mrqp_core)
+target_compile_options(mrqp_core PUBLIC ${MRQP_ARCH_FLAGS})
 target_include_directories(mrqp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
