@@ -550,23 +550,20 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
   constexpr bool kVector = X::ColsAtCompileTime == 1;
   const int count = static_cast<int>(x.cols());
   const int ns = s.numSupernodes();
-  for (int t = 0; t < ns && half != LdlNumeric::Half::Upper; ++t) {
+  // Supernode t: pivots first.., k of them (the first `lead` independent, `rest` others),
+  // and r rows below them.
+  struct Block {
+    int first, k, r, lead, rest;
+    const int* rows;
+  };
+  auto blockOf = [&](int t) {
     const int first = superFirst[t];
     const int k = superFirst[t + 1] - first;
-    const int r = rowPtr[t + 1] - rowPtr[t];
-    const int lead = leads[t];
-    const int rest = k - lead;
-    const int* rows = superRows.data() + rowPtr[t];
-    if constexpr (kVector) {
-      // Single pivots (bound rows, eliminated first) are most supernodes: no kernels.
-      if (k == 1) {
-        const double xi = x[first];
-        if (xi == 0.0 || (decoupled && decoupled[first])) continue;
-        const double* c = l + superStart[t] + 1;
-        for (int i = 0; i < r; ++i) x[rows[i]] -= c[i] * xi;
-        continue;
-      }
-    }
+    return Block{
+        first, k, rowPtr[t + 1] - rowPtr[t], leads[t], k - leads[t], superRows.data() + rowPtr[t]};
+  };
+  for (int t = 0; t < ns && half != LdlNumeric::Half::Upper; ++t) {
+    const auto [first, k, r, lead, rest, rows] = blockOf(t);
     ConstMatrixMap a(l + superStart[t], k + r, k);
     auto xj = x.middleRows(first, k);
     // A block still zero stays so and updates nothing: sparse right-hand sides (border
@@ -613,22 +610,7 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
   Eigen::Map<const Eigen::ArrayXd> dd(d, x.rows());
   for (int c = 0; c < count; ++c) x.col(c).array() /= dd;
   for (int t = ns - 1; t >= 0; --t) {
-    const int first = superFirst[t];
-    const int k = superFirst[t + 1] - first;
-    const int r = rowPtr[t + 1] - rowPtr[t];
-    const int lead = leads[t];
-    const int rest = k - lead;
-    const int* rows = superRows.data() + rowPtr[t];
-    if constexpr (kVector) {
-      if (k == 1) {
-        if (decoupled && decoupled[first]) continue;
-        const double* c = l + superStart[t] + 1;
-        double acc = 0.0;
-        for (int i = 0; i < r; ++i) acc += c[i] * x[rows[i]];
-        x[first] -= acc;
-        continue;
-      }
-    }
+    const auto [first, k, r, lead, rest, rows] = blockOf(t);
     ConstMatrixMap a(l + superStart[t], k + r, k);
     auto xj = x.middleRows(first, k);
     // The rows below the block first, then the rest's triangle, then the leads, whose
