@@ -4,11 +4,14 @@
 // BlockSparse cycles through 4 random instances of each shape; their coupling rows differ.
 // The sparse solver analyzes the union of patterns that differ a little (as contacts that
 // come and go do), so after the warm-up its solves reuse one analysis of that union.
-// BlockSparseNewPattern gives every solve a fresh solver (constructed outside the timing):
-// each pays a whole analysis and the workspace sizing. BlockSparseSamePattern cycles
-// through 4 cost vectors of one instance, so the pattern stays cached as in a control loop.
-// All reset the warm start before every solve (cold solves). WbcSequence solves a slowly
-// varying sequence in order with warm starts. Medians over 5 repetitions are reported.
+// BlockSparsePatternChange gives a running solver a pattern it has not seen at every solve
+// (the entities lose a variable after another, as at contact events): each pays a whole
+// analysis in the existing workspace. BlockSparseNewPattern gives every solve a fresh solver
+// (constructed outside the timing): each pays a whole analysis and the workspace sizing.
+// BlockSparseSamePattern cycles through 4 cost vectors of one instance, so the pattern stays cached
+// as in a control loop. All reset the warm start before every solve (cold solves). WbcSequence
+// solves a slowly varying sequence in order with warm starts. Medians over 5 repetitions are
+// reported.
 
 #include <benchmark/benchmark.h>
 
@@ -60,6 +63,20 @@ const std::vector<QpProblem>& blockProblemsSamePattern(int entities, int n) {
   return v;
 }
 
+// Instances whose entities lose one variable after another (n, n − e, n − 2e, n − 3e for e
+// entities), as contacts that come and go change the variable layout: no two share a
+// pattern, so every solve of a running solver analyzes a new one in its existing workspace.
+const std::vector<QpProblem>& blockProblemsResized(int entities, int n) {
+  static std::map<std::pair<int, int>, std::vector<QpProblem>> cache;
+  auto& v = cache[{entities, n}];
+  if (v.empty()) {
+    std::mt19937 rng(static_cast<unsigned>(1000 * entities + n));
+    for (int i = 0; i < kInstances; ++i)
+      v.push_back(testing::blockSparseQp(rng, entities, n / entities - i));
+  }
+  return v;
+}
+
 const std::vector<QpProblem>& wbcProblems(int n) {
   static std::map<int, std::vector<QpProblem>> cache;
   auto& v = cache[n];
@@ -94,12 +111,15 @@ struct Work {
   }
 };
 
-template <class Solver, bool samePattern>
+enum class Set { Alternating, SamePattern, Resized };
+
+template <class Solver, Set set>
 void solveBlock(benchmark::State& state) {
   const int entities = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
-  const auto& problems =
-      samePattern ? blockProblemsSamePattern(entities, n) : blockProblems(entities, n);
+  const auto& problems = set == Set::SamePattern ? blockProblemsSamePattern(entities, n)
+                         : set == Set::Resized   ? blockProblemsResized(entities, n)
+                                                 : blockProblems(entities, n);
   Solver solver;
   QpSolution sol;
   for (const QpProblem& qp : problems) solver.solve(qp, sol);  // sizes the workspace
@@ -177,18 +197,26 @@ void wbcArgs(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
-BENCHMARK(solveBlock<SparseQpSolver, false>)->Name("BlockSparse/sparse")->Apply(blockArgs);
-BENCHMARK(solveBlock<SparseQpSolver, true>)
+BENCHMARK(solveBlock<SparseQpSolver, Set::Alternating>)
+    ->Name("BlockSparse/sparse")
+    ->Apply(blockArgs);
+BENCHMARK(solveBlock<SparseQpSolver, Set::SamePattern>)
     ->Name("BlockSparseSamePattern/sparse")
+    ->Apply(blockArgs);
+BENCHMARK(solveBlock<SparseQpSolver, Set::Resized>)
+    ->Name("BlockSparsePatternChange/sparse")
     ->Apply(blockArgs);
 BENCHMARK(solveBlockFresh<SparseQpSolver>)->Name("BlockSparseNewPattern/sparse")->Apply(blockArgs);
 BENCHMARK(solveWbc<SparseQpSolver>)->Name("WbcSequence/sparse")->Apply(wbcArgs);
 #ifdef MRQP_BENCH_WITH_DENSE
-BENCHMARK(solveBlock<DenseActiveSetSolver, false>)
+BENCHMARK(solveBlock<DenseActiveSetSolver, Set::Alternating>)
     ->Name("BlockSparse/dense-active-set")
     ->Apply(blockArgs);
-BENCHMARK(solveBlock<DenseActiveSetSolver, true>)
+BENCHMARK(solveBlock<DenseActiveSetSolver, Set::SamePattern>)
     ->Name("BlockSparseSamePattern/dense-active-set")
+    ->Apply(blockArgs);
+BENCHMARK(solveBlock<DenseActiveSetSolver, Set::Resized>)
+    ->Name("BlockSparsePatternChange/dense-active-set")
     ->Apply(blockArgs);
 BENCHMARK(solveBlockFresh<DenseActiveSetSolver>)
     ->Name("BlockSparseNewPattern/dense-active-set")

@@ -94,7 +94,7 @@ KktSystem::Result KktSystem::factorize(const SparseQpData& data, double xDiag,
                                        const double* rowDiag) {
   // A shared system writes through the slots of the full one, all of whose rows are there.
   const KktSystem& src = shared_ ? *shared_ : *this;
-  std::vector<double>& v = numeric_.values();
+  double* v = numeric_.values();
   for (int j = 0; j < n_; ++j) v[src.slotXDiag_[j]] = xDiag;
   for (std::size_t p = 0; p < src.slotP_.size(); ++p) {
     if (src.pDiagonal_[p])

@@ -404,8 +404,8 @@ void LdlSymbolic::layout() {
 
 void LdlNumeric::prepare(const LdlSymbolic& s) {
   const int n = s.n_;
-  ax_.assign(s.rowIdx_.size(), 0.0);
-  l_.assign(s.storage_, 0.0);
+  ax_.resize(s.rowIdx_.size());
+  l_.resize(s.storage_);
   d_.assign(n, 0.0);
   // Scratch of factorize(): the leading pivots' columns and their scaled copies, the panel
   // products of denseLdl(), and L_R·D of the update, whichever is largest. Sized tightly:
@@ -422,8 +422,8 @@ void LdlNumeric::prepare(const LdlSymbolic& s) {
     scratch = std::max(scratch, r * k);
     gatherRows_ = std::max(gatherRows_, static_cast<int>(k + r - lead));
   }
-  update_.assign(static_cast<long>(s.maxRows_) * s.maxRows_, 0.0);
-  scaled_.assign(scratch, 0.0);
+  update_.resize(static_cast<std::size_t>(s.maxRows_) * s.maxRows_);
+  scaled_.resize(scratch);
   decoupled_.assign(n, 0);
   work_.assign(n, 0.0);
   gather_.assign(gatherRows_, 0.0);
@@ -434,7 +434,7 @@ void LdlNumeric::prepare(const LdlSymbolic& s) {
 bool LdlNumeric::factorize(const LdlSymbolic& s, double decoupleAbove) {
   const int n = s.n_;
   positive_ = 0;
-  std::fill(l_.begin(), l_.end(), 0.0);
+  std::fill(l_.data(), l_.data() + l_.size(), 0.0);
   const bool decouple = decoupleAbove < std::numeric_limits<double>::infinity();
   anyDecoupled_ = decouple;
   if (decouple) {

@@ -4,10 +4,36 @@
 /// LDL's elimination tree, dense Eigen kernels per supernode), split into a symbolic part
 /// shared by several numeric factorizations of the same pattern.
 
+#include <cstddef>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace mrqp::sparse_detail {
+
+/// Doubles whose memory is kept across resizes that fit it and whose entries start
+/// uninitialized: for buffers written before they are read (a factor is zeroed by every
+/// factorization anyway), so a fresh solver never zeroes, nor faults in, pages twice.
+class Scratch {
+ public:
+  /// Makes room for `n` entries; their values are unspecified after a growth.
+  void resize(std::size_t n) {
+    if (n > capacity_) {
+      data_ = std::make_unique_for_overwrite<double[]>(n);
+      capacity_ = n;
+    }
+    size_ = n;
+  }
+  std::size_t size() const { return size_; }
+  double* data() { return data_.get(); }
+  const double* data() const { return data_.get(); }
+  double& operator[](std::size_t i) { return data_[i]; }
+  double operator[](std::size_t i) const { return data_[i]; }
+
+ private:
+  std::unique_ptr<double[]> data_;
+  std::size_t size_ = 0, capacity_ = 0;
+};
 
 /// Upper triangle (diagonal included) of a symmetric matrix in compressed-column form.
 /// Every column must hold its diagonal entry; rows within a column need not be sorted.
@@ -82,8 +108,9 @@ class LdlNumeric {
   /// Sizes the workspace for `symbolic` (allocates; call after each analyze()).
   void prepare(const LdlSymbolic& symbolic);
 
-  /// Values of the permuted matrix, to be written through LdlSymbolic::slot().
-  std::vector<double>& values() { return ax_; }
+  /// Values of the permuted matrix, to be written through LdlSymbolic::slot() (every slot,
+  /// before each factorize(): they start uninitialized).
+  double* values() { return ax_.data(); }
 
   /// Factorizes the current values (no pivoting). Pivots whose diagonal entry is at least
   /// `decoupleAbove` in magnitude are decoupled: their off-diagonal entries are dropped, so
@@ -108,12 +135,12 @@ class LdlNumeric {
   double pivot(const LdlSymbolic& symbolic, int i) const;
 
  private:
-  std::vector<double> ax_;
-  std::vector<double> l_;       // supernodal blocks of L (unit diagonal not stored as 1)
-  std::vector<double> d_;       // pivots
-  std::vector<double> update_;  // dense update matrix of one supernode
-  std::vector<double> scaled_;  // L·D of one supernode
-  std::vector<double> work_;    // permuted right-hand sides
+  Scratch ax_;
+  Scratch l_;                 // supernodal blocks of L (unit diagonal not stored as 1)
+  std::vector<double> d_;     // pivots
+  Scratch update_;            // dense update matrix of one supernode
+  Scratch scaled_;            // L·D of one supernode
+  std::vector<double> work_;  // permuted right-hand sides
   std::vector<double> gather_;
   std::vector<int> map_;         // row → position within the target supernode
   std::vector<char> decoupled_;  // per pivot, of the last factorize()

@@ -107,6 +107,27 @@ void startRebuild(Csc& m, int rows, int cols) {
   m.values.clear();
 }
 
+// Calls f(i, v) for the nonzero entries v = x[i], i < len, in order. Runs of zeros (most of
+// a block-sparse column) are skipped eight at a time by a test the compiler vectorizes; NaN
+// compares unequal to zero, so it always reaches f.
+template <class F>
+bool forNonzeros(const double* x, int len, F&& f) {
+  constexpr int kChunk = 8;
+  int i = 0;
+  for (; i + kChunk <= len; i += kChunk) {
+    bool any = false;
+    for (int k = 0; k < kChunk; ++k) any |= x[i + k] != 0.0;
+    if (!any) continue;
+    for (int k = 0; k < kChunk; ++k) {
+      if (x[i + k] != 0.0 && !f(i + k, x[i + k])) return false;
+    }
+  }
+  for (; i < len; ++i) {
+    if (x[i] != 0.0 && !f(i, x[i])) return false;
+  }
+  return true;
+}
+
 bool hasBound(const QpProblem& qp, int j) {
   return std::isfinite(qp.xl[j]) || std::isfinite(qp.xu[j]);
 }
@@ -179,10 +200,10 @@ Fill fillData(const QpProblem& qp, bool rebuild, SparseQpData& d) {
   ColumnWriter pw(d.P, rebuild);
   for (int j = 0; j < n; ++j) {
     pw.begin(j);
-    const double* col = h + j * ld;
-    for (int i = 0; i <= j; ++i) {
-      if (col[i] != 0.0) pw.add(i, col[i]);
-    }
+    forNonzeros(h + j * ld, j + 1, [&](int i, double v) {
+      pw.add(i, v);
+      return true;
+    });
     pw.end(j);
     if (!pw.ok()) return Fill::Mismatch;
   }
@@ -192,19 +213,16 @@ Fill fillData(const QpProblem& qp, bool rebuild, SparseQpData& d) {
   ColumnWriter kw(d.K, rebuild);
   for (int j = 0; j < n; ++j) {
     kw.begin(j);
-    const double* acol = a + static_cast<std::ptrdiff_t>(j) * me;
-    for (int r = 0; r < me; ++r) {
-      double v = acol[r];
-      if (v == 0.0) continue;
-      if (!std::isfinite(v)) return Fill::Invalid;
-      kw.add(r, v);
-    }
-    const double* ccol = c + static_cast<std::ptrdiff_t>(j) * mi;
-    for (int r = 0; r < mi; ++r) {
-      double v = ccol[r];
-      if (v == 0.0) continue;
-      if (!std::isfinite(v)) return Fill::Invalid;
-      kw.add(me + r, v);
+    auto addK = [&](int offset) {
+      return [&kw, offset](int r, double v) {
+        if (!std::isfinite(v)) return false;
+        kw.add(offset + r, v);
+        return true;
+      };
+    };
+    if (!forNonzeros(a + static_cast<std::ptrdiff_t>(j) * me, me, addK(0)) ||
+        !forNonzeros(c + static_cast<std::ptrdiff_t>(j) * mi, mi, addK(me))) {
+      return Fill::Invalid;
     }
     if (d.boundRow[j] >= 0) kw.add(d.boundRow[j], 1.0);
     kw.end(j);
