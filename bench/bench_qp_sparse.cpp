@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <tuple>
 #include <type_traits>
 #include <vector>
 
@@ -33,13 +34,17 @@ using namespace mrqp;
 
 constexpr int kInstances = 4;
 
-const std::vector<QpProblem>& blockProblems(int entities, int n) {
-  static std::map<std::pair<int, int>, std::vector<QpProblem>> cache;
-  auto& v = cache[{entities, n}];
+// Random instances of one shape. With `shrink`, the entities lose one variable after another
+// (n, n − e, n − 2e, n − 3e for e entities), as contacts that come and go change the variable
+// layout: no two share a pattern, so every solve of a running solver analyzes a new one in its
+// existing workspace.
+const std::vector<QpProblem>& blockProblems(int entities, int n, bool shrink = false) {
+  static std::map<std::tuple<int, int, bool>, std::vector<QpProblem>> cache;
+  auto& v = cache[{entities, n, shrink}];
   if (v.empty()) {
     std::mt19937 rng(static_cast<unsigned>(1000 * entities + n));
     for (int i = 0; i < kInstances; ++i)
-      v.push_back(testing::blockSparseQp(rng, entities, n / entities));
+      v.push_back(testing::blockSparseQp(rng, entities, n / entities - (shrink ? i : 0)));
   }
   return v;
 }
@@ -59,20 +64,6 @@ const std::vector<QpProblem>& blockProblemsSamePattern(int entities, int n) {
       for (Eigen::Index j = 0; j < qp.g.size(); ++j) qp.g[j] += scale * noise(rng);
       v.push_back(std::move(qp));
     }
-  }
-  return v;
-}
-
-// Instances whose entities lose one variable after another (n, n − e, n − 2e, n − 3e for e
-// entities), as contacts that come and go change the variable layout: no two share a
-// pattern, so every solve of a running solver analyzes a new one in its existing workspace.
-const std::vector<QpProblem>& blockProblemsResized(int entities, int n) {
-  static std::map<std::pair<int, int>, std::vector<QpProblem>> cache;
-  auto& v = cache[{entities, n}];
-  if (v.empty()) {
-    std::mt19937 rng(static_cast<unsigned>(1000 * entities + n));
-    for (int i = 0; i < kInstances; ++i)
-      v.push_back(testing::blockSparseQp(rng, entities, n / entities - i));
   }
   return v;
 }
@@ -118,7 +109,7 @@ void solveBlock(benchmark::State& state) {
   const int entities = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
   const auto& problems = set == Set::SamePattern ? blockProblemsSamePattern(entities, n)
-                         : set == Set::Resized   ? blockProblemsResized(entities, n)
+                         : set == Set::Resized   ? blockProblems(entities, n, true)
                                                  : blockProblems(entities, n);
   Solver solver;
   QpSolution sol;
