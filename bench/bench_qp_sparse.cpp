@@ -17,12 +17,15 @@
 
 #include <map>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <tuple>
 #include <type_traits>
 #include <vector>
 
+#include "kkt_system.hpp"
 #include "random_qp.hpp"
+#include "sparse_data.hpp"
 #include "sparse_qp.hpp"
 #ifdef MRQP_BENCH_WITH_DENSE
 #include "dense_active_set.hpp"
@@ -152,6 +155,25 @@ void solveBlockFresh(benchmark::State& state) {
   work.report(state);
 }
 
+// The sparse solver's symbolic analysis of its ADMM system alone (AMD ordering, elimination
+// tree, supernodes, storage layout, numeric workspace sizing), cycling over the instances:
+// the part of a new pattern's cost that a cached one does not pay.
+void analyzeBlock(benchmark::State& state) {
+  const auto& problems =
+      blockProblems(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  std::vector<sparse_detail::SparseQpData> data(problems.size());
+  for (std::size_t i = 0; i < problems.size(); ++i) data[i].load(problems[i]);
+  sparse_detail::KktSystem kkt;
+  std::vector<int> rows;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const sparse_detail::SparseQpData& d = data[k++ % data.size()];
+    rows.resize(d.m);
+    std::iota(rows.begin(), rows.end(), 0);
+    if (!kkt.build(d, rows)) state.SkipWithError("analysis failed");
+  }
+}
+
 template <class Solver>
 void solveWbc(benchmark::State& state) {
   const auto& seq = wbcProblems(static_cast<int>(state.range(0)));
@@ -198,6 +220,7 @@ BENCHMARK(solveBlock<SparseQpSolver, Set::Resized>)
     ->Name("BlockSparsePatternChange/sparse")
     ->Apply(blockArgs);
 BENCHMARK(solveBlockFresh<SparseQpSolver>)->Name("BlockSparseNewPattern/sparse")->Apply(blockArgs);
+BENCHMARK(analyzeBlock)->Name("BlockSparseAnalysis/sparse")->Apply(blockArgs);
 BENCHMARK(solveWbc<SparseQpSolver>)->Name("WbcSequence/sparse")->Apply(wbcArgs);
 #ifdef MRQP_BENCH_WITH_DENSE
 BENCHMARK(solveBlock<DenseActiveSetSolver, Set::Alternating>)

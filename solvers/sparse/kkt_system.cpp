@@ -31,7 +31,7 @@ bool KktSystem::build(const SparseQpData& data, const std::vector<int>& rows) {
   for (int j = 0; j < nn; ++j) pattern_.colPtr[j + 1] += pattern_.colPtr[j];
   pattern_.rowIdx.assign(pattern_.colPtr[nn], 0);
 
-  // Source positions in the unpermuted pattern; turned into permuted slots below.
+  // Positions in the pattern, which index the factorization's values.
   slotP_.resize(P.nnz());
   slotXDiag_.resize(n);
   slotK_.resize(numK);
@@ -65,10 +65,6 @@ bool KktSystem::build(const SparseQpData& data, const std::vector<int>& rows) {
   }
 
   if (!symbolic_.analyze(pattern_)) return false;
-  for (int& s : slotP_) s = symbolic_.slot(s);
-  for (int& s : slotXDiag_) s = symbolic_.slot(s);
-  for (int& s : slotK_) s = symbolic_.slot(s);
-  for (int& s : slotRowDiag_) s = symbolic_.slot(s);
   numeric_.prepare(symbolic_);
   built_ = true;
   return true;

@@ -77,8 +77,8 @@ class KktSystem {
   UpperCsc pattern_;
   LdlSymbolic symbolic_;
   LdlNumeric numeric_;
-  // Slots in the permuted value array: per entry of P, per variable (diagonal), per entry
-  // of the selected rows (in row order), per selected row (diagonal).
+  // Positions in the pattern (and the factorization's values): per entry of P, per variable
+  // (diagonal), per entry of the selected rows (in row order), per selected row (diagonal).
   std::vector<int> slotP_, slotXDiag_, slotK_, slotRowDiag_;
   std::vector<char> pDiagonal_;
   // For a shared system: position of each row of K in rows(), or −1; and the expanded

@@ -71,9 +71,9 @@ void LdlSymbolic::permute(const UpperCsc& pattern) {
   const int nnz = pattern.colPtr[n_];
   std::vector<int>& pinv = pinv_;
   for (int k = 0; k < n_; ++k) pinv[perm_[k]] = k;
-  // Upper triangle of P·A·Pᵀ, with the slot of every source entry recorded. Entries that
-  // stay in their column are counted in a register: incrementing one counter in memory per
-  // entry serializes the loop.
+  // Structure of the upper triangle of P·A·Pᵀ (values go straight to the factor's storage,
+  // placed by layout()). Entries that stay in their column are counted in a register:
+  // incrementing one counter in memory per entry serializes the loop.
   colPtr_.assign(n_ + 1, 0);
   for (int j = 0; j < n_; ++j) {
     const int pj = pinv[j];
@@ -91,21 +91,15 @@ void LdlSymbolic::permute(const UpperCsc& pattern) {
   std::vector<int>& next = next_;
   next.assign(colPtr_.begin(), colPtr_.end() - 1);
   rowIdx_.resize(nnz);
-  slot_.resize(nnz);
   for (int j = 0; j < n_; ++j) {
     const int pj = pinv[j];
     int q0 = next[pj];
     for (int p = pattern.colPtr[j]; p < pattern.colPtr[j + 1]; ++p) {
       const int pi = pinv[pattern.rowIdx[p]];
-      int q;
-      if (pi <= pj) {
-        q = q0++;
-        rowIdx_[q] = pi;
-      } else {
-        q = next[pi]++;
-        rowIdx_[q] = pj;
-      }
-      slot_[p] = q;
+      if (pi <= pj)
+        rowIdx_[q0++] = pi;
+      else
+        rowIdx_[next[pi]++] = pj;
     }
     next[pj] = q0;
   }
@@ -181,31 +175,26 @@ bool LdlSymbolic::analyze(const UpperCsc& pattern, const std::vector<int>* order
   parent_.swap(newParent);
   lnz_.swap(newLnz);
   permute(pattern);
-  if (findSupernodes()) permute(pattern);
-  layout();
+  findSupernodes();
   for (int k = 0; k < n_; ++k) pinv_[perm_[k]] = k;
+  layout(pattern);
   return true;
 }
 
 void LdlSymbolic::buildLower() {
-  // Lower triangle by columns (the transpose of the permuted upper one), with slots.
+  // Lower triangle by columns (the transpose of the permuted upper one).
   const int n = n_;
   lowPtr_.assign(n + 1, 0);
   lowRow_.resize(rowIdx_.size());
-  lowSlot_.resize(rowIdx_.size());
   for (int q = 0; q < static_cast<int>(rowIdx_.size()); ++q) ++lowPtr_[rowIdx_[q] + 1];
   for (int j = 0; j < n; ++j) lowPtr_[j + 1] += lowPtr_[j];
   next_.assign(lowPtr_.begin(), lowPtr_.end() - 1);
   for (int j = 0; j < n; ++j) {
-    for (int q = colPtr_[j]; q < colPtr_[j + 1]; ++q) {
-      int p = next_[rowIdx_[q]]++;
-      lowRow_[p] = j;
-      lowSlot_[p] = q;
-    }
+    for (int q = colPtr_[j]; q < colPtr_[j + 1]; ++q) lowRow_[next_[rowIdx_[q]]++] = j;
   }
 }
 
-bool LdlSymbolic::findSupernodes() {
+void LdlSymbolic::findSupernodes() {
   const int n = n_;
   // Fundamental supernodes, then amalgamation of each with the supernodes right before it
   // that are its children (in postorder, a node's last child precedes it).
@@ -292,10 +281,10 @@ bool LdlSymbolic::findSupernodes() {
     maxRows_ = std::max(maxRows_, rowPtr_[s + 1] - rowPtr_[s]);
   }
 
-  return orderLeads(childHead, childNext);
+  orderLeads(childHead, childNext);
 }
 
-bool LdlSymbolic::orderLeads(const std::vector<int>& childHead, const std::vector<int>& childNext) {
+void LdlSymbolic::orderLeads(const std::vector<int>& childHead, const std::vector<int>& childNext) {
   // Within a supernode the columns may be eliminated in any order (the block is a clique of
   // the filled graph, with a common structure below). Columns pairwise unconnected before
   // the block is eliminated go first: their pivots are independent, and eliminating them
@@ -360,7 +349,7 @@ bool LdlSymbolic::orderLeads(const std::vector<int>& childHead, const std::vecto
     }
     for (int j = first; j <= last; ++j) reordered |= newIndex[j] != j;
   }
-  if (!reordered) return false;
+  if (!reordered) return;
   std::vector<int> newPerm(n);
   for (int j = 0; j < n; ++j) newPerm[newIndex[j]] = perm_[j];
   perm_.swap(newPerm);
@@ -368,13 +357,11 @@ bool LdlSymbolic::orderLeads(const std::vector<int>& childHead, const std::vecto
     for (int p = rowPtr_[s]; p < rowPtr_[s + 1]; ++p) superRows_[p] = newIndex[superRows_[p]];
     std::sort(superRows_.begin() + rowPtr_[s], superRows_.begin() + rowPtr_[s + 1]);
   }
-  return true;
 }
 
-void LdlSymbolic::layout() {
+void LdlSymbolic::layout(const UpperCsc& pattern) {
   const int n = n_;
   const int ns = numSupernodes();
-  buildLower();
   superStart_.resize(ns + 1);
   storage_ = 0;
   for (int s = 0; s < ns; ++s) {
@@ -384,20 +371,33 @@ void LdlSymbolic::layout() {
   }
   superStart_[ns] = storage_;
 
-  // Position of every entry of A in the supernodal storage.
-  entryPos_.resize(rowIdx_.size());
-  work_.resize(n);
-  for (int s = 0; s < ns; ++s) {
-    const int first = superFirst_[s];
-    const int k = superFirst_[s + 1] - first;
-    const int ld = k + rowPtr_[s + 1] - rowPtr_[s];
-    for (int j = 0; j < k; ++j) work_[first + j] = j;
-    for (int p = rowPtr_[s]; p < rowPtr_[s + 1]; ++p) work_[superRows_[p]] = k + p - rowPtr_[s];
-    for (int j = first; j < first + k; ++j) {
-      for (int p = lowPtr_[j]; p < lowPtr_[j + 1]; ++p) {
-        entryPos_[lowSlot_[p]] =
-            superStart_[s] + static_cast<long>(j - first) * ld + work_[lowRow_[p]];
-      }
+  // Position of every entry of the pattern in the supernodal storage, read through the final
+  // order: entry (i, j), i ≥ j after permutation, lies in column j of L, in the supernode
+  // owning j, at row i of its block or below it (found among the supernode's sorted rows).
+  const int nnz = pattern.colPtr[n];
+  entryPos_.resize(nnz);
+  entryRow_.resize(nnz);
+  entryCol_.resize(nnz);
+  diagEntry_.resize(n);
+  const int* rows = superRows_.data();
+  for (int c = 0; c < n; ++c) {
+    const int pc = pinv_[c];
+    for (int p = pattern.colPtr[c]; p < pattern.colPtr[c + 1]; ++p) {
+      const int pr = pinv_[pattern.rowIdx[p]];
+      const int i = std::max(pr, pc);
+      const int j = std::min(pr, pc);
+      const int s = owner_[j];
+      const int first = superFirst_[s];
+      const int k = superFirst_[s + 1] - first;
+      const long ld = k + rowPtr_[s + 1] - rowPtr_[s];
+      long local = i - first;
+      if (local >= k)
+        local = k + (std::lower_bound(rows + rowPtr_[s], rows + rowPtr_[s + 1], i) -
+                     (rows + rowPtr_[s]));
+      entryPos_[p] = superStart_[s] + (j - first) * ld + local;
+      entryRow_[p] = i;
+      entryCol_[p] = j;
+      if (i == j) diagEntry_[i] = p;
     }
   }
 }
@@ -438,17 +438,11 @@ bool LdlNumeric::factorize(const LdlSymbolic& s, double decoupleAbove) {
   const bool decouple = decoupleAbove < std::numeric_limits<double>::infinity();
   anyDecoupled_ = decouple;
   if (decouple) {
-    for (int j = 0; j < n; ++j) {
-      decoupled_[j] = 0;
-      for (int q = s.colPtr_[j]; q < s.colPtr_[j + 1]; ++q) {
-        if (s.rowIdx_[q] == j) decoupled_[j] = std::abs(ax_[q]) >= decoupleAbove;
-      }
-    }
-    for (int j = 0; j < n; ++j) {
-      for (int q = s.colPtr_[j]; q < s.colPtr_[j + 1]; ++q) {
-        const int i = s.rowIdx_[q];
-        if (i == j || !(decoupled_[i] || decoupled_[j])) l_[s.entryPos_[q]] = ax_[q];
-      }
+    for (int j = 0; j < n; ++j) decoupled_[j] = std::abs(ax_[s.diagEntry_[j]]) >= decoupleAbove;
+    for (std::size_t q = 0; q < ax_.size(); ++q) {
+      const int i = s.entryRow_[q];
+      const int j = s.entryCol_[q];
+      if (i == j || !(decoupled_[i] || decoupled_[j])) l_[s.entryPos_[q]] = ax_[q];
     }
   } else {
     for (std::size_t q = 0; q < ax_.size(); ++q) l_[s.entryPos_[q]] = ax_[q];

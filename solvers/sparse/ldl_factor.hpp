@@ -45,8 +45,8 @@ struct UpperCsc {
 
 /// Fill-reducing ordering, elimination tree and supernodes of one sparsity pattern.
 ///
-/// analyze() maps every entry of the caller's pattern to a slot of the permuted matrix, so
-/// numeric factorizations are fed by a scatter and never see the permutation. Columns of L
+/// analyze() maps every entry of the caller's pattern to its place in the factor's storage,
+/// so numeric factorizations are fed by a scatter and never see the permutation. Columns of L
 /// with nested structure are grouped into supernodes (dense column blocks), relaxed so that
 /// a few explicit zeros buy larger blocks: constraint rows eliminated just before the
 /// variables they touch join those variables' block.
@@ -61,10 +61,8 @@ class LdlSymbolic {
 
   /// Order of the analyzed matrix (0 before analyze()).
   int size() const { return n_; }
-  /// Slot in the permuted value array of entry `k` of the analyzed pattern.
-  int slot(int k) const { return slot_[k]; }
-  /// Number of stored entries of the permuted matrix (= entries of the analyzed pattern).
-  int numEntries() const { return static_cast<int>(rowIdx_.size()); }
+  /// Number of entries of the analyzed pattern.
+  int numEntries() const { return static_cast<int>(entryPos_.size()); }
   /// Number of supernodes.
   int numSupernodes() const { return static_cast<int>(superFirst_.size()) - 1; }
   /// Number of stored entries of the supernodal factor (explicit zeros included).
@@ -74,18 +72,18 @@ class LdlSymbolic {
   friend class LdlNumeric;
   void permute(const UpperCsc& pattern);
   void buildLower();
-  // Finds the supernodes and their row structures; returns whether orderLeads() changed
-  // the order (the permuted pattern must then be rebuilt).
-  bool findSupernodes();
-  bool orderLeads(const std::vector<int>& childHead, const std::vector<int>& childNext);
-  // Storage offsets and the position of every entry in it.
-  void layout();
+  // Finds the supernodes and their row structures, and orders each one's independent
+  // leading pivots first (colPtr_ and the lower structure are then stale: layout() reads the
+  // caller's pattern through the final order instead).
+  void findSupernodes();
+  void orderLeads(const std::vector<int>& childHead, const std::vector<int>& childNext);
+  // Storage offsets and the position of every entry of `pattern` in it.
+  void layout(const UpperCsc& pattern);
 
   int n_ = 0;
   std::vector<int> perm_;    // perm_[k]: original index of pivot k
-  std::vector<int> colPtr_;  // permuted upper triangle
+  std::vector<int> colPtr_;  // structure of the permuted upper triangle (analyze() only)
   std::vector<int> rowIdx_;
-  std::vector<int> slot_;
   std::vector<int> parent_;  // elimination tree
   std::vector<int> lnz_;     // entries of each column of L below the diagonal
   // Supernode s holds pivots superFirst_[s] .. superFirst_[s + 1] − 1 and, below them, the
@@ -95,11 +93,14 @@ class LdlSymbolic {
   std::vector<long> superStart_;
   std::vector<int> lead_;  // per supernode: leading columns with independent pivots
   long storage_ = 0;
-  std::vector<long> entryPos_;  // per slot: position of the entry in the factor storage
-  int maxRows_ = 0;             // largest row count below a supernode
-  std::vector<int> lowPtr_, lowRow_, lowSlot_;  // lower triangle by columns, with slots
-  std::vector<int> pinv_;                       // inverse of perm_ (after analyze())
-  std::vector<int> next_, flag_, work_;         // workspace of analyze()
+  // Per entry of the analyzed pattern: its position in the factor's storage and its row ≥
+  // column in the final order; per pivot, its diagonal entry.
+  std::vector<long> entryPos_;
+  std::vector<int> entryRow_, entryCol_, diagEntry_;
+  int maxRows_ = 0;                      // largest row count below a supernode
+  std::vector<int> lowPtr_, lowRow_;     // lower triangle by columns (of colPtr_)
+  std::vector<int> pinv_;                // inverse of perm_ (after analyze())
+  std::vector<int> next_, flag_, work_;  // workspace of analyze()
 };
 
 /// One numeric LDLᵀ factorization on an LdlSymbolic pattern.
@@ -108,8 +109,8 @@ class LdlNumeric {
   /// Sizes the workspace for `symbolic` (allocates; call after each analyze()).
   void prepare(const LdlSymbolic& symbolic);
 
-  /// Values of the permuted matrix, to be written through LdlSymbolic::slot() (every slot,
-  /// before each factorize(): they start uninitialized).
+  /// Values of the analyzed pattern's entries, in its order (every one, before each
+  /// factorize(): they start uninitialized).
   double* values() { return ax_.data(); }
 
   /// Factorizes the current values (no pivoting). Pivots whose diagonal entry is at least
