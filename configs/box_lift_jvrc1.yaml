@@ -3,19 +3,42 @@
 # pushing the right one back, place the box on the table, release it, put the foot down.
 # Same demonstration and events. JVRC-1 (../shared/data/robots/jvrc1, not part of the
 # repository) stands with its base 0.826 m high against the human's 0.920 m pelvis, so the
-# retargeting scales the human by 0.898 and the scene here is the demonstration's
-# (demos/box_lift.scene.yaml) scaled by the same ratio.
-# Status: the run does NOT complete. JVRC-1 squats with the human and its left hand makes its
-# grasp (6.5 s; the right one mostly too, 8.5-8.8 s), but the simulated palms hardly touch
-# the box (1 N or less on average) and the robot falls or drops the box at 9-10 s, before or
-# just after the lift-off (tests/run/test_box_lift_jvrc1.cpp asserts what works). The blocker
-# is the waist pitch: JVRC-1 carries 30 kg above it (16 kg of arms) on 100 N m, and every
-# squat that brings the palms onto the faces of a box on the floor 0.43 m ahead bends the
-# chest 75-100 deg and needs 80-95 N m there against gravity alone (a sagittal statics
-# sweep; the plan is at its 85 N m limit from 3.75 s on, most ticks): no margin is left to
-# balance or grasp.
-# The postures that need less (40-60 N m: legs nearly straight, trunk folded down past the
-# horizontal) put the head under the table top, and the way there sweeps it through the top.
+# retargeting scales the human by 0.898. The box is the demonstration's scaled by that ratio
+# (demos/box_lift.scene.yaml: 0.269 m, at x = 0.431 m), the table is NOT (see below).
+# Status: the run does NOT complete. JVRC-1 makes both grasps (6.4 s, 8.3 s), lifts the box
+# off the floor (9.6 s), stands up with it, stands on its left leg with the right one pushed
+# back (15.7 s) and carries the box over the table, where it ends resting on the top (0.7 mm
+# above it); but before the controller has set it down (its approach still draws the box
+# towards the middle of the top, 0.3 m forward of where it arrives) the stance leg's hip
+# pitch is at its torque limit, the leg folds and the box leaves the hands (19.2 s: the run
+# ends "dropped box"). tests/run/test_box_lift_jvrc1.cpp asserts what works.
+# What the lift needed on JVRC-1 (it carries 30 kg, 16 kg of arms, above a 100 N m waist
+# pitch, and every joint stops at 100 N m):
+# - Its palms grasp the box where the human's did, 9 cm above and 3 cm behind each side
+#   face's centre (box grip_offset, scaled): on the faces' centres, 13.5 cm above the floor,
+#   every squat statically needs 96-99 N m at the waist pitch (a sagittal statics sweep over
+#   ankle, knee, hip and waist pitch with the palms on the faces, the CoM over the feet and
+#   the shins clear of the box); with the human's grasp point 85 N m (knees and hips at
+#   their limits, 150 and 120 deg; knees 41 N m), and 67 N m grasped 11 cm behind and 9.5 cm
+#   above the centre. A box nearer the feet does not help: 4 cm nearer, the best squat needs
+#   96 N m too; 8 cm nearer, the knees of every squat that reaches it are in the box. In the run
+#   the plan's waist pitch needs a median 64 N m while the hands close in, but is at its
+#   85 N m limit 63 % of the lift-off (8.3-9.6 s).
+# - The robot squats with its legs and keeps its waist nearly straight: the chest no longer
+#   follows the human's (much more bent) trunk (configs/jvrc1/retarget.yaml), the waist
+#   pitch is held at 0 by the posture (joint weight 100), and the chest is kept upright in
+#   roll and yaw (free in roll and yaw the waist rolled 0.3 rad and the stance hip's roll
+#   saturated).
+# - A firmer squeeze (grip_force 40 N, grip_depth 15 mm; the simulated palms press 78 and
+#   86 N on average) and the hands tracked at weight 20.
+# The table: the scaled demonstration's (0.673 m high, 0.539 m deep, front edge at
+# x = 0.494) overhangs the box by 7 cm, and the human's box path rises to 4 mm under the
+# scaled top before it is drawn back; JVRC-1 lags that path and its box stuck under the top
+# and was torn from its hands at 11.9-12.0 s (every variant). Here the front edge is at
+# x = 0.63 (clear of the lift), the top is lower (0.60 m: JVRC-1 carries the box 10-14 cm
+# below the human's path and 7-20 deg pitched in its hands, and at 0.62-0.673 it caught the
+# table's edge) and shallower (0.30 m: with the scaled depth and that edge, the set-down
+# draws the box to x = 0.90 and the robot fell over it on one leg).
 scenario: box_lift_jvrc1
 duration: 40.0          # upper bound: the run ends when the demonstration does
 robot:
@@ -23,8 +46,12 @@ robot:
   posture: half_sitting
   stance: [LeftFoot, RightFoot]
 objects:
-  table: {kind: table, height: 0.673, top: [0.539, 0.898], position: [0.763, 0.0]}
-  box: {kind: box, size: [0.269, 0.269, 0.269], mass: 0.35, on: ground/Ground, position: [0.431, 0.0]}
+  # JVRC-1's own table (see above): the scaled demonstration's is 0.673 m high, 0.539 m
+  # deep, at x = 0.763.
+  table: {kind: table, height: 0.600, top: [0.300, 0.898], position: [0.780, 0.0]}
+  # grip_offset: the palms close in 8.1 cm above and 2.7 cm behind each side face's centre,
+  # where the demonstration's palms are (9 and 3 cm on its 0.3 m box), not on the centre.
+  box: {kind: box, size: [0.269, 0.269, 0.269], mass: 0.35, on: ground/Ground, position: [0.431, 0.0], grip_offset: [-0.027, 0.081]}
 controller:
   mode: multi-robot
   dt: 0.005
@@ -58,20 +85,26 @@ controller:
         # JVRC-1's trunk is longer than the human's: bent over the box as the human is, its
         # head reaches under the table top's edge.
         - {name: head, entity: robot, link: NECK_P_S, type: box, size: [0.196, 0.197, 0.23], origin: {xyz: [0.013, 0, 0.098]}}
-        # The top's lower half only (the 4 cm top ends at the table's height, 0.673): it
+        # The top's lower half only (the 4 cm top ends at the table's height, 0.60): it
         # guards the edge and the underside, while a box resting on the top (2 cm above
         # this volume) is allowed.
-        - {name: table_top, entity: table, link: table, type: box, size: [0.539, 0.898, 0.02], origin: {xyz: [0, 0, 0.643]}}
+        - {name: table_top, entity: table, link: table, type: box, size: [0.300, 0.898, 0.02], origin: {xyz: [0, 0, 0.570]}}
         # The whole 4 cm top, for the head: bent over the box, the head reaches the top's
         # edge at its height, where the lower half alone does not guard it.
-        - {name: table_slab, entity: table, link: table, type: box, size: [0.539, 0.898, 0.04], origin: {xyz: [0, 0, 0.653]}}
+        - {name: table_slab, entity: table, link: table, type: box, size: [0.300, 0.898, 0.04], origin: {xyz: [0, 0, 0.580]}}
       pairs:
         - {shape: box/box, entity: robot}
         - [box/box, table_top]
         - [head, table_slab]
   tasks:
     # The state machine adds the CoM task, the tracking tasks and the approach tasks.
-    - {type: posture, entity: robot, posture: half_sitting, weight: 1, stiffness: 10}
+    # The waist pitch held straight (weight 100): JVRC-1 squats with its hips and knees, not
+    # its waist (the chest does not follow the human's trunk, configs/jvrc1/retarget.yaml).
+    - {type: posture, entity: robot, posture: half_sitting, weight: 1, stiffness: 10, joint_weights: {WAIST_P: 100}}
+    # The chest upright in roll and yaw only (pitch is the posture's): free, the waist rolled
+    # 0.3 rad and the stance hip's roll saturated on one leg; at weight 5-30 the reach to the
+    # box failed (a fall at 12.2 s, or no feasible QP with the wrists at their limits).
+    - {type: transform, name: chest_upright, entity: robot, frame: WAIST_R_S, components: orientation, target: {xyz: [0, 0, 0], rpy: [0, 0, 0]}, dimensions: [0, 0, 0, 1, 0, 1], weight: 2, stiffness: 30}
 demonstration:
   source: {type: bvh, file: ../demos/box_lift.bvh, mapping: ../demos/xsens23.mapping.yaml}
   events: ../demos/box_lift.events.yaml
@@ -79,16 +112,17 @@ demonstration:
   com_reference: support_polygon
   # The CoM height follows the human's squat: with it held at standing height the robot
   # stoops with straight legs and, once the CoM height is let go for the hands' approach,
-  # plunges into the squat and falls at 6 s. The hands track loosely (weight 10): JVRC-1's
-  # waist pitch is at its torque limit in the squat (see the Status above), and hands pulled
-  # toward the human's (weight 40 or 100) fold the trunk further and it falls at 4.7-4.9 s.
+  # plunges into the squat and falls at 6 s. The hands track at weight 20 (10: the box ends
+  # 6 mm above the table, 40: a failed QP at 19.6 s).
   com: {weight: 1000, stiffness: 30, filter_time: 0.3, feedback: 1.0, height_from_human: true}
-  tracking: {weight: 10, stiffness: 30, orientation_weight: 0.3, weights: {RightFoot: 100}}
-  grip_depth: 0.005
+  tracking: {weight: 10, stiffness: 30, orientation_weight: 0.3, weights: {RightFoot: 100, LeftHand: 20, RightHand: 20}}
+  # A firm squeeze: with 15 N and 5 mm the box is lifted but the robot falls at 19.3 s.
+  grip_force: 40
+  grip_depth: 0.015
   # standoff 0.08: the hands arrive far from the box (0.2-0.3 m); a wider pre-contact
   # distance keeps their swing off the box's top edge. slide_tolerance 0.03 (the default):
-  # squatting with its hips and waist at their limits, the right hand stops 27 mm short of
-  # the face's centre, and its approach timed out with 0.01.
+  # squatting with its hips and waist at their limits, the right hand stopped 27 mm short of
+  # the grip point, and its approach timed out with 0.01.
   approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08}
   removal: {margin: 0.035, speed: 0.05, timeout: 5}
 goals:

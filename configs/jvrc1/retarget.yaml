@@ -12,10 +12,10 @@ links:
   LeftFoot: {}
   RightFoot: {}
 tracked: [LeftHand, RightHand, LeftFoot, RightFoot]
-# Bodies whose orientation follows a human segment, so the robot squats like the human
-# instead of folding at the waist: the pelvis (the free-flyer body base_link, PELVIS_S is
-# merged into it) and the chest (WAIST_R_S, the body above the three waist joints that
-# carries the arms and the neck).
+# Bodies whose orientation follows a human segment: the pelvis (the free-flyer body
+# base_link, PELVIS_S is merged into it). Not the chest (WAIST_R_S, above the three waist
+# joints, carrying the arms and the neck): following the human's trunk, bent 65-70 deg over
+# the box, JVRC-1's waist pitch (100 N m under 30 kg) was at its torque limit through the
+# whole squat; configs/box_lift_jvrc1.yaml keeps the chest straight on the pelvis instead.
 bodies:
   base_link: {segment: Pelvis, weight: 30}
-  WAIST_R_S: {segment: T8, weight: 30}

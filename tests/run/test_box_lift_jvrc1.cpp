@@ -3,15 +3,15 @@
 // configs/jvrc1/retarget.yaml onto the real robot model of ../shared/data/robots/jvrc1. The
 // model is not part of a user's clone, so the tests skip when it is absent.
 //
-// The whole lift does NOT succeed on JVRC-1 yet: every JVRC-1 joint stops at 100 N m, and its
-// waist pitch carries 30 kg (16 kg of arms). Squatting with the human so that the palms reach
-// the faces of the box on the floor bends the chest 75-100 deg and needs 80-95 N m there
-// against gravity alone; the plan sits at its 85 N m limit from 3.75 s. The left grasp is
-// made (6.5 s), the right one mostly too, but the simulated palms hardly touch the box and it
-// is dropped, or the robot falls, at 9-10 s (configs/box_lift_jvrc1.yaml, Status). These tests
-// assert what works: the model stands in Bullet (its Collada meshes collide where the URDF
-// puts them), the demonstration is followed without QP failures up to the grasp, and
-// Algorithm 1 completes the left hand's grasp of the box without a fall.
+// The whole lift does NOT succeed on JVRC-1 yet (configs/box_lift_jvrc1.yaml, Status). Its
+// palms grasp the box where the human's did (above and behind the side faces' centres) and
+// it squats with its legs, its waist kept straight: both grasps are made, the box is lifted
+// off the floor, the robot stands up with it, shifts onto its left leg and pushes the right
+// one back, and carries the box over its table (JVRC-1's own, not the scaled demonstration's:
+// see the config). There, while the set-down still draws the box towards the middle of the
+// top, the stance hip pitch is at its torque limit, the leg folds and the box leaves the
+// hands (19.2 s), resting on the top. These tests assert what works; when the lift
+// succeeds, the goal and the remaining transitions of test_box_lift.cpp belong here.
 
 #include <gtest/gtest.h>
 
@@ -57,16 +57,23 @@ TEST(BoxLiftJvrc1, FollowsTheDemonstrationUpToTheGrasp) {
   EXPECT_GT(r.demoTime, 4.4);
 }
 
-// The whole demonstration: asserts the part that works (see the file comment). When the
-// lift succeeds, the goal and the remaining transitions of test_box_lift.cpp belong here.
-TEST(BoxLiftJvrc1, MakesTheLeftGraspOfTheBox) {
+// The whole demonstration: asserts the part that works (see the file comment).
+TEST(BoxLiftJvrc1, LiftsTheBoxAndCarriesItToTheTableOnOneLeg) {
   if (!fs::exists(kUrdf)) GTEST_SKIP() << skipReason();
   const RunSummary r = runJvrc1({});
   EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
-  // Measured: the left grasp is made at 6.53 s; the run ends at 9-10 s (a fall or the box
-  // dropped: past 8 s the outcome swings with the last bits of the arithmetic).
+  // Measured: grasps at 6.4 and 8.3 s, lift-off done at 9.6 s, the right foot up at 15.7 s,
+  // the set-down begun at 18.2 s; the box leaves the hands at 19.2 s.
   EXPECT_TRUE(hasEvent(r, "make robot-object LeftHand/box:Left at 4.5 s: done"));
-  EXPECT_GT(r.simulatedTime, 7.0) << r.reason;
+  EXPECT_TRUE(hasEvent(r, "make robot-object RightHand/box:Right at 4.5 s: done"));
+  EXPECT_TRUE(hasEvent(r, "break object-environment box:Bottom/ground:Ground at 5 s: done"));
+  EXPECT_TRUE(hasEvent(r, "break robot-environment RightFoot/ground:Ground at 9.5 s: done"));
+  EXPECT_TRUE(hasEvent(r, "make object-environment box:Bottom/table:Top at 12 s: pause, approach"));
+  EXPECT_GT(r.simulatedTime, 18.5) << r.reason;
+  // Up to there the simulated robot stayed on its plan and over its feet.
+  EXPECT_EQ(r.reason.find("fell"), std::string::npos) << r.reason;
+  EXPECT_GT(r.minSupportMargin, 0.0);
+  EXPECT_LT(r.maxBaseError, 0.05);
   ASSERT_EQ(r.goals.size(), 1u);
   if (r.success) {
     EXPECT_TRUE(r.goals[0].met) << r.goals[0].text << " " << r.goals[0].value;

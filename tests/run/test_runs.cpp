@@ -112,6 +112,29 @@ TEST(Runs, SetOverridesAreAppliedAndChecked) {
   EXPECT_THROW(loadScenario(kConfigs / "stand.yaml", {"nonsense"}), ConfigError);
 }
 
+TEST(Runs, BoxGripOffsetMovesTheSideSurfacesWithinTheirFaces) {
+  // box_hold's box is 0.22 × 0.30 × 0.22 m: its side faces are 0.22 long (x) and 0.22 high (z).
+  auto s = loadScenario(kConfigs / "box_hold.yaml", {"objects.box.grip_offset=[-0.03, 0.05]"});
+  const Model& m = s->world().entity(s->world().entityId("box")).model();
+  for (const char* name : {"Left", "Right"}) {
+    const Surface& f = m.surface(m.surfaceId(name));
+    const Eigen::Vector3d p = m.frame(f.frame).placement.translation();
+    EXPECT_NEAR(p.x(), -0.03, 1e-12) << name;
+    EXPECT_NEAR(std::abs(p.y()), 0.15, 1e-12) << name;
+    EXPECT_NEAR(p.z(), 0.05, 1e-12) << name;
+    // Shrunk so that the moved rectangle stays on the face.
+    EXPECT_NEAR(f.size.x(), 0.22 - 0.06, 1e-12) << name;
+    EXPECT_NEAR(f.size.y(), 0.22 - 0.10, 1e-12) << name;
+  }
+  try {
+    loadScenario(kConfigs / "box_hold.yaml", {"objects.box.grip_offset=[0.0, 0.12]"});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("objects.box.grip_offset: expected [x, z] offsets (m) "
+                                    "within the box's side faces"));
+  }
+}
+
 // Runs the mrqp command; returns its exit status and output.
 std::pair<int, std::string> mrqp(const std::string& args) {
   const std::string cmd = std::string(MRQP_BIN) + " " + args + " 2>&1";

@@ -348,11 +348,15 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
   EntityKind ek = EntityKind::Object;
   std::vector<JointSpring> springs;
   if (kind == "box") {
-    allow({"size", "mass"});
+    allow({"size", "mass", "grip_offset"});
     BoxParams p;
     p.size = n.get<Eigen::Vector3d>("size", p.size);
     if ((p.size.array() <= 0).any()) n["size"].fail("expected three positive lengths (m)");
     p.mass = n.getPositive("mass", p.mass);
+    p.gripOffset = n.get<Eigen::Vector2d>("grip_offset", p.gripOffset);
+    if (2 * std::abs(p.gripOffset.x()) >= p.size.x() ||
+        2 * std::abs(p.gripOffset.y()) >= p.size.z())
+      n["grip_offset"].fail("expected [x, z] offsets (m) within the box's side faces");
     p.rgba = colour(n, p.rgba);
     model = std::make_shared<const Model>(makeBox(name, p));
   } else if (kind == "bag") {

@@ -1,5 +1,6 @@
 #include "mrqp/model/objects.hpp"
 
+#include <cmath>
 #include <numbers>
 
 namespace mrqp {
@@ -45,7 +46,8 @@ Surface planar(const std::string& name, const std::string& link, double lx, doub
 }
 
 // A frame at `p` whose z axis is `normal` and whose x axis is `xAxis`.
-SE3 faceFrame(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, const Eigen::Vector3d& xAxis) {
+SE3 faceFrame(const Eigen::Vector3d& p, const Eigen::Vector3d& normal,
+              const Eigen::Vector3d& xAxis) {
   Eigen::Matrix3d R;
   R.col(0) = xAxis;
   R.col(2) = normal;
@@ -54,16 +56,22 @@ SE3 faceFrame(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, const Eig
 }
 
 // The six face surfaces of a box of `size` centred at the link origin.
+// `grip` moves the Left and Right surfaces within their faces (along x and z), shrunk to stay
+// on them.
 void addBoxFaces(ModelBuilder& b, const std::string& link, const Eigen::Vector3d& size,
-                 const Eigen::Vector3d& centre, bool top = true) {
+                 const Eigen::Vector3d& centre, bool top = true,
+                 const Eigen::Vector2d& grip = Eigen::Vector2d::Zero()) {
   const Eigen::Vector3d h = size / 2;
   const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
                         Z = Eigen::Vector3d::UnitZ();
-  b.addSurface(planar("Left", link, size.x(), size.z()), faceFrame(centre + h.y() * Y, Y, X));
-  b.addSurface(planar("Right", link, size.x(), size.z()), faceFrame(centre - h.y() * Y, -Y, X));
+  const Eigen::Vector3d g = grip.x() * X + grip.y() * Z;
+  const double gx = size.x() - 2 * std::abs(grip.x()), gz = size.z() - 2 * std::abs(grip.y());
+  b.addSurface(planar("Left", link, gx, gz), faceFrame(centre + h.y() * Y + g, Y, X));
+  b.addSurface(planar("Right", link, gx, gz), faceFrame(centre - h.y() * Y + g, -Y, X));
   b.addSurface(planar("Front", link, size.y(), size.z()), faceFrame(centre - h.x() * X, -X, Y));
   b.addSurface(planar("Rear", link, size.y(), size.z()), faceFrame(centre + h.x() * X, X, Y));
-  if (top) b.addSurface(planar("Top", link, size.x(), size.y()), faceFrame(centre + h.z() * Z, Z, X));
+  if (top)
+    b.addSurface(planar("Top", link, size.x(), size.y()), faceFrame(centre + h.z() * Z, Z, X));
   b.addSurface(planar("Bottom", link, size.x(), size.y()), faceFrame(centre - h.z() * Z, -Z, X));
 }
 
@@ -73,7 +81,7 @@ Model makeBox(const std::string& name, const BoxParams& p) {
   ModelBuilder b(name);
   b.setRoot(name, Inertia::box(p.mass, p.size), true);
   addBoth(b, boxGeometry(name, p.size, SE3(), p.rgba));
-  addBoxFaces(b, name, p.size, Eigen::Vector3d::Zero());
+  addBoxFaces(b, name, p.size, Eigen::Vector3d::Zero(), true, p.gripOffset);
   return b.build();
 }
 
@@ -89,18 +97,21 @@ Model makeBag(const std::string& name, const BagParams& p) {
                                  SE3(Eigen::Matrix3d::Identity(),
                                      Eigen::Vector3d(sx * bar / 2, 0, top + p.handleHeight / 2)),
                                  strap));
-  const Eigen::Matrix3d alongX = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  addBoth(b, cylinderGeometry(name, r, bar, SE3(alongX, Eigen::Vector3d(0, 0, top + p.handleHeight)), strap));
+  const Eigen::Matrix3d alongX =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  addBoth(b, cylinderGeometry(name, r, bar,
+                              SE3(alongX, Eigen::Vector3d(0, 0, top + p.handleHeight)), strap));
   Surface handle;
   handle.name = "Handle";
   handle.link = name;
   handle.shape = Surface::Shape::Points;
   handle.points = {{0.03, 0.0, 0.0}, {-0.03, 0.0, 0.0}, {0.03, 0.01, 0.0}, {-0.03, 0.01, 0.0}};
   // Gripped from above: the surface's normal points up out of the bar.
-  b.addSurface(handle, faceFrame(Eigen::Vector3d(0, 0, top + p.handleHeight + r), Eigen::Vector3d::UnitZ(),
-                                 Eigen::Vector3d::UnitX()));
-  b.addSurface(planar("Bottom", name, p.size.x(), p.size.y()),
-               faceFrame(Eigen::Vector3d(0, 0, -top), -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()));
+  b.addSurface(handle, faceFrame(Eigen::Vector3d(0, 0, top + p.handleHeight + r),
+                                 Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()));
+  b.addSurface(
+      planar("Bottom", name, p.size.x(), p.size.y()),
+      faceFrame(Eigen::Vector3d(0, 0, -top), -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()));
   return b.build();
 }
 
@@ -112,8 +123,10 @@ Model makeDoor(const std::string& name, const DoorParams& p) {
   const Eigen::Vector4d post(0.35, 0.33, 0.30, 1.0);
   // Posts on both sides of the opening and a lintel; static, they only collide.
   for (double y : {-0.04 * side, (p.width + 0.04) * side})
-    addBoth(b, boxGeometry(frame, Eigen::Vector3d(0.08, 0.06, p.height + 0.05),
-                           SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, y, (p.height + 0.05) / 2)), post));
+    addBoth(b, boxGeometry(
+                   frame, Eigen::Vector3d(0.08, 0.06, p.height + 0.05),
+                   SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, y, (p.height + 0.05) / 2)),
+                   post));
   JointSpec hinge;
   hinge.name = name + "_hinge";
   hinge.kind = JointKind::Revolute;
@@ -129,14 +142,16 @@ Model makeDoor(const std::string& name, const DoorParams& p) {
   b.addLink(leaf, frame, hinge, Inertia(p.mass, leafCentre, inertia.inertiaAboutCom()));
   addBoth(b, boxGeometry(leaf, leafSize, SE3(Eigen::Matrix3d::Identity(), leafCentre), p.rgba));
   // The handle: a vertical bar standing off the −x face, gripped from the hinge side.
-  const double hy = side * (p.width - p.handleInset), hz = p.handleHeight, standoff = 0.06, r = 0.012;
+  const double hy = side * (p.width - p.handleInset), hz = p.handleHeight, standoff = 0.06,
+               r = 0.012;
   const Eigen::Vector4d metal(0.75, 0.75, 0.78, 1.0);
   const Eigen::Vector3d barCentre(-p.thickness / 2 - standoff, hy, hz);
   addBoth(b, cylinderGeometry(leaf, r, 0.22, SE3(Eigen::Matrix3d::Identity(), barCentre), metal));
   for (double dz : {-0.08, 0.08})
     b.addVisual(boxGeometry(leaf, Eigen::Vector3d(standoff, 0.015, 0.015),
                             SE3(Eigen::Matrix3d::Identity(),
-                                Eigen::Vector3d(-p.thickness / 2 - standoff / 2, hy, hz + dz)), metal));
+                                Eigen::Vector3d(-p.thickness / 2 - standoff / 2, hy, hz + dz)),
+                            metal));
   Surface handle;
   handle.name = "Handle";
   handle.link = leaf;
@@ -147,8 +162,8 @@ Model makeDoor(const std::string& name, const DoorParams& p) {
   const Eigen::Vector3d towardGrip(0, p.gripFromFreeEdge ? side : -side, 0);
   b.addSurface(handle, faceFrame(barCentre + r * towardGrip, towardGrip, Eigen::Vector3d::UnitZ()));
   b.addSurface(planar("Panel", leaf, p.width * 0.8, p.height * 0.8),
-               faceFrame(leafCentre - Eigen::Vector3d(p.thickness / 2, 0, 0), -Eigen::Vector3d::UnitX(),
-                         Eigen::Vector3d::UnitY()));
+               faceFrame(leafCentre - Eigen::Vector3d(p.thickness / 2, 0, 0),
+                         -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()));
   return b.build();
 }
 
@@ -167,7 +182,8 @@ Model makeTable(const std::string& name, const TableParams& p) {
                                                  sy * (p.topSize.y() / 2 - inset), legH / 2)),
                              p.rgba * 0.8 + Eigen::Vector4d(0, 0, 0, 0.2)));
   b.addSurface(planar("Top", name, p.topSize.x(), p.topSize.y()),
-               faceFrame(Eigen::Vector3d(0, 0, p.height), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()));
+               faceFrame(Eigen::Vector3d(0, 0, p.height), Eigen::Vector3d::UnitZ(),
+                         Eigen::Vector3d::UnitX()));
   return b.build();
 }
 
