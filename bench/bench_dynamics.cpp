@@ -24,9 +24,11 @@ Fixture* fixture(int which) {
   if (!f[which]) {
     auto fx = std::make_unique<Fixture>();
     if (which == 0) {
-      fx->model = loadRobotModule(std::filesystem::path(MRQP_SOURCE_DIR) / "models/mrqp_humanoid/robot.yaml");
+      fx->model = loadRobotModule(std::filesystem::path(MRQP_SOURCE_DIR) /
+                                  "models/mrqp_humanoid/robot.yaml");
     } else {
-      auto p = std::filesystem::path(MRQP_SHARED_DIR) / "data/robots/jvrc1/jvrc_description/urdf/jvrc1.urdf";
+      auto p = std::filesystem::path(MRQP_SHARED_DIR) /
+               "data/robots/jvrc1/jvrc_description/urdf/jvrc1.urdf";
       if (!std::filesystem::exists(p)) return nullptr;
       fx->model = loadUrdf(p);
     }
@@ -63,7 +65,9 @@ void BM_ForwardKinematics(benchmark::State& s) {
   run(s, [](Fixture& f, std::size_t i) { forwardKinematics(f.model, *f.data, f.q[i]); });
 }
 void BM_ForwardKinematicsVelocityAcceleration(benchmark::State& s) {
-  run(s, [](Fixture& f, std::size_t i) { forwardKinematics(f.model, *f.data, f.q[i], f.v[i], f.a[i]); });
+  run(s, [](Fixture& f, std::size_t i) {
+    forwardKinematics(f.model, *f.data, f.q[i], f.v[i], f.a[i]);
+  });
 }
 void BM_FkAndAllJointJacobians(benchmark::State& s) {
   run(s, [](Fixture& f, std::size_t i) { computeJointJacobians(f.model, *f.data, f.q[i]); });
@@ -93,7 +97,8 @@ void BM_ComAndJacobian(benchmark::State& s) {
   run(s, [](Fixture& f, std::size_t i) { jacobianCenterOfMass(f.model, *f.data, f.q[i]); });
 }
 void BM_ForwardDynamics(benchmark::State& s) {
-  run(s, [](Fixture& f, std::size_t i) { forwardDynamics(f.model, *f.data, f.q[i], f.v[i], f.a[i]); });
+  run(s,
+      [](Fixture& f, std::size_t i) { forwardDynamics(f.model, *f.data, f.q[i], f.v[i], f.a[i]); });
 }
 void BM_ComputeAllTerms(benchmark::State& s) {
   run(s, [](Fixture& f, std::size_t i) { computeAllTerms(f.model, *f.data, f.q[i], f.v[i]); });

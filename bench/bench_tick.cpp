@@ -29,7 +29,9 @@ std::unique_ptr<testing::Scene> boxHoldScene(const std::string& solver) {
   s->qp->setMode(ControllerMode::MultiRobot);
   s->qp->removeTask("com");
   s->addTask("type: com\nentities: [robot, box]\nweight: 1000\nstiffness: 50\n");
-  s->addTask("type: transform\nname: sway\nentity: robot\nframe: RightHand\ncomponents: position\nweight: 10\n");
+  s->addTask(
+      "type: transform\nname: sway\nentity: robot\nframe: RightHand\ncomponents: position\nweight: "
+      "10\n");
   return s;
 }
 
@@ -47,8 +49,9 @@ void BM_Tick(benchmark::State& state, const std::string& solver) {
   for (auto _ : state) {
     // A slowly moving hand target keeps the problem changing like a control loop.
     const double t = 0.005 * static_cast<double>(tick++);
-    sway->setTargetPose(SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.25, -0.15 + 0.02 * std::sin(t), 0.85)),
-                        Vector6d::Zero(), Vector6d::Zero());
+    sway->setTargetPose(
+        SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.25, -0.15 + 0.02 * std::sin(t), 0.85)),
+        Vector6d::Zero(), Vector6d::Zero());
     const auto t0 = std::chrono::steady_clock::now();
     const TickReport& r = s->qp->tick();
     const auto t1 = std::chrono::steady_clock::now();
@@ -70,8 +73,12 @@ void BM_Tick(benchmark::State& state, const std::string& solver) {
   state.SetLabel(solver);
 }
 
-BENCHMARK_CAPTURE(BM_Tick, dense, std::string("dense-active-set"))->Unit(benchmark::kMicrosecond)->Iterations(3000);
-BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))->Unit(benchmark::kMicrosecond)->Iterations(3000);
+BENCHMARK_CAPTURE(BM_Tick, dense, std::string("dense-active-set"))
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(3000);
+BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(3000);
 
 }  // namespace
 

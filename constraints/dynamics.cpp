@@ -41,7 +41,8 @@ class DynamicsConstraint final : public Constraint {
         part.contacts.push_back({f.owner, c.entityA == b.owner});
       }
       for (std::size_t r = 0; r < part.rows.size(); ++r)
-        set.rowNames()[r] = fmt::format("{}[{}] {}", name(), e.name(), e.model().dofName(part.rows[r]));
+        set.rowNames()[r] =
+            fmt::format("{}[{}] {}", name(), e.name(), e.model().dofName(part.rows[r]));
       part.passive.setZero(e.nv());
       sets_.push_back(std::move(set));
       parts_.push_back(std::move(part));
@@ -94,7 +95,8 @@ class DynamicsConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_dynamics") {
   registrar.addConstraint(
-      {"dynamics", "Equations of motion of every entity on its unactuated rows (base, passive joints, objects)",
+      {"dynamics",
+       "Equations of motion of every entity on its unactuated rows (base, passive joints, objects)",
        {{"name", "string", "dynamics", "unique name in the controller"}}},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
         return std::make_unique<mrqp::DynamicsConstraint>(c, ctx);

@@ -33,7 +33,8 @@ class FrictionConeConstraint final : public Constraint {
       bounds.lower().setZero();
       for (int k = 0; k < f.size; ++k)
         bounds.rowNames()[static_cast<std::size_t>(k)] =
-            fmt::format("{}[{}] p{}.g{} >= 0", name(), c.name, k / c.generatorsPerPoint(), k % c.generatorsPerPoint());
+            fmt::format("{}[{}] p{}.g{} >= 0", name(), c.name, k / c.generatorsPerPoint(),
+                        k % c.generatorsPerPoint());
       sets_.push_back(std::move(bounds));
       const double fmin = std::max(minNormal_, c.minNormalForce);
       // A grasp may pull: no minimum push there.
@@ -53,7 +54,8 @@ class FrictionConeConstraint final : public Constraint {
     for (const auto& [set, contact] : normalRows_) {
       const ContactKinematics& k = world_.contactKinematics(contact);
       const Eigen::Vector3d n = -k.frameA.rotation().col(2);
-      sets_[static_cast<std::size_t>(set)].coefficients(0).row(0).noalias() = n.transpose() * k.generators;
+      sets_[static_cast<std::size_t>(set)].coefficients(0).row(0).noalias() =
+          n.transpose() * k.generators;
     }
   }
 
@@ -68,9 +70,11 @@ class FrictionConeConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_friction_cone") {
   registrar.addConstraint(
-      {"friction_cone", "Linearized friction cones (4 generators per point, non-negative weights)",
+      {"friction_cone",
+       "Linearized friction cones (4 generators per point, non-negative weights)",
        {{"name", "string", "friction_cone", "unique name in the controller"},
-        {"min_normal_force", "number", "0", "least total normal force of every contact (N); a contact's own value wins when larger"}}},
+        {"min_normal_force", "number", "0",
+         "least total normal force of every contact (N); a contact's own value wins when larger"}}},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
         return std::make_unique<mrqp::FrictionConeConstraint>(c, ctx);
       });

@@ -62,7 +62,10 @@ class TorqueLimitsConstraint final : public Constraint {
       bool found = false;
       for (const Part& p : parts_)
         for (int k : p.rows) found = found || world_.entity(p.entity).model().dofName(k) == joint;
-      if (!found) throw Error(fmt::format("constraint '{}': limits names joint '{}', which no actuated entity has", name(), joint));
+      if (!found)
+        throw Error(
+            fmt::format("constraint '{}': limits names joint '{}', which no actuated entity has",
+                        name(), joint));
     }
   }
 
@@ -114,7 +117,8 @@ class TorqueLimitsConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_torque_limits") {
   registrar.addConstraint(
-      {"torque_limits", "Joint torques implied by the accelerations and forces within the effort limits",
+      {"torque_limits",
+       "Joint torques implied by the accelerations and forces within the effort limits",
        {{"name", "string", "torque_limits", "unique name in the controller"},
         {"scale", "number", "1", "fraction of the model's effort limits (> 0)"},
         {"limits", "map", "", "joint name -> limit (N m), overriding the model"}}},

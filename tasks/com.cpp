@@ -15,7 +15,8 @@ namespace {
 
 class ComTask final : public Task {
  public:
-  ComTask(const ConfigNode& cfg, const ControlContext& ctx) : Task(configName(cfg, "com")), world_(*ctx.world) {
+  ComTask(const ConfigNode& cfg, const ControlContext& ctx)
+      : Task(configName(cfg, "com")), world_(*ctx.world) {
     configureTask(cfg, *this, 1000.0, 20.0);
     if (cfg.has("entities")) {
       for (const ConfigNode& n : cfg["entities"].elements()) {
@@ -23,15 +24,18 @@ class ComTask final : public Task {
         auto id = world_.findEntity(name);
         if (!id) n.fail(fmt::format("unknown entity '{}'", name));
         if (!world_.entity(*id).model().hasFloatingBase())
-          n.fail(fmt::format("entity '{}' has a fixed base: its CoM cannot be moved by a CoM task", name));
+          n.fail(fmt::format("entity '{}' has a fixed base: its CoM cannot be moved by a CoM task",
+                             name));
         entities_.push_back(*id);
       }
       if (entities_.empty()) cfg["entities"].fail("expected at least one entity");
     } else {
       entities_.push_back(configEntity(cfg, world_));
     }
-    support_ = cfg.has("support_entity") ? configEntity(cfg, world_, "support_entity") : entities_.front();
-    const double h = cfg.getNonNegative("horizontal_weight", 1.0), v = cfg.getNonNegative("vertical_weight", 1.0);
+    support_ =
+        cfg.has("support_entity") ? configEntity(cfg, world_, "support_entity") : entities_.front();
+    const double h = cfg.getNonNegative("horizontal_weight", 1.0),
+                 v = cfg.getNonNegative("vertical_weight", 1.0);
     dimWeights_ << h, h, v;
     const ConfigNode ref = cfg["reference"];
     if (!ref.isDefined() || (ref.isScalar() && ref.as<std::string>() == "current")) {
@@ -39,7 +43,8 @@ class ComTask final : public Task {
     } else if (ref.isScalar()) {
       const std::string s = ref.as<std::string>();
       if (s != "support_polygon")
-        ref.fail(fmt::format("expected 'current', 'support_polygon' or a point [x, y, z], got '{}'", s));
+        ref.fail(
+            fmt::format("expected 'current', 'support_polygon' or a point [x, y, z], got '{}'", s));
       mode_ = Mode::SupportPolygon;
     } else {
       mode_ = Mode::Point;
@@ -75,7 +80,8 @@ class ComTask final : public Task {
     inQp_.clear();
     for (int id : entities_) {
       auto b = layout.accelerationBlock(id);
-      if (!b) continue;  // single-robot mode: objects are left out of the CoM, as in the paper's baseline
+      if (!b)
+        continue;  // single-robot mode: objects are left out of the CoM, as in the paper's baseline
       rows_.addBlock(layout, *b);
       inQp_.push_back(id);
     }
@@ -103,8 +109,10 @@ class ComTask final : public Task {
     setDesiredFromErrors(refAcc_);
   }
 
-  void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd& v, const Eigen::VectorXd& a) override {
-    if (p.size() != 3) throw Error(fmt::format("task '{}': a CoM target has 3 values, got {}", name(), p.size()));
+  void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd& v,
+                 const Eigen::VectorXd& a) override {
+    if (p.size() != 3)
+      throw Error(fmt::format("task '{}': a CoM target has 3 values, got {}", name(), p.size()));
     target_ = p;
     refVel_ = v.size() == 3 ? Eigen::Vector3d(v) : Eigen::Vector3d::Zero();
     refAcc_ = a.size() == 3 ? Eigen::Vector3d(a) : Eigen::Vector3d::Zero();
@@ -133,10 +141,13 @@ class ComTask final : public Task {
 MRQP_PLUGIN("task_com") {
   auto params = mrqp::commonTaskParams(1000.0, 20.0);
   params.push_back({"entity", "string", "", "entity whose CoM is driven (or use 'entities')"});
-  params.push_back({"entities", "list", "", "entities whose combined CoM is driven (robot + carried object)"});
-  params.push_back({"support_entity", "string", "the first entity", "entity whose support polygon is the reference"});
-  params.push_back({"reference", "string or vector", "current",
-                    "'current' (latched at start), 'support_polygon' (centre of h(E1)), or a point [x, y, z]"});
+  params.push_back(
+      {"entities", "list", "", "entities whose combined CoM is driven (robot + carried object)"});
+  params.push_back({"support_entity", "string", "the first entity",
+                    "entity whose support polygon is the reference"});
+  params.push_back(
+      {"reference", "string or vector", "current",
+       "'current' (latched at start), 'support_polygon' (centre of h(E1)), or a point [x, y, z]"});
   params.push_back({"height", "number", "", "CoM height for 'current' and 'support_polygon' (m)"});
   params.push_back({"horizontal_weight", "number", "1", "weight of the x and y components"});
   params.push_back({"vertical_weight", "number", "1", "weight of the z component"});

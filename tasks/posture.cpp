@@ -20,7 +20,8 @@ class PostureTask final : public Task {
     const Model& m = e.model();
     first_ = m.firstActuatedDof();
     const int n = m.nv() - first_;
-    if (n == 0) cfg["entity"].fail(fmt::format("entity '{}' has no joints for a posture task", e.name()));
+    if (n == 0)
+      cfg["entity"].fail(fmt::format("entity '{}' has no joints for a posture task", e.name()));
     target_.resize(n);
     for (int k = 0; k < n; ++k) target_[k] = e.q()[m.body(m.dofBody(first_ + k)).idxQ];
     latchOnStart_ = true;
@@ -72,7 +73,8 @@ class PostureTask final : public Task {
   void layoutChanged(const VariableLayout& layout) override {
     auto block = layout.accelerationBlock(entity_);
     if (!block)
-      throw Error(fmt::format("task '{}': entity '{}' is not in the QP", name(), world_.entity(entity_).name()));
+      throw Error(fmt::format("task '{}': entity '{}' is not in the QP", name(),
+                              world_.entity(entity_).name()));
     const int n = static_cast<int>(target_.size());
     rows_.reset(n);
     std::vector<int> cols(static_cast<std::size_t>(n));
@@ -91,9 +93,11 @@ class PostureTask final : public Task {
     setDesiredFromErrors(refAcc_);
   }
 
-  void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd& v, const Eigen::VectorXd& a) override {
+  void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd& v,
+                 const Eigen::VectorXd& a) override {
     if (p.size() != target_.size())
-      throw Error(fmt::format("task '{}': target has {} values, expected {}", name(), p.size(), target_.size()));
+      throw Error(fmt::format("task '{}': target has {} values, expected {}", name(), p.size(),
+                              target_.size()));
     target_ = p;
     refVel_ = v.size() == p.size() ? v : Eigen::VectorXd::Zero(p.size());
     refAcc_ = a.size() == p.size() ? a : Eigen::VectorXd::Zero(p.size());
@@ -115,7 +119,8 @@ MRQP_PLUGIN("task_posture") {
   params.push_back({"entity", "string", "", "entity whose joints are driven", true});
   params.push_back({"posture", "string", "current",
                     "named posture of the entity's model (e.g. half_sitting), or 'current'"});
-  params.push_back({"joints", "map", "", "joint name -> target (rad or m), overriding the posture"});
+  params.push_back(
+      {"joints", "map", "", "joint name -> target (rad or m), overriding the posture"});
   params.push_back({"joint_weights", "map", "1", "joint name -> per-joint weight"});
   registrar.addTask({"posture", "Joint-space target (rest posture) with per-joint weights", params},
                     [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {

@@ -16,7 +16,8 @@ class SurfaceOrientationTask final : public Task {
         relation_(*ctx.world, configEntity(cfg, *ctx.world),
                   configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world)),
                   configEntity(cfg, *ctx.world, "target_entity"),
-                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world, "target_entity"), "target_surface")) {
+                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world, "target_entity"),
+                                "target_surface")) {
     configureTask(cfg, *this, 100.0, 30.0);
     error_.setZero(6);
     errorSpeed_.setZero(6);
@@ -51,8 +52,9 @@ MRQP_PLUGIN("task_surface_orientation") {
   params.push_back({"surface", "string", "", "its surface (e.g. RightHand)", true});
   params.push_back({"target_entity", "string", "", "entity owning the target surface", true});
   params.push_back({"target_surface", "string", "", "the target surface", true});
-  registrar.addTask({"surface_orientation", "Align a surface's normal against a target surface's", params},
-                    [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-                      return std::make_unique<mrqp::SurfaceOrientationTask>(c, ctx);
-                    });
+  registrar.addTask(
+      {"surface_orientation", "Align a surface's normal against a target surface's", params},
+      [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
+        return std::make_unique<mrqp::SurfaceOrientationTask>(c, ctx);
+      });
 }

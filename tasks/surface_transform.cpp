@@ -17,14 +17,16 @@ class SurfaceTransformTask final : public Task {
         relation_(*ctx.world, configEntity(cfg, *ctx.world),
                   configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world)),
                   configEntity(cfg, *ctx.world, "target_entity"),
-                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world, "target_entity"), "target_surface")) {
+                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world, "target_entity"),
+                                "target_surface")) {
     configureTask(cfg, *this, 100.0, 30.0);
     relation_.setOffset(cfg.get<double>("offset", 0.0));
     dims_.setOnes();
     if (cfg.has("dimensions")) {
       const Eigen::VectorXd d = cfg.get<Eigen::VectorXd>("dimensions");
       if (d.size() != 6 || (d.array() < 0).any())
-        cfg["dimensions"].fail("expected 6 non-negative weights [x, y, z, rx, ry, rz] in the target frame");
+        cfg["dimensions"].fail(
+            "expected 6 non-negative weights [x, y, z, rx, ry, rz] in the target frame");
       dims_ = d;
     }
     error_.setZero(6);
@@ -46,8 +48,10 @@ class SurfaceTransformTask final : public Task {
   }
 
   /// A vector target of one value sets the approach offset (m).
-  void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd&, const Eigen::VectorXd&) override {
-    if (p.size() != 1) throw Error("surface_transform: the target is one value, the offset along the normal");
+  void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd&,
+                 const Eigen::VectorXd&) override {
+    if (p.size() != 1)
+      throw Error("surface_transform: the target is one value, the offset along the normal");
     relation_.setOffset(p[0]);
   }
 
@@ -64,12 +68,14 @@ MRQP_PLUGIN("task_surface_transform") {
   params.push_back({"entity", "string", "", "entity owning the moving surface (the robot)", true});
   params.push_back({"surface", "string", "", "its surface (e.g. LeftHand)", true});
   params.push_back({"target_entity", "string", "", "entity owning the target surface", true});
-  params.push_back({"target_surface", "string", "", "the target surface (e.g. Left of a box)", true});
+  params.push_back(
+      {"target_surface", "string", "", "the target surface (e.g. Left of a box)", true});
   params.push_back({"offset", "number", "0", "stop this far along the target's normal (m)"});
   params.push_back({"dimensions", "vector", "[1,1,1,1,1,1]",
                     "weights [x y z rx ry rz] in the target frame (z: approach direction)"});
-  registrar.addTask({"surface_transform", "Bring a surface onto a target surface (contact approach)", params},
-                    [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-                      return std::make_unique<mrqp::SurfaceTransformTask>(c, ctx);
-                    });
+  registrar.addTask(
+      {"surface_transform", "Bring a surface onto a target surface (contact approach)", params},
+      [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
+        return std::make_unique<mrqp::SurfaceTransformTask>(c, ctx);
+      });
 }

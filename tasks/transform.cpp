@@ -53,7 +53,8 @@ class TransformTask final : public Task {
   void layoutChanged(const VariableLayout& layout) override {
     auto b = layout.accelerationBlock(entity_);
     if (!b)
-      throw Error(fmt::format("task '{}': entity '{}' is not in the QP", name(), world_.entity(entity_).name()));
+      throw Error(fmt::format("task '{}': entity '{}' is not in the QP", name(),
+                              world_.entity(entity_).name()));
     rows_.reset(6);
     rows_.addBlock(layout, *b);
     rows_.dimensionWeights() = dims_;
@@ -63,7 +64,8 @@ class TransformTask final : public Task {
     const Entity& e = world_.entity(entity_);
     const Model& m = e.model();
     frameJacobian(m, e.data(), frame_, ReferenceFrame::LocalWorldAligned, rows_.jacobian(0));
-    rows_.bias() = frameClassicalAcceleration(m, e.data(), frame_, ReferenceFrame::LocalWorldAligned);
+    rows_.bias() =
+        frameClassicalAcceleration(m, e.data(), frame_, ReferenceFrame::LocalWorldAligned);
     const SE3& M = e.data().framePlacement(frame_);
     error_.head<3>() = M.translation() - target_.translation();
     error_.tail<3>() = log3(M.rotation() * target_.rotation().transpose());
@@ -94,7 +96,8 @@ MRQP_PLUGIN("task_transform") {
   params.push_back({"frame", "string", "", "link or surface name", true});
   params.push_back({"target", "map", "current pose", "{xyz: [m], rpy: [rad]} in the world"});
   params.push_back({"components", "string", "all", "all, position or orientation"});
-  params.push_back({"dimensions", "vector", "[1,1,1,1,1,1]", "per-axis weights [x y z rx ry rz] (world axes)"});
+  params.push_back(
+      {"dimensions", "vector", "[1,1,1,1,1,1]", "per-axis weights [x y z rx ry rz] (world axes)"});
   registrar.addTask({"transform", "Pose of a link frame or surface (end-effector task)", params},
                     [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
                       return std::make_unique<mrqp::TransformTask>(c, ctx);

@@ -28,16 +28,26 @@ struct ModelOptions {
 
 const char* jointTypeName(JointType t) {
   switch (t) {
-    case JointType::Universe: return "fixed to world";
-    case JointType::FreeFlyer: return "free flyer";
-    case JointType::RevoluteX: return "revolute x";
-    case JointType::RevoluteY: return "revolute y";
-    case JointType::RevoluteZ: return "revolute z";
-    case JointType::Revolute: return "revolute";
-    case JointType::PrismaticX: return "prismatic x";
-    case JointType::PrismaticY: return "prismatic y";
-    case JointType::PrismaticZ: return "prismatic z";
-    case JointType::Prismatic: return "prismatic";
+    case JointType::Universe:
+      return "fixed to world";
+    case JointType::FreeFlyer:
+      return "free flyer";
+    case JointType::RevoluteX:
+      return "revolute x";
+    case JointType::RevoluteY:
+      return "revolute y";
+    case JointType::RevoluteZ:
+      return "revolute z";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::PrismaticX:
+      return "prismatic x";
+    case JointType::PrismaticY:
+      return "prismatic y";
+    case JointType::PrismaticZ:
+      return "prismatic z";
+    case JointType::Prismatic:
+      return "prismatic";
   }
   return "?";
 }
@@ -77,13 +87,14 @@ Eigen::VectorXd configuration(const Model& m, const ModelOptions& o, std::string
   const bool named = o.q.front().find('=') != std::string::npos;
   if (!named) {
     if (static_cast<int>(o.q.size()) != m.nq())
-      throw ConfigError(fmt::format("--q: expected {} numbers (nq) or NAME=VALUE pairs, got {} values",
-                                    m.nq(), o.q.size()));
+      throw ConfigError(fmt::format(
+          "--q: expected {} numbers (nq) or NAME=VALUE pairs, got {} values", m.nq(), o.q.size()));
     for (int i = 0; i < m.nq(); ++i) {
       try {
         q[i] = std::stod(o.q[static_cast<std::size_t>(i)]);
       } catch (const std::exception&) {
-        throw ConfigError(fmt::format("--q: value {} '{}' is not a number", i, o.q[static_cast<std::size_t>(i)]));
+        throw ConfigError(
+            fmt::format("--q: value {} '{}' is not a number", i, o.q[static_cast<std::size_t>(i)]));
       }
     }
     normalize(m, q);
@@ -92,8 +103,7 @@ Eigen::VectorXd configuration(const Model& m, const ModelOptions& o, std::string
   }
   for (const std::string& kv : o.q) {
     auto eq = kv.find('=');
-    if (eq == std::string::npos)
-      throw ConfigError(fmt::format("--q: '{}' is not NAME=VALUE", kv));
+    if (eq == std::string::npos) throw ConfigError(fmt::format("--q: '{}' is not NAME=VALUE", kv));
     const int body = m.jointId(kv.substr(0, eq));
     try {
       q[m.body(body).idxQ] = std::stod(kv.substr(eq + 1));
@@ -114,17 +124,19 @@ void printTree(const Model& m, int body, int depth) {
     line += fmt::format("  [free flyer, {:.3f} kg]", b.inertia.mass());
   } else {
     const int iv = b.idxV;
-    line += fmt::format("  <- {} ({}{}), {:.3f} kg", b.jointName, jointTypeName(b.jointType),
-                        b.jointType == JointType::Revolute || b.jointType == JointType::Prismatic
-                            ? fmt::format(" [{:.3f} {:.3f} {:.3f}]", b.axis.x(), b.axis.y(), b.axis.z())
-                            : "",
-                        b.inertia.mass());
+    line +=
+        fmt::format("  <- {} ({}{}), {:.3f} kg", b.jointName, jointTypeName(b.jointType),
+                    b.jointType == JointType::Revolute || b.jointType == JointType::Prismatic
+                        ? fmt::format(" [{:.3f} {:.3f} {:.3f}]", b.axis.x(), b.axis.y(), b.axis.z())
+                        : "",
+                    b.inertia.mass());
     if (!b.continuous)
       line += fmt::format(", q in [{:.3f}, {:.3f}]", m.lowerPositionLimit()[b.idxQ],
                           m.upperPositionLimit()[b.idxQ]);
     else
       line += ", continuous";
-    line += fmt::format(", |qd| <= {:.3g}, |tau| <= {:.4g}", m.velocityLimit()[iv], m.effortLimit()[iv]);
+    line += fmt::format(", |qd| <= {:.3g}, |tau| <= {:.4g}", m.velocityLimit()[iv],
+                        m.effortLimit()[iv]);
   }
   std::cout << line << "\n";
   for (const Frame& f : m.frames())
@@ -138,7 +150,8 @@ int selfCheck(const Model& m, int states) {
   Data d(m), fd(m);
   std::mt19937 rng(1);
   std::normal_distribution<double> g(0, 1);
-  double asym = 0, minEig = std::numeric_limits<double>::infinity(), idErr = 0, jacErr = 0, comErr = 0;
+  double asym = 0, minEig = std::numeric_limits<double>::infinity(), idErr = 0, jacErr = 0,
+         comErr = 0;
   Matrix6Xd J(6, m.nv());
   const double h = 1e-6;
   for (int s = 0; s < states; ++s) {
@@ -147,7 +160,8 @@ int selfCheck(const Model& m, int states) {
     const Eigen::VectorXd a = Eigen::VectorXd::NullaryExpr(m.nv(), [&] { return g(rng); });
     const Eigen::MatrixXd M = crba(m, d, q);
     asym = std::max(asym, (M - M.transpose()).cwiseAbs().maxCoeff());
-    minEig = std::min(minEig, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff());
+    minEig = std::min(minEig,
+                      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff());
     const Eigen::VectorXd nle = nonLinearEffects(m, d, q, v);
     const Eigen::VectorXd tau = rnea(m, d, q, v, a);
     idErr = std::max(idErr, (tau - M * a - nle).norm() / std::max(1.0, tau.norm()));
@@ -162,7 +176,8 @@ int selfCheck(const Model& m, int states) {
       forwardKinematics(m, fd, qp);
       updateFramePlacements(m, fd);
       std::vector<SE3> plus;
-      for (int f = 0; f < static_cast<int>(m.frames().size()); ++f) plus.push_back(fd.framePlacement(f));
+      for (int f = 0; f < static_cast<int>(m.frames().size()); ++f)
+        plus.push_back(fd.framePlacement(f));
       forwardKinematics(m, fd, qm);
       updateFramePlacements(m, fd);
       for (int f = 0; f < static_cast<int>(m.frames().size()); ++f) {
@@ -170,7 +185,8 @@ int selfCheck(const Model& m, int states) {
         const SE3& mm = fd.framePlacement(f);
         Vector6d col;
         col << (plus[static_cast<std::size_t>(f)].translation() - mm.translation()) / (2 * h),
-            log3(plus[static_cast<std::size_t>(f)].rotation() * mm.rotation().transpose()) / (2 * h);
+            log3(plus[static_cast<std::size_t>(f)].rotation() * mm.rotation().transpose()) /
+                (2 * h);
         jacErr = std::max(jacErr, (J.col(k) - col).cwiseAbs().maxCoeff());
       }
     }
@@ -198,7 +214,8 @@ int selfCheck(const Model& m, int states) {
   return ok ? kExitSuccess : kExitFailure;
 }
 
-nlohmann::json toJson(const Model& m, const Data& d, const Eigen::VectorXd& q, const std::string& label) {
+nlohmann::json toJson(const Model& m, const Data& d, const Eigen::VectorXd& q,
+                      const std::string& label) {
   using nlohmann::json;
   auto vec = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
   auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
@@ -215,10 +232,10 @@ nlohmann::json toJson(const Model& m, const Data& d, const Eigen::VectorXd& q, c
   json joints = json::array();
   for (int b = 1; b < m.numBodies(); ++b) {
     const Body& body = m.body(b);
-    json jj{{"name", body.jointName}, {"type", jointTypeName(body.jointType)},
+    json jj{{"name", body.jointName},  {"type", jointTypeName(body.jointType)},
             {"child_link", body.name}, {"parent_link", m.body(body.parent).name},
-            {"axis", vec(body.axis)}, {"idx_q", body.idxQ}, {"idx_v", body.idxV},
-            {"mass", body.inertia.mass()}};
+            {"axis", vec(body.axis)},  {"idx_q", body.idxQ},
+            {"idx_v", body.idxV},      {"mass", body.inertia.mass()}};
     if (body.nv == 1) {
       jj["lower"] = num(m.lowerPositionLimit()[body.idxQ]);
       jj["upper"] = num(m.upperPositionLimit()[body.idxQ]);
@@ -233,16 +250,20 @@ nlohmann::json toJson(const Model& m, const Data& d, const Eigen::VectorXd& q, c
     const Frame& fr = m.frame(f);
     if (fr.kind != FrameKind::Link) continue;
     const SE3& M = d.framePlacement(f);
-    links.push_back({{"name", fr.name}, {"body", m.body(fr.body).name},
-                     {"xyz", vec(M.translation())}, {"rpy", vec(rpy(M.rotation()))}});
+    links.push_back({{"name", fr.name},
+                     {"body", m.body(fr.body).name},
+                     {"xyz", vec(M.translation())},
+                     {"rpy", vec(rpy(M.rotation()))}});
   }
   j["links"] = links;
   json surfaces = json::array();
   for (const Surface& s : m.surfaces()) {
     const SE3& M = d.framePlacement(s.frame);
-    surfaces.push_back({{"name", s.name}, {"link", s.link},
+    surfaces.push_back({{"name", s.name},
+                        {"link", s.link},
                         {"shape", s.shape == Surface::Shape::Planar ? "planar" : "points"},
-                        {"points", s.points.size()}, {"xyz", vec(M.translation())},
+                        {"points", s.points.size()},
+                        {"xyz", vec(M.translation())},
                         {"normal", vec(M.rotation().col(2))}});
   }
   j["surfaces"] = surfaces;
@@ -264,29 +285,33 @@ int run(const ModelOptions& o) {
   for (const Frame& f : m.frames())
     if (f.kind == FrameKind::Link && f.name != m.body(f.body).name) ++fixedLinks;
   std::cout << fmt::format("model '{}' from {}\n", m.name(), m.sourceFile());
-  std::cout << fmt::format("  base: {}; nq {}, nv {} ({} actuated); {} bodies, {} fixed links merged, "
-                           "{} surfaces, {} visuals, {} collision shapes\n",
-                           m.hasFloatingBase() ? "floating (free flyer)" : "fixed", m.nq(), m.nv(),
-                           m.nv() - m.firstActuatedDof(), m.numBodies() - 1, fixedLinks,
-                           m.surfaces().size(), m.visuals().size(), m.collisions().size());
+  std::cout << fmt::format(
+      "  base: {}; nq {}, nv {} ({} actuated); {} bodies, {} fixed links merged, "
+      "{} surfaces, {} visuals, {} collision shapes\n",
+      m.hasFloatingBase() ? "floating (free flyer)" : "fixed", m.nq(), m.nv(),
+      m.nv() - m.firstActuatedDof(), m.numBodies() - 1, fixedLinks, m.surfaces().size(),
+      m.visuals().size(), m.collisions().size());
   std::cout << fmt::format("  total mass {:.3f} kg; CoM ({:.4f}, {:.4f}, {:.4f}) m at '{}'\n",
                            m.totalMass(), d.com().x(), d.com().y(), d.com().z(), label);
-  std::cout << "kinematic tree (joint, type, mass of the body, limits: rad or m, rad/s or m/s, N m or N):\n";
+  std::cout << "kinematic tree (joint, type, mass of the body, limits: rad or m, rad/s or m/s, N m "
+               "or N):\n";
   printTree(m, 0, 0);
   if (!m.surfaces().empty()) {
     std::cout << "surfaces (origin and outward normal in the world):\n";
     for (const Surface& s : m.surfaces()) {
       const SE3& M = d.framePlacement(s.frame);
-      std::cout << fmt::format("  {:<14} on {:<16} {:<7} {} points  at ({:.4f}, {:.4f}, {:.4f})  normal ({:.3f}, {:.3f}, {:.3f})\n",
-                               s.name, s.link, s.shape == Surface::Shape::Planar ? "planar" : "points",
-                               s.points.size(), M.translation().x(), M.translation().y(),
-                               M.translation().z(), M.rotation()(0, 2), M.rotation()(1, 2),
-                               M.rotation()(2, 2));
+      std::cout << fmt::format(
+          "  {:<14} on {:<16} {:<7} {} points  at ({:.4f}, {:.4f}, {:.4f})  normal ({:.3f}, "
+          "{:.3f}, {:.3f})\n",
+          s.name, s.link, s.shape == Surface::Shape::Planar ? "planar" : "points", s.points.size(),
+          M.translation().x(), M.translation().y(), M.translation().z(), M.rotation()(0, 2),
+          M.rotation()(1, 2), M.rotation()(2, 2));
     }
   }
   if (!m.postures().empty()) {
     std::cout << "postures:";
-    for (const auto& [name, joints] : m.postures()) std::cout << fmt::format(" {} ({} joints)", name, joints.size());
+    for (const auto& [name, joints] : m.postures())
+      std::cout << fmt::format(" {} ({} joints)", name, joints.size());
     std::cout << "\n";
   }
   std::cout << fmt::format("link placements at '{}' (world xyz in m, rpy in rad):\n", label);
@@ -295,9 +320,9 @@ int run(const ModelOptions& o) {
     if (fr.kind != FrameKind::Link) continue;
     const SE3& M = d.framePlacement(f);
     const Eigen::Vector3d r = rpy(M.rotation());
-    std::cout << fmt::format("  {:<18} xyz ({:8.4f}, {:8.4f}, {:8.4f})  rpy ({:7.4f}, {:7.4f}, {:7.4f})\n",
-                             fr.name, M.translation().x(), M.translation().y(), M.translation().z(),
-                             r.x(), r.y(), r.z());
+    std::cout << fmt::format(
+        "  {:<18} xyz ({:8.4f}, {:8.4f}, {:8.4f})  rpy ({:7.4f}, {:7.4f}, {:7.4f})\n", fr.name,
+        M.translation().x(), M.translation().y(), M.translation().z(), r.x(), r.y(), r.z());
   }
   return o.selfCheck ? selfCheck(m, o.states) : kExitSuccess;
 }
@@ -309,19 +334,25 @@ namespace {
 void addModelCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<ModelOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "model", "Load a URDF (or a robot module .yaml) and print its tree, limits, mass, CoM and "
-               "link placements");
-  cmd->add_option("file", o->file, "URDF file, or robot module YAML (e.g. models/mrqp_humanoid/robot.yaml)")
+      "model",
+      "Load a URDF (or a robot module .yaml) and print its tree, limits, mass, CoM and "
+      "link placements");
+  cmd->add_option("file", o->file,
+                  "URDF file, or robot module YAML (e.g. models/mrqp_humanoid/robot.yaml)")
       ->required();
   cmd->add_option("--package-path", o->packagePaths,
-                  "Folder searched for package://NAME/... mesh URIs (repeatable; ROS_PACKAGE_PATH is also used)");
+                  "Folder searched for package://NAME/... mesh URIs (repeatable; ROS_PACKAGE_PATH "
+                  "is also used)");
   cmd->add_option("--q", o->q,
-                  "Configuration: nq numbers, or JOINT=VALUE pairs applied to the neutral (or --posture) configuration");
+                  "Configuration: nq numbers, or JOINT=VALUE pairs applied to the neutral (or "
+                  "--posture) configuration");
   cmd->add_option("--posture", o->posture, "Named posture of a robot module (e.g. half_sitting)");
   cmd->add_flag("--json", o->json, "Print JSON instead of text");
   cmd->add_flag("--self-check", o->selfCheck,
-                "Also check the dynamics at random states (M SPD, RNEA = M a + N, Jacobians vs finite differences)");
-  cmd->add_option("--states", o->states, "Random states for --self-check")->check(CLI::PositiveNumber);
+                "Also check the dynamics at random states (M SPD, RNEA = M a + N, Jacobians vs "
+                "finite differences)");
+  cmd->add_option("--states", o->states, "Random states for --self-check")
+      ->check(CLI::PositiveNumber);
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

@@ -26,14 +26,22 @@ int run(const PluginsOptions& o) {
     for (const auto& t : types) {
       nlohmann::json params = nlohmann::json::array();
       for (const auto& p : t.info.params)
-        params.push_back({{"name", p.name}, {"type", p.type}, {"default", p.defaultValue},
-                          {"required", p.required}, {"doc", p.doc}});
-      j.push_back({{"kind", toString(t.kind)}, {"name", t.info.name}, {"doc", t.info.doc},
-                   {"library", t.library}, {"parameters", params}});
+        params.push_back({{"name", p.name},
+                          {"type", p.type},
+                          {"default", p.defaultValue},
+                          {"required", p.required},
+                          {"doc", p.doc}});
+      j.push_back({{"kind", toString(t.kind)},
+                   {"name", t.info.name},
+                   {"doc", t.info.doc},
+                   {"library", t.library},
+                   {"parameters", params}});
     }
-    std::cout << nlohmann::json{{"search_path", [&] {
+    std::cout << nlohmann::json{{"search_path",
+                                 [&] {
                                    std::vector<std::string> v;
-                                   for (const auto& d : registry.searchPath()) v.push_back(d.string());
+                                   for (const auto& d : registry.searchPath())
+                                     v.push_back(d.string());
                                    return v;
                                  }()},
                                 {"types", j}}
@@ -49,12 +57,14 @@ int run(const PluginsOptions& o) {
     if (first || t.kind != last) std::cout << fmt::format("\n{} types:\n", toString(t.kind));
     first = false;
     last = t.kind;
-    std::cout << fmt::format("  {:<20} {}\n  {:<20} from {}\n", t.info.name, t.info.doc, "", t.library);
+    std::cout << fmt::format("  {:<20} {}\n  {:<20} from {}\n", t.info.name, t.info.doc, "",
+                             t.library);
     for (const auto& p : t.info.params)
       std::cout << fmt::format("  {:<20}   {:<24} {:<7} {}{}\n", "", p.name, p.type, p.doc,
                                p.required ? " (required)"
-                               : p.defaultValue.empty() ? ""
-                                                        : fmt::format(" (default {})", p.defaultValue));
+                               : p.defaultValue.empty()
+                                   ? ""
+                                   : fmt::format(" (default {})", p.defaultValue));
   }
   if (types.empty()) std::cout << "\nno plugin types found\n";
   return kExitSuccess;
@@ -66,8 +76,9 @@ namespace {
 
 void addPluginsCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<PluginsOptions>();
-  CLI::App* cmd = app.add_subcommand("plugins", "List every plugin type (solvers, tasks, constraints, "
-                                                "mocap sources, ...) with its library and parameters");
+  CLI::App* cmd = app.add_subcommand("plugins",
+                                     "List every plugin type (solvers, tasks, constraints, "
+                                     "mocap sources, ...) with its library and parameters");
   cmd->add_option("--plugin-path", o->paths, "Extra folder to search (repeatable)");
   cmd->add_flag("--json", o->json, "Print JSON instead of text");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });

@@ -19,7 +19,9 @@ struct RenderOptions {
 
 int run(const RenderOptions& o) {
   auto scenario = loadScenario(o.config, o.set);
-  const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / (scenario->name() + "_render") : std::filesystem::path(o.out);
+  const std::filesystem::path out =
+      o.out.empty() ? std::filesystem::path("out") / (scenario->name() + "_render")
+                    : std::filesystem::path(o.out);
   RunOptions ro;
   ro.out = out;
   ro.stopAt = o.time;
@@ -35,7 +37,8 @@ int run(const RenderOptions& o) {
 
 void addRenderCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "Render one frame of a scenario at simulated time T (PNG)");
+  CLI::App* cmd =
+      app.add_subcommand("render", "Render one frame of a scenario at simulated time T (PNG)");
   cmd->add_option("config", o->config, "Scenario YAML")->required()->check(CLI::ExistingFile);
   cmd->add_option("--time", o->time, "Simulated time (s)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", o->set, "Override a config key (repeatable)");

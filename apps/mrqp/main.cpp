@@ -18,13 +18,15 @@ std::vector<CommandEntry>& commandRegistry() {
 
 int main(int argc, char** argv) {
   using namespace mrqp::app;
-  CLI::App app{"mrqp: retarget human whole-body manipulation onto humanoid robots with a "
-               "multi-robot QP.\nRun 'mrqp COMMAND --help' for a command's options."};
+  CLI::App app{
+      "mrqp: retarget human whole-body manipulation onto humanoid robots with a "
+      "multi-robot QP.\nRun 'mrqp COMMAND --help' for a command's options."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("mrqp 0.1.0"));
   Action action;
   auto commands = commandRegistry();
-  std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
+  std::sort(commands.begin(), commands.end(),
+            [](const auto& a, const auto& b) { return a.order < b.order; });
   for (const CommandEntry& c : commands) c.add(app, action);
   try {
     app.parse(argc, argv);

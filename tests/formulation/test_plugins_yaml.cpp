@@ -25,7 +25,8 @@ class PluginYaml : public ::testing::Test {
   }
   std::string constraintError(const std::string& yaml) {
     try {
-      scene_->registry.createConstraint(ConfigNode::loadString(yaml, "constraints.yaml"), scene_->context());
+      scene_->registry.createConstraint(ConfigNode::loadString(yaml, "constraints.yaml"),
+                                        scene_->context());
     } catch (const Error& e) {
       return e.what();
     }
@@ -41,19 +42,24 @@ TEST_F(PluginYaml, EveryTypeLoadsByName) {
               scene_->registry.typeNames(PluginKind::Task).end())
         << t;
   EXPECT_EQ(taskError("type: transform\nentity: robot\nframe: RightHand\n"), "(no error)");
-  EXPECT_EQ(taskError("type: surface_transform\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"
-                      "target_surface: Ground\n"),
-            "(no error)");
-  EXPECT_EQ(taskError("type: surface_orientation\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"
-                      "target_surface: Ground\n"),
-            "(no error)");
+  EXPECT_EQ(
+      taskError("type: surface_transform\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"
+                "target_surface: Ground\n"),
+      "(no error)");
+  EXPECT_EQ(
+      taskError(
+          "type: surface_orientation\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"
+          "target_surface: Ground\n"),
+      "(no error)");
   for (const char* c : {"dynamics", "torque_limits", "contact", "friction_cone", "joint_limits"})
     EXPECT_EQ(constraintError(std::string("type: ") + c + "\n"), "(no error)") << c;
 }
 
 TEST_F(PluginYaml, MissingLinkListsTheKnownFrames) {
   const std::string e = taskError("type: transform\nentity: robot\nframe: RightHnad\n");
-  EXPECT_THAT(e, HasSubstr("tasks.yaml:3:8: frame: entity 'robot' has no link or surface 'RightHnad' (known: "));
+  EXPECT_THAT(
+      e, HasSubstr(
+             "tasks.yaml:3:8: frame: entity 'robot' has no link or surface 'RightHnad' (known: "));
   EXPECT_THAT(e, HasSubstr("RightHand"));
 }
 
@@ -69,12 +75,14 @@ TEST_F(PluginYaml, NegativeStiffnessIsRejected) {
 
 TEST_F(PluginYaml, UnknownKeyIsRejectedWithTheAllowedOnes) {
   EXPECT_THAT(taskError("type: com\nentity: robot\nweigth: 3\n"),
-              HasSubstr("tasks.yaml:3:1: weigth: unknown key 'weigth' (expected one of: type, name, weight, stiffness"));
+              HasSubstr("tasks.yaml:3:1: weigth: unknown key 'weigth' (expected one of: type, "
+                        "name, weight, stiffness"));
 }
 
 TEST_F(PluginYaml, UnknownTypeListsTheKnownTypes) {
   EXPECT_EQ(taskError("type: cmo\n"),
-            "tasks.yaml:1:7: type: unknown task type 'cmo' (known task types: com, posture, surface_orientation, "
+            "tasks.yaml:1:7: type: unknown task type 'cmo' (known task types: com, posture, "
+            "surface_orientation, "
             "surface_transform, transform)");
 }
 
@@ -82,20 +90,24 @@ TEST_F(PluginYaml, BadReferencesAndValuesAreNamed) {
   EXPECT_EQ(taskError("type: com\nentity: robot\nreference: [1, 2]\n"),
             "tasks.yaml:3:12: reference: expected a list of 3 numbers, got 2");
   EXPECT_EQ(taskError("type: com\nentity: robot\nreference: middle\n"),
-            "tasks.yaml:3:12: reference: expected 'current', 'support_polygon' or a point [x, y, z], got 'middle'");
+            "tasks.yaml:3:12: reference: expected 'current', 'support_polygon' or a point [x, y, "
+            "z], got 'middle'");
   EXPECT_EQ(taskError("type: com\nentities: [robot, ground]\n"),
-            "tasks.yaml:2:19: entities[1]: entity 'ground' has a fixed base: its CoM cannot be moved by a CoM task");
+            "tasks.yaml:2:19: entities[1]: entity 'ground' has a fixed base: its CoM cannot be "
+            "moved by a CoM task");
   EXPECT_EQ(taskError("type: posture\nentity: robot\nposture: squat\n"),
             "tasks.yaml:3:10: posture: entity 'robot' has no posture 'squat'");
   EXPECT_EQ(taskError("type: posture\nentity: robot\njoints: {R_KNEE: 1}\n"),
             "tasks.yaml:3:18: joints.R_KNEE: entity 'robot' has no joint 'R_KNEE'");
   EXPECT_EQ(taskError("type: transform\nentity: robot\nframe: RightHand\ndimensions: [1, 1, 1]\n"),
             "tasks.yaml:4:13: dimensions: expected 6 non-negative weights [x, y, z, rx, ry, rz]");
-  EXPECT_EQ(taskError("type: surface_transform\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"
-                      "target_surface: Floor\n"),
-            "tasks.yaml:5:17: target_surface: entity 'ground' has no surface 'Floor' (surfaces: Ground)");
-  EXPECT_EQ(constraintError("type: joint_limits\ninteraction_distance: 0.01\nsafety_distance: 0.02\n"),
-            "constraints.yaml:3:18: safety_distance: must be smaller than interaction_distance");
+  EXPECT_EQ(
+      taskError("type: surface_transform\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"
+                "target_surface: Floor\n"),
+      "tasks.yaml:5:17: target_surface: entity 'ground' has no surface 'Floor' (surfaces: Ground)");
+  EXPECT_EQ(
+      constraintError("type: joint_limits\ninteraction_distance: 0.01\nsafety_distance: 0.02\n"),
+      "constraints.yaml:3:18: safety_distance: must be smaller than interaction_distance");
   EXPECT_EQ(constraintError("type: torque_limits\nscale: 0\n"),
             "constraints.yaml:2:8: scale: expected a positive number, got 0");
   EXPECT_EQ(constraintError("type: friction_cone\nmin_normal_force: -1\n"),
@@ -109,7 +121,8 @@ TEST_F(PluginYaml, PostureOnAnEntityWithoutJointsIsRejected) {
 
 TEST_F(PluginYaml, TaskOnAnEntityOutsideTheQpFailsAtLayoutWithItsName) {
   // The world gains a free box that single-robot mode leaves out of the QP.
-  scene_->world.addEntity(Entity("box", std::make_shared<const Model>(makeBox("box", {})), EntityKind::Object));
+  scene_->world.addEntity(
+      Entity("box", std::make_shared<const Model>(makeBox("box", {})), EntityKind::Object));
   scene_->qp->setMode(ControllerMode::SingleRobot);
   scene_->addTask("type: transform\nname: box_pose\nentity: box\nframe: Top\n");
   try {

@@ -17,8 +17,9 @@ using ::testing::HasSubstr;
 
 TEST(QpCore, AssembledQpRoundTripsThroughAFileAndResolvesWithBothSolvers) {
   auto s = testing::standingScene(0.005);
-  s->addTask("type: transform\nname: reach\nentity: robot\nframe: RightHand\ncomponents: position\n"
-             "target: {xyz: [0.35, -0.2, 0.95]}\n");
+  s->addTask(
+      "type: transform\nname: reach\nentity: robot\nframe: RightHand\ncomponents: position\n"
+      "target: {xyz: [0.35, -0.2, 0.95]}\n");
   for (int i = 0; i < 20; ++i) {
     ASSERT_EQ(s->qp->tick().status, QpStatus::Optimal) << s->qp->lastReport().failure;
     s->qp->integrate(0.005);
@@ -29,7 +30,8 @@ TEST(QpCore, AssembledQpRoundTripsThroughAFileAndResolvesWithBothSolvers) {
   f.description = s->qp->assembler().description();
   f.solution = s->qp->solution();
   f.comment = "standing humanoid reaching, tick 21";
-  const auto path = std::filesystem::temp_directory_path() / ("mrqp_qp_" + std::to_string(::getpid()) + ".json");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("mrqp_qp_" + std::to_string(::getpid()) + ".json");
   writeQpFile(path, f);
   const QpFile g = readQpFile(path);
   std::filesystem::remove(path);
@@ -47,22 +49,27 @@ TEST(QpCore, AssembledQpRoundTripsThroughAFileAndResolvesWithBothSolvers) {
   ASSERT_TRUE(g.solution);
   EXPECT_EQ(g.solution->x, f.solution->x);
   for (const char* type : {"dense-active-set", "sparse"}) {
-    auto solver = s->registry.createSolver(ConfigNode::loadString(std::string("type: ") + type + "\n"));
+    auto solver =
+        s->registry.createSolver(ConfigNode::loadString(std::string("type: ") + type + "\n"));
     QpSolution sol;
     solver->solve(g.problem, sol);
     ASSERT_EQ(sol.status, QpStatus::Optimal) << type;
     EXPECT_LE(kktResiduals(g.problem, sol).max(), 1e-6) << type;
     // Force distributions are barely determined (only a small regularization picks one), so
     // the solvers agree on the optimal cost and on the accelerations.
-    EXPECT_NEAR(sol.objective, f.solution->objective, 1e-6 * (1 + std::abs(f.solution->objective))) << type;
+    EXPECT_NEAR(sol.objective, f.solution->objective, 1e-6 * (1 + std::abs(f.solution->objective)))
+        << type;
     const VariableBlock& acc = s->qp->layout().block(*s->qp->layout().accelerationBlock(s->robot));
-    EXPECT_LE((sol.x - f.solution->x).segment(acc.offset, acc.size).lpNorm<Eigen::Infinity>(), 1e-4) << type;
+    EXPECT_LE((sol.x - f.solution->x).segment(acc.offset, acc.size).lpNorm<Eigen::Infinity>(), 1e-4)
+        << type;
   }
 }
 
 TEST(QpCore, MalformedQpFilesNameTheField) {
-  const auto path = std::filesystem::temp_directory_path() / ("mrqp_badqp_" + std::to_string(::getpid()) + ".json");
-  std::ofstream(path) << R"({"format": "mrqp-qp", "version": 1, "n": 2, "me": 0, "mi": 0, "H": [[1, 0], [0]]})";
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("mrqp_badqp_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(path)
+      << R"({"format": "mrqp-qp", "version": 1, "n": 2, "me": 0, "mi": 0, "H": [[1, 0], [0]]})";
   try {
     readQpFile(path);
     ADD_FAILURE() << "no error";

@@ -16,31 +16,45 @@ enum class Which { Humanoid, Jvrc1, RandomFloating, RandomFixed };
 
 std::string toName(Which w) {
   switch (w) {
-    case Which::Humanoid: return "Humanoid";
-    case Which::Jvrc1: return "Jvrc1";
-    case Which::RandomFloating: return "RandomFloating";
-    case Which::RandomFixed: return "RandomFixed";
+    case Which::Humanoid:
+      return "Humanoid";
+    case Which::Jvrc1:
+      return "Jvrc1";
+    case Which::RandomFloating:
+      return "RandomFloating";
+    case Which::RandomFixed:
+      return "RandomFixed";
   }
   return "Unknown";
 }
-std::string whichName(const ::testing::TestParamInfo<Which>& info) { return toName(info.param); }
+std::string whichName(const ::testing::TestParamInfo<Which>& info) {
+  return toName(info.param);
+}
 // gtest prints parameters in test names; a name reads better than raw bytes.
-void PrintTo(Which w, std::ostream* os) { *os << toName(w); }
+void PrintTo(Which w, std::ostream* os) {
+  *os << toName(w);
+}
 
 class Dynamics : public ::testing::TestWithParam<Which> {
  protected:
   void SetUp() override {
     std::mt19937 rng(7);
     switch (GetParam()) {
-      case Which::Humanoid: model_ = testing::loadHumanoid(); break;
+      case Which::Humanoid:
+        model_ = testing::loadHumanoid();
+        break;
       case Which::Jvrc1: {
         auto p = testing::jvrc1Urdf();
         if (!p) GTEST_SKIP() << testing::sharedDataSkipReason();
         model_ = loadUrdf(*p);
         break;
       }
-      case Which::RandomFloating: model_ = testing::randomTree(rng, 25, true); break;
-      case Which::RandomFixed: model_ = testing::randomTree(rng, 12, false); break;
+      case Which::RandomFloating:
+        model_ = testing::randomTree(rng, 25, true);
+        break;
+      case Which::RandomFixed:
+        model_ = testing::randomTree(rng, 12, false);
+        break;
     }
   }
 
@@ -83,7 +97,8 @@ TEST_P(Dynamics, InverseDynamicsEqualsMassMatrixTimesAccelerationPlusNonlinearEf
     ASSERT_LE((tau - rhs).norm(), 1e-9 * std::max(1.0, tau.norm())) << "state " << s;
     // Gravity torques are the nonlinear effects at rest.
     const Eigen::VectorXd g = computeGeneralizedGravity(model_, data, q);
-    const Eigen::VectorXd nle0 = nonLinearEffects(model_, data, q, Eigen::VectorXd::Zero(model_.nv()));
+    const Eigen::VectorXd nle0 =
+        nonLinearEffects(model_, data, q, Eigen::VectorXd::Zero(model_.nv()));
     ASSERT_LE((g - nle0).norm(), 1e-9 * std::max(1.0, g.norm()));
   }
 }
@@ -177,7 +192,8 @@ TEST_P(Dynamics, BiasAccelerationMatchesFiniteDifferenceOfJacobianTimesVelocity)
       computeJointJacobians(model_, fd, qm);
       frameJacobian(model_, fd, f, ReferenceFrame::LocalWorldAligned, Jm);
       const Vector6d fdiff = (Jp * v - Jm * v) / (2 * h);
-      const Vector6d bias = frameClassicalAcceleration(model_, data, f, ReferenceFrame::LocalWorldAligned);
+      const Vector6d bias =
+          frameClassicalAcceleration(model_, data, f, ReferenceFrame::LocalWorldAligned);
       worst = std::max(worst, (bias - fdiff).cwiseAbs().maxCoeff() / (1 + fdiff.norm()));
     }
   }
@@ -219,12 +235,14 @@ TEST_P(Dynamics, ComputeAllTermsAgreesWithTheSeparateAlgorithms) {
   for (int s = 0; s < 10; ++s) {
     randomState(rng, q, v, a);
     computeAllTerms(model_, all, q, v);
-    EXPECT_LE((all.massMatrix() - crba(model_, one, q)).norm(), 1e-12 * (1 + one.massMatrix().norm()));
+    EXPECT_LE((all.massMatrix() - crba(model_, one, q)).norm(),
+              1e-12 * (1 + one.massMatrix().norm()));
     EXPECT_LE((all.nonLinearEffects() - nonLinearEffects(model_, one, q, v)).norm(),
               1e-12 * (1 + one.nonLinearEffects().norm()));
     EXPECT_LE((all.comJacobian() - jacobianCenterOfMass(model_, one, q)).norm(), 1e-12);
     centerOfMass(model_, one, q, v, Eigen::VectorXd::Zero(model_.nv()));
-    EXPECT_LE((all.comAcceleration() - one.comAcceleration()).norm(), 1e-12 * (1 + one.comAcceleration().norm()));
+    EXPECT_LE((all.comAcceleration() - one.comAcceleration()).norm(),
+              1e-12 * (1 + one.comAcceleration().norm()));
   }
 }
 
@@ -262,8 +280,10 @@ TEST(PendulumChain, ConservesEnergyOverTenSeconds) {
   double worst = 0, scale = 0;
   for (int step = 0; step < 10000; ++step) {
     const Eigen::VectorXd k1v = accel(q, v), k1q = v;
-    const Eigen::VectorXd k2v = accel(q + 0.5 * dt * k1q, v + 0.5 * dt * k1v), k2q = v + 0.5 * dt * k1v;
-    const Eigen::VectorXd k3v = accel(q + 0.5 * dt * k2q, v + 0.5 * dt * k2v), k3q = v + 0.5 * dt * k2v;
+    const Eigen::VectorXd k2v = accel(q + 0.5 * dt * k1q, v + 0.5 * dt * k1v),
+                          k2q = v + 0.5 * dt * k1v;
+    const Eigen::VectorXd k3v = accel(q + 0.5 * dt * k2q, v + 0.5 * dt * k2v),
+                          k3q = v + 0.5 * dt * k2v;
     const Eigen::VectorXd k4v = accel(q + dt * k3q, v + dt * k3v), k4q = v + dt * k3v;
     q += dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
     v += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);

@@ -91,7 +91,8 @@ TEST(ModelLoading, HumanoidIsAnHrp4ClassRobot) {
   EXPECT_EQ(m.nq(), m.nv() + 1);
   EXPECT_GE(m.nv() - 6, 32);
   EXPECT_NEAR(m.totalMass(), 39.0, 3.0);
-  for (const char* s : {"LeftFoot", "RightFoot", "LeftHand", "RightHand", "LeftGripper", "RightGripper"})
+  for (const char* s :
+       {"LeftFoot", "RightFoot", "LeftHand", "RightHand", "LeftGripper", "RightGripper"})
     EXPECT_TRUE(m.findSurface(s)) << s;
   EXPECT_TRUE(m.postures().count("half_sitting"));
   // Every actuated joint has finite position, velocity and effort limits.
@@ -156,9 +157,8 @@ class BadUrdf : public ::testing::Test {
   static std::string link(const std::string& name, const std::string& mass = "1",
                           const std::string& inertia = "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\"",
                           const std::string& extra = "") {
-    return "  <link name=\"" + name + "\">\n    <inertial><mass value=\"" + mass +
-           "\"/><inertia " + inertia + " ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>\n" + extra +
-           "  </link>\n";
+    return "  <link name=\"" + name + "\">\n    <inertial><mass value=\"" + mass + "\"/><inertia " +
+           inertia + " ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>\n" + extra + "  </link>\n";
   }
   fs::path dir_;
 };
@@ -168,45 +168,45 @@ TEST_F(BadUrdf, MissingFileNamesTheFile) {
 }
 
 TEST_F(BadUrdf, MalformedXmlNamesFileAndLine) {
-  fs::path p = write("broken.urdf", "<robot name=\"x\">\n  <link name=\"a\">\n  </lnk>\n</robot>\n");
+  fs::path p =
+      write("broken.urdf", "<robot name=\"x\">\n  <link name=\"a\">\n  </lnk>\n</robot>\n");
   EXPECT_THAT(error(p), AllOf(HasSubstr("broken.urdf:"), HasSubstr("XML syntax error")));
 }
 
 TEST_F(BadUrdf, JointWithoutLimitsNamesTheJointAndLine) {
-  fs::path p = write("nolimit.urdf",
-                     robot(link("arm") +
-                           "  <joint name=\"elbow\" type=\"revolute\">\n"
-                           "    <parent link=\"base\"/><child link=\"arm\"/><axis xyz=\"0 1 0\"/>\n"
-                           "  </joint>\n"));
-  EXPECT_THAT(error(p), AllOf(HasSubstr("nolimit.urdf:9"), HasSubstr("joint 'elbow'"),
-                              HasSubstr("<limit>")));
+  fs::path p = write(
+      "nolimit.urdf",
+      robot(link("arm") + "  <joint name=\"elbow\" type=\"revolute\">\n"
+                          "    <parent link=\"base\"/><child link=\"arm\"/><axis xyz=\"0 1 0\"/>\n"
+                          "  </joint>\n"));
+  EXPECT_THAT(error(p),
+              AllOf(HasSubstr("nolimit.urdf:9"), HasSubstr("joint 'elbow'"), HasSubstr("<limit>")));
 }
 
 TEST_F(BadUrdf, NonPositiveMassNamesTheLink) {
-  fs::path p = write("mass.urdf",
-                     robot(link("arm", "-2") +
-                           "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
-                           "<child link=\"arm\"/></joint>\n"));
+  fs::path p = write("mass.urdf", robot(link("arm", "-2") +
+                                        "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
+                                        "<child link=\"arm\"/></joint>\n"));
   EXPECT_THAT(error(p), AllOf(HasSubstr("mass.urdf:6"), HasSubstr("link 'arm'"),
                               HasSubstr("mass must be positive")));
 }
 
 TEST_F(BadUrdf, InertiaViolatingTriangleInequalityNamesTheLink) {
-  fs::path p = write("tri.urdf",
-                     robot(link("arm", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.5\"") +
-                           "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
-                           "<child link=\"arm\"/></joint>\n"));
+  fs::path p = write("tri.urdf", robot(link("arm", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.5\"") +
+                                       "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
+                                       "<child link=\"arm\"/></joint>\n"));
   EXPECT_THAT(error(p), AllOf(HasSubstr("tri.urdf:6"), HasSubstr("link 'arm'"),
                               HasSubstr("triangle inequality")));
 }
 
 TEST_F(BadUrdf, MissingMeshNamesTheLinkAndTheUri) {
-  fs::path p = write(
-      "mesh.urdf",
-      robot(link("arm", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\"",
-                 "    <visual><geometry><mesh filename=\"package://ghost/meshes/arm.dae\"/>"
-                 "</geometry></visual>\n") +
-            "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n"));
+  fs::path p =
+      write("mesh.urdf",
+            robot(link("arm", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\"",
+                       "    <visual><geometry><mesh filename=\"package://ghost/meshes/arm.dae\"/>"
+                       "</geometry></visual>\n") +
+                  "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/><child "
+                  "link=\"arm\"/></joint>\n"));
   EXPECT_THAT(error(p), AllOf(HasSubstr("mesh.urdf:6"), HasSubstr("link 'arm'"),
                               HasSubstr("package://ghost/meshes/arm.dae"), HasSubstr("not found")));
 }

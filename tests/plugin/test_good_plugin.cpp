@@ -23,8 +23,9 @@ class EchoSolver final : public mrqp::QpSolver {
 }  // namespace
 
 MRQP_PLUGIN("test_good") {
-  registrar.addSolver({"test-echo", "Unconstrained solver for tests", {{"scale", "number", "1", "factor on x"}}},
-                      [](const mrqp::ConfigNode& c) {
-                        return std::make_unique<EchoSolver>(c.get<double>("scale", 1.0));
-                      });
+  registrar.addSolver(
+      {"test-echo", "Unconstrained solver for tests", {{"scale", "number", "1", "factor on x"}}},
+      [](const mrqp::ConfigNode& c) {
+        return std::make_unique<EchoSolver>(c.get<double>("scale", 1.0));
+      });
 }

@@ -14,7 +14,9 @@ namespace {
 
 const fs::path kDir = TEST_PLUGIN_DIR;
 
-std::string abs(const fs::path& p) { return fs::absolute(p).lexically_normal().string(); }
+std::string abs(const fs::path& p) {
+  return fs::absolute(p).lexically_normal().string();
+}
 
 template <class Fn>
 std::string errorOf(Fn fn) {
@@ -53,18 +55,17 @@ TEST(Plugins, AbiMismatchNamesBothVersions) {
   const fs::path lib = kDir / "abi/libmrqp_plugin_test_abi.so";
   EXPECT_EQ(errorOf([&] { r.load("test_abi"); }),
             "plugin library " + abs(lib) + ": plugin 'test_abi' was built for plugin ABI version " +
-                std::to_string(kPluginAbiVersion + 998) +
-                ", but this mrqp uses ABI version " + std::to_string(kPluginAbiVersion) +
-                "; rebuild the plugin against this mrqp");
+                std::to_string(kPluginAbiVersion + 998) + ", but this mrqp uses ABI version " +
+                std::to_string(kPluginAbiVersion) + "; rebuild the plugin against this mrqp");
 }
 
 TEST(Plugins, DuplicateTypeNameNamesBothFiles) {
   PluginRegistry r;
   r.setSearchPath({kDir / "good", kDir / "dup"});
-  EXPECT_EQ(errorOf([&] { r.loadAll(); }),
-            "solver type 'test-echo' is registered twice: by " +
-                abs(kDir / "good/libmrqp_plugin_test_good.so") + " and by " +
-                abs(kDir / "dup/libmrqp_plugin_test_dup.so"));
+  EXPECT_EQ(errorOf([&] { r.loadAll(); }), "solver type 'test-echo' is registered twice: by " +
+                                               abs(kDir / "good/libmrqp_plugin_test_good.so") +
+                                               " and by " +
+                                               abs(kDir / "dup/libmrqp_plugin_test_dup.so"));
 }
 
 class LoadedRegistry : public ::testing::Test {
@@ -77,7 +78,8 @@ class LoadedRegistry : public ::testing::Test {
 };
 
 TEST_F(LoadedRegistry, CreatesATypeByNameWithItsParameters) {
-  auto solver = registry_.createSolver(ConfigNode::loadString("type: test-echo\nscale: 2\n", "cfg.yaml"));
+  auto solver =
+      registry_.createSolver(ConfigNode::loadString("type: test-echo\nscale: 2\n", "cfg.yaml"));
   ASSERT_TRUE(solver);
   EXPECT_EQ(solver->typeName(), "test-echo");
   QpProblem qp;
@@ -93,27 +95,32 @@ TEST_F(LoadedRegistry, CreatesATypeByNameWithItsParameters) {
 }
 
 TEST_F(LoadedRegistry, UnknownTypeListsTheKnownOnes) {
-  EXPECT_EQ(errorOf([&] { registry_.createSolver(ConfigNode::loadString("type: tset-echo\n", "cfg.yaml")); }),
+  EXPECT_EQ(errorOf([&] {
+              registry_.createSolver(ConfigNode::loadString("type: tset-echo\n", "cfg.yaml"));
+            }),
             "cfg.yaml:1:7: type: unknown solver type 'tset-echo' (known solver types: test-echo)");
 }
 
 TEST_F(LoadedRegistry, UnknownParameterIsAnErrorWithItsLine) {
-  EXPECT_EQ(errorOf([&] {
-              registry_.createSolver(ConfigNode::loadString("type: test-echo\nsclae: 2\n", "cfg.yaml"));
-            }),
-            "cfg.yaml:2:1: sclae: unknown key 'sclae' (expected one of: type, scale)");
+  EXPECT_EQ(
+      errorOf([&] {
+        registry_.createSolver(ConfigNode::loadString("type: test-echo\nsclae: 2\n", "cfg.yaml"));
+      }),
+      "cfg.yaml:2:1: sclae: unknown key 'sclae' (expected one of: type, scale)");
 }
 
 TEST_F(LoadedRegistry, BadParameterValueNamesFileLineAndKey) {
   EXPECT_EQ(errorOf([&] {
-              registry_.createSolver(ConfigNode::loadString("type: test-echo\nscale: fast\n", "cfg.yaml"));
+              registry_.createSolver(
+                  ConfigNode::loadString("type: test-echo\nscale: fast\n", "cfg.yaml"));
             }),
             "cfg.yaml:2:8: scale: expected a number, got 'fast'");
 }
 
 TEST_F(LoadedRegistry, MissingTypeKeyIsAnError) {
-  EXPECT_EQ(errorOf([&] { registry_.createSolver(ConfigNode::loadString("scale: 2\n", "cfg.yaml")); }),
-            "cfg.yaml:1:1: type: missing required key");
+  EXPECT_EQ(
+      errorOf([&] { registry_.createSolver(ConfigNode::loadString("scale: 2\n", "cfg.yaml")); }),
+      "cfg.yaml:1:1: type: missing required key");
 }
 
 TEST(Plugins, DefaultSearchPathFindsTheBuiltInSolvers) {

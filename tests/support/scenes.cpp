@@ -12,7 +12,8 @@ Task& Scene::addTask(const std::string& yaml) {
 }
 
 Constraint& Scene::addConstraint(const std::string& yaml) {
-  return qp->addConstraint(registry.createConstraint(ConfigNode::loadString(yaml, "<test constraint>"), context()));
+  return qp->addConstraint(
+      registry.createConstraint(ConfigNode::loadString(yaml, "<test constraint>"), context()));
 }
 
 double baseHeightOnGround(const Model& robot, const Eigen::VectorXd& q) {
@@ -22,7 +23,9 @@ double baseHeightOnGround(const Model& robot, const Eigen::VectorXd& q) {
   forwardKinematics(robot, d, q0);
   double lowest = 0;
   for (const char* s : {"LeftFoot", "RightFoot"})
-    lowest = std::min(lowest, updateFramePlacement(robot, d, robot.surface(robot.surfaceId(s)).frame).translation().z());
+    lowest = std::min(
+        lowest,
+        updateFramePlacement(robot, d, robot.surface(robot.surfaceId(s)).frame).translation().z());
   return -lowest;
 }
 
@@ -35,15 +38,18 @@ std::unique_ptr<Scene> standingScene(double dt, const std::string& solver) {
   q[2] = baseHeightOnGround(*robot, q);
   r.setState(q, Eigen::VectorXd::Zero(robot->nv()));
   s->robot = s->world.addEntity(std::move(r));
-  s->ground = s->world.addEntity(Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));
+  s->ground = s->world.addEntity(
+      Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));
   for (const char* foot : {"LeftFoot", "RightFoot"})
     s->world.addContact({"robot", foot, "ground", "Ground", 0.8, 0.0, ""});
   ControllerOptions opt;
   opt.dt = dt;
   s->qp = std::make_unique<MultiRobotQp>(
-      s->world, s->registry.createSolver(ConfigNode::loadString("type: " + solver + "\n", "<test solver>")), opt);
-  for (const char* c : {"type: dynamics", "type: torque_limits", "type: contact", "type: friction_cone",
-                        "type: joint_limits"})
+      s->world,
+      s->registry.createSolver(ConfigNode::loadString("type: " + solver + "\n", "<test solver>")),
+      opt);
+  for (const char* c : {"type: dynamics", "type: torque_limits", "type: contact",
+                        "type: friction_cone", "type: joint_limits"})
     s->addConstraint(c);
   s->addTask("type: com\nentity: robot\nweight: 1000\nstiffness: 50\n");
   s->addTask("type: posture\nentity: robot\nposture: half_sitting\nweight: 1\nstiffness: 10\n");

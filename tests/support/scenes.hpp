@@ -19,7 +19,9 @@ struct Scene {
   std::unique_ptr<MultiRobotQp> qp;
   int robot = -1;
   int ground = -1;
-  ControlContext context() { return ControlContext{&world, qp ? qp->options() : ControllerOptions{}}; }
+  ControlContext context() {
+    return ControlContext{&world, qp ? qp->options() : ControllerOptions{}};
+  }
   /// Adds a task / constraint from YAML text (through the registry, as a run would).
   Task& addTask(const std::string& yaml);
   Constraint& addConstraint(const std::string& yaml);

@@ -38,8 +38,10 @@ Model randomTree(std::mt19937& rng, int numJoints, bool floating) {
     JointSpec j;
     j.name = fmt::format("joint{}", i);
     const int kind = kindDist(rng);
-    j.kind = kind == 5 ? JointKind::Prismatic : kind == 6 ? JointKind::Continuous : JointKind::Revolute;
-    j.axis = kind == 0 ? Eigen::Vector3d::UnitX()
+    j.kind = kind == 5   ? JointKind::Prismatic
+             : kind == 6 ? JointKind::Continuous
+                         : JointKind::Revolute;
+    j.axis = kind == 0   ? Eigen::Vector3d::UnitX()
              : kind == 1 ? Eigen::Vector3d::UnitY()
              : kind == 2 ? Eigen::Vector3d::UnitZ()
                          : Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
@@ -79,8 +81,7 @@ Model pendulumChain(int n, double length, double mass) {
     j.name = fmt::format("hinge{}", i);
     j.kind = JointKind::Continuous;
     j.axis = Eigen::Vector3d::UnitY();
-    j.origin = SE3(Eigen::Matrix3d::Identity(),
-                   Eigen::Vector3d(0, 0, i == 0 ? 0.0 : -length));
+    j.origin = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, i == 0 ? 0.0 : -length));
     const Inertia rod = Inertia::cylinder(mass, 0.02, length);
     const std::string link = fmt::format("rod{}", i);
     b.addLink(link, parent, j,
@@ -94,19 +95,22 @@ std::filesystem::path humanoidModule() {
   return std::filesystem::path(MRQP_SOURCE_DIR) / "models/mrqp_humanoid/robot.yaml";
 }
 
-Model loadHumanoid() { return loadRobotModule(humanoidModule()); }
+Model loadHumanoid() {
+  return loadRobotModule(humanoidModule());
+}
 
 std::optional<std::filesystem::path> jvrc1Urdf() {
-  std::filesystem::path p = std::filesystem::path(MRQP_SHARED_DIR) /
-                            "data/robots/jvrc1/jvrc_description/urdf/jvrc1.urdf";
+  std::filesystem::path p =
+      std::filesystem::path(MRQP_SHARED_DIR) / "data/robots/jvrc1/jvrc_description/urdf/jvrc1.urdf";
   if (std::filesystem::exists(p)) return p;
   return std::nullopt;
 }
 
 std::string sharedDataSkipReason() {
-  return fmt::format("{} is absent: the real models and data in ../shared/data are only for "
-                     "tests on a development machine, not part of a user's clone",
-                     std::filesystem::path(MRQP_SHARED_DIR).lexically_normal().string());
+  return fmt::format(
+      "{} is absent: the real models and data in ../shared/data are only for "
+      "tests on a development machine, not part of a user's clone",
+      std::filesystem::path(MRQP_SHARED_DIR).lexically_normal().string());
 }
 
 }  // namespace mrqp::testing

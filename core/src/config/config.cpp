@@ -43,16 +43,26 @@ ConfigNode ConfigNode::loadString(const std::string& text, const std::string& so
   try {
     return ConfigNode(YAML::Load(text), name, "");
   } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}: YAML syntax error: {}", markString(sourceName, e.mark),
-                                  e.msg));
+    throw ConfigError(
+        fmt::format("{}: YAML syntax error: {}", markString(sourceName, e.mark), e.msg));
   }
 }
 
-bool ConfigNode::isDefined() const { return node_.IsDefined(); }
-bool ConfigNode::isMap() const { return node_.IsDefined() && node_.IsMap(); }
-bool ConfigNode::isSequence() const { return node_.IsDefined() && node_.IsSequence(); }
-bool ConfigNode::isScalar() const { return node_.IsDefined() && node_.IsScalar(); }
-bool ConfigNode::isNull() const { return node_.IsDefined() && node_.IsNull(); }
+bool ConfigNode::isDefined() const {
+  return node_.IsDefined();
+}
+bool ConfigNode::isMap() const {
+  return node_.IsDefined() && node_.IsMap();
+}
+bool ConfigNode::isSequence() const {
+  return node_.IsDefined() && node_.IsSequence();
+}
+bool ConfigNode::isScalar() const {
+  return node_.IsDefined() && node_.IsScalar();
+}
+bool ConfigNode::isNull() const {
+  return node_.IsDefined() && node_.IsNull();
+}
 
 bool ConfigNode::has(std::string_view key) const {
   if (!isMap()) return false;
@@ -231,7 +241,9 @@ std::string ConfigNode::location() const {
   return parentLocation_.empty() ? *file_ : parentLocation_;
 }
 
-const std::string& ConfigNode::file() const { return *file_; }
+const std::string& ConfigNode::file() const {
+  return *file_;
+}
 
 std::filesystem::path ConfigNode::directory() const {
   if (file_->empty() || file_->front() == '<') return {};
@@ -245,7 +257,8 @@ std::filesystem::path ConfigNode::resolvePath(const std::string& value) const {
 }
 
 void ConfigNode::fail(const std::string& message) const {
-  throw ConfigError(fmt::format("{}: {}: {}", location(), path_.empty() ? "<root>" : path_, message));
+  throw ConfigError(
+      fmt::format("{}: {}: {}", location(), path_.empty() ? "<root>" : path_, message));
 }
 
 void ConfigNode::set(std::string_view dottedPath, const std::string& value) {
@@ -253,7 +266,8 @@ void ConfigNode::set(std::string_view dottedPath, const std::string& value) {
   try {
     parsed = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("--set {}={}: value is not valid YAML: {}", dottedPath, value, e.msg));
+    throw ConfigError(
+        fmt::format("--set {}={}: value is not valid YAML: {}", dottedPath, value, e.msg));
   }
   if (!node_.IsDefined() || node_.IsNull()) node_ = YAML::Node(YAML::NodeType::Map);
   YAML::Node cur = node_;

@@ -30,8 +30,8 @@ int configFrame(const ConfigNode& node, const World& world, int entity, std::str
   if (auto f = m.findFrame(name)) return *f;
   std::vector<std::string> names;
   for (const Frame& f : m.frames()) names.push_back(f.name);
-  n.fail(fmt::format("entity '{}' has no link or surface '{}' (known: {})", world.entity(entity).name(),
-                     name, list(names)));
+  n.fail(fmt::format("entity '{}' has no link or surface '{}' (known: {})",
+                     world.entity(entity).name(), name, list(names)));
 }
 
 int configSurface(const ConfigNode& node, const World& world, int entity, std::string_view key) {
@@ -41,22 +41,24 @@ int configSurface(const ConfigNode& node, const World& world, int entity, std::s
   if (auto s = m.findSurface(name)) return *s;
   std::vector<std::string> names;
   for (const Surface& s : m.surfaces()) names.push_back(s.name);
-  n.fail(fmt::format("entity '{}' has no surface '{}' (surfaces: {})", world.entity(entity).name(), name,
-                     list(names)));
+  n.fail(fmt::format("entity '{}' has no surface '{}' (surfaces: {})", world.entity(entity).name(),
+                     name, list(names)));
 }
 
 std::string configName(const ConfigNode& node, const std::string& typeName) {
   return node.get<std::string>("name", typeName);
 }
 
-void configureTask(const ConfigNode& node, Task& task, double defaultWeight, double defaultStiffness) {
+void configureTask(const ConfigNode& node, Task& task, double defaultWeight,
+                   double defaultStiffness) {
   task.setWeight(node.getNonNegative("weight", defaultWeight));
   task.setStiffness(node.getNonNegative("stiffness", defaultStiffness));
 }
 
 std::vector<ParamInfo> commonTaskParams(double defaultWeight, double defaultStiffness) {
   return {{"name", "string", "the type name", "unique name of this task in the controller"},
-          {"weight", "number", fmt::format("{}", defaultWeight), "weight of the task in the cost (>= 0)"},
+          {"weight", "number", fmt::format("{}", defaultWeight),
+           "weight of the task in the cost (>= 0)"},
           {"stiffness", "number", fmt::format("{}", defaultStiffness),
            "kappa of eq. (7), 1/s^2; damping is 2 sqrt(kappa) (>= 0)"}};
 }

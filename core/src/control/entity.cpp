@@ -9,10 +9,14 @@ namespace mrqp {
 
 const char* toString(EntityKind kind) {
   switch (kind) {
-    case EntityKind::Robot: return "robot";
-    case EntityKind::Object: return "object";
-    case EntityKind::Articulated: return "articulated";
-    case EntityKind::Environment: return "environment";
+    case EntityKind::Robot:
+      return "robot";
+    case EntityKind::Object:
+      return "object";
+    case EntityKind::Articulated:
+      return "articulated";
+    case EntityKind::Environment:
+      return "environment";
   }
   return "?";
 }
@@ -26,8 +30,10 @@ Entity::Entity(std::string name, std::shared_ptr<const Model> model, EntityKind 
   step_.setZero(model_->nv());
   actuatedMask_.assign(static_cast<std::size_t>(model_->nv()), false);
   if (kind_ == EntityKind::Environment && model_->nv() != 0)
-    throw Error(fmt::format("entity '{}': an environment entity must have no degrees of freedom "
-                            "(model '{}' has {})", name_, model_->name(), model_->nv()));
+    throw Error(
+        fmt::format("entity '{}': an environment entity must have no degrees of freedom "
+                    "(model '{}' has {})",
+                    name_, model_->name(), model_->nv()));
   if (kind_ == EntityKind::Robot)
     for (int k = model_->firstActuatedDof(); k < model_->nv(); ++k) {
       actuated_.push_back(k);
@@ -54,7 +60,8 @@ void Entity::integrateAccelerations(double dt) {
 void Entity::setSprings(std::vector<JointSpring> springs) {
   for (const JointSpring& s : springs)
     if (s.dof < 0 || s.dof >= nv())
-      throw Error(fmt::format("entity '{}': spring on velocity index {} out of range", name_, s.dof));
+      throw Error(
+          fmt::format("entity '{}': spring on velocity index {} out of range", name_, s.dof));
   springs_ = std::move(springs);
 }
 

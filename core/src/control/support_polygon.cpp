@@ -27,12 +27,14 @@ void convexHull(std::vector<Eigen::Vector2d>& pts, std::vector<Eigen::Vector2d>&
   });
   // Andrew's monotone chain, lower then upper hull.
   for (const auto& p : pts) {
-    while (hull.size() >= 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 1e-12) hull.pop_back();
+    while (hull.size() >= 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 1e-12)
+      hull.pop_back();
     hull.push_back(p);
   }
   const std::size_t lower = hull.size() + 1;
   for (auto it = pts.rbegin() + 1; it != pts.rend(); ++it) {
-    while (hull.size() >= lower && cross(hull[hull.size() - 2], hull.back(), *it) <= 1e-12) hull.pop_back();
+    while (hull.size() >= lower && cross(hull[hull.size() - 2], hull.back(), *it) <= 1e-12)
+      hull.pop_back();
     hull.push_back(*it);
   }
   hull.pop_back();
@@ -85,7 +87,8 @@ void supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>
   points.clear();
   for (int c = 0; c < static_cast<int>(world.contacts().size()); ++c) {
     const Contact& ct = world.contact(c);
-    if (ct.entityA != entity || world.entity(ct.entityB).kind() != EntityKind::Environment) continue;
+    if (ct.entityA != entity || world.entity(ct.entityB).kind() != EntityKind::Environment)
+      continue;
     const ContactKinematics& k = world.contactKinematics(c);
     for (int p = 0; p < ct.numPoints(); ++p) points.emplace_back(k.points(0, p), k.points(1, p));
   }

@@ -7,15 +7,22 @@
 
 namespace mrqp {
 
-SurfaceRelation::SurfaceRelation(const World& world, int entityA, int surfaceA, int entityB, int surfaceB)
-    : world_(world), entityA_(entityA), surfaceA_(surfaceA), entityB_(entityB), surfaceB_(surfaceB) {
+SurfaceRelation::SurfaceRelation(const World& world, int entityA, int surfaceA, int entityB,
+                                 int surfaceB)
+    : world_(world),
+      entityA_(entityA),
+      surfaceA_(surfaceA),
+      entityB_(entityB),
+      surfaceB_(surfaceB) {
   JA_.setZero(6, world.entity(entityA).nv());
   JB_.setZero(6, world.entity(entityB).nv());
 }
 
 void SurfaceRelation::layoutChanged(const VariableLayout& layout, TaskRows& rows) {
   auto a = layout.accelerationBlock(entityA_);
-  if (!a) throw Error(fmt::format("surface task: entity '{}' is not in the QP", world_.entity(entityA_).name()));
+  if (!a)
+    throw Error(
+        fmt::format("surface task: entity '{}' is not in the QP", world_.entity(entityA_).name()));
   slotA_ = rows.addBlock(layout, *a);
   auto b = layout.accelerationBlock(entityB_);
   slotB_ = b ? rows.addBlock(layout, *b) : -1;
@@ -36,7 +43,8 @@ void SurfaceRelation::update(TaskRows& rows, Eigen::VectorXd& error, Eigen::Vect
   const Eigen::Vector3d p = oMa.translation();
 
   frameJacobian(A.model(), A.data(), fa, ReferenceFrame::LocalWorldAligned, JA_);
-  Vector6d bias = frameClassicalAcceleration(A.model(), A.data(), fa, ReferenceFrame::LocalWorldAligned);
+  Vector6d bias =
+      frameClassicalAcceleration(A.model(), A.data(), fa, ReferenceFrame::LocalWorldAligned);
   Vector6d vel = frameVelocity(A.model(), A.data(), fa, ReferenceFrame::LocalWorldAligned);
   if (B.nv() > 0) {
     bias -= pointClassicalAcceleration(B.model(), B.data(), bodyB, p);

@@ -10,8 +10,8 @@ using detail::DataAccess;
 
 namespace detail {
 template <int Order>
-void forwardPass(const Model& model, Data& data, const Eigen::VectorXd& q,
-                 const Eigen::VectorXd* v, const Eigen::VectorXd* a);
+void forwardPass(const Model& model, Data& data, const Eigen::VectorXd& q, const Eigen::VectorXd* v,
+                 const Eigen::VectorXd* a);
 }  // namespace detail
 
 namespace {
@@ -45,8 +45,10 @@ void rneaPass(const Model& model, Data& data, const Eigen::VectorXd& q, const Ei
     } else {
       const bool prism = isPrismatic(b.jointType);
       ai = liMi[i].actInvMotion(aParent);
-      if (prism) ai.head<3>() += b.axis * aj[0];
-      else ai.tail<3>() += b.axis * aj[0];
+      if (prism)
+        ai.head<3>() += b.axis * aj[0];
+      else
+        ai.tail<3>() += b.axis * aj[0];
       if constexpr (withVelocity) {
         const double qd = v[b.idxV];
         vi = b.parent == 0 ? Vector6d::Zero() : Vector6d(liMi[i].actInvMotion(vel[p]));
@@ -143,8 +145,8 @@ const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::VectorX
   return data.tau();
 }
 
-const Eigen::VectorXd& nonLinearEffects(const Model& model, Data& data,
-                                        const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+const Eigen::VectorXd& nonLinearEffects(const Model& model, Data& data, const Eigen::VectorXd& q,
+                                        const Eigen::VectorXd& v) {
   rneaPass<true>(model, data, q, v, DataAccess::zeroV(data), DataAccess::nle(data));
   return data.nonLinearEffects();
 }

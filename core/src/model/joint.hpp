@@ -63,8 +63,10 @@ inline void jointTransform(const Body& b, const double* q, SE3& out) {
 /// Motion subspace S of a 1-DoF joint in the body frame: [axis; 0] prismatic, [0; axis] revolute.
 inline Vector6d motionSubspace(const Body& b) {
   Vector6d S = Vector6d::Zero();
-  if (isPrismatic(b.jointType)) S.head<3>() = b.axis;
-  else S.tail<3>() = b.axis;
+  if (isPrismatic(b.jointType))
+    S.head<3>() = b.axis;
+  else
+    S.tail<3>() = b.axis;
   return S;
 }
 

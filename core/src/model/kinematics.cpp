@@ -13,8 +13,8 @@ namespace detail {
 // One forward pass computing placements, and twists / accelerations when asked.
 // Order 0: placements; 1: + twists; 2: + accelerations (a may be the zero vector).
 template <int Order>
-void forwardPass(const Model& model, Data& data, const Eigen::VectorXd& q,
-                 const Eigen::VectorXd* v, const Eigen::VectorXd* a) {
+void forwardPass(const Model& model, Data& data, const Eigen::VectorXd& q, const Eigen::VectorXd* v,
+                 const Eigen::VectorXd* a) {
   auto& liMi = DataAccess::liMi(data);
   auto& oMi = DataAccess::oMi(data);
   auto& vel = DataAccess::v(data);
@@ -26,8 +26,10 @@ void forwardPass(const Model& model, Data& data, const Eigen::VectorXd& q,
     const Body& b = bodies[i];
     const auto p = static_cast<std::size_t>(b.parent);
     jointTransform(b, q.data() + b.idxQ, liMi[i]);
-    if (b.parent == 0) oMi[i] = liMi[i];
-    else oMi[i] = oMi[p] * liMi[i];
+    if (b.parent == 0)
+      oMi[i] = liMi[i];
+    else
+      oMi[i] = oMi[p] * liMi[i];
     if constexpr (Order >= 1) {
       const double* vj = v->data() + b.idxV;
       Vector6d& vi = vel[i];
@@ -36,8 +38,10 @@ void forwardPass(const Model& model, Data& data, const Eigen::VectorXd& q,
         Sqd = Eigen::Map<const Vector6d>(vj);
         vi = Sqd;  // the universe does not move
       } else {
-        if (isPrismatic(b.jointType)) Sqd << b.axis * vj[0], Eigen::Vector3d::Zero();
-        else Sqd << Eigen::Vector3d::Zero(), b.axis * vj[0];
+        if (isPrismatic(b.jointType))
+          Sqd << b.axis * vj[0], Eigen::Vector3d::Zero();
+        else
+          Sqd << Eigen::Vector3d::Zero(), b.axis * vj[0];
         vi = b.parent == 0 ? Sqd : Vector6d(liMi[i].actInvMotion(vel[p]) + Sqd);
       }
       if constexpr (Order >= 2) {
@@ -47,8 +51,10 @@ void forwardPass(const Model& model, Data& data, const Eigen::VectorXd& q,
           ai = Eigen::Map<const Vector6d>(aj);
         } else {
           Vector6d Sqdd;
-          if (isPrismatic(b.jointType)) Sqdd << b.axis * aj[0], Eigen::Vector3d::Zero();
-          else Sqdd << Eigen::Vector3d::Zero(), b.axis * aj[0];
+          if (isPrismatic(b.jointType))
+            Sqdd << b.axis * aj[0], Eigen::Vector3d::Zero();
+          else
+            Sqdd << Eigen::Vector3d::Zero(), b.axis * aj[0];
           ai = b.parent == 0 ? Sqdd : Vector6d(liMi[i].actInvMotion(acc[p]) + Sqdd);
           ai += crossMotion(vi, Sqd);
         }
@@ -98,7 +104,8 @@ const SE3& updateFramePlacement(const Model& model, Data& data, int frame) {
   auto& oMf = DataAccess::oMf(data);
   const Frame& fr = model.frame(frame);
   if (fr.body != 0)
-    oMf[static_cast<std::size_t>(frame)] = DataAccess::oMi(data)[static_cast<std::size_t>(fr.body)] * fr.placement;
+    oMf[static_cast<std::size_t>(frame)] =
+        DataAccess::oMi(data)[static_cast<std::size_t>(fr.body)] * fr.placement;
   return oMf[static_cast<std::size_t>(frame)];
 }
 

@@ -54,8 +54,8 @@ int Model::jointId(std::string_view joint) const {
   if (auto j = findJoint(joint)) return *j;
   std::vector<std::string> names;
   for (std::size_t i = 1; i < bodies_.size(); ++i) names.push_back(bodies_[i].jointName);
-  throw ModelError(fmt::format("model '{}': no joint named '{}' (joints: {})", name_, joint,
-                               joinNames(names)));
+  throw ModelError(
+      fmt::format("model '{}': no joint named '{}' (joints: {})", name_, joint, joinNames(names)));
 }
 
 std::optional<int> Model::findFrame(std::string_view name) const {
@@ -68,8 +68,8 @@ int Model::frameId(std::string_view name) const {
   if (auto f = findFrame(name)) return *f;
   std::vector<std::string> names;
   for (const Frame& f : frames_) names.push_back(f.name);
-  throw ModelError(fmt::format("model '{}': no link or surface named '{}' (known: {})", name_,
-                               name, joinNames(names)));
+  throw ModelError(fmt::format("model '{}': no link or surface named '{}' (known: {})", name_, name,
+                               joinNames(names)));
 }
 
 std::optional<int> Model::findSurface(std::string_view name) const {
@@ -91,8 +91,8 @@ Eigen::VectorXd Model::postureConfiguration(std::string_view posture) const {
   if (it == postures_.end()) {
     std::vector<std::string> names;
     for (const auto& [n, _] : postures_) names.push_back(n);
-    throw ModelError(fmt::format("model '{}': no posture named '{}' (postures: {})", name_,
-                                 posture, names.empty() ? "none" : joinNames(names)));
+    throw ModelError(fmt::format("model '{}': no posture named '{}' (postures: {})", name_, posture,
+                                 names.empty() ? "none" : joinNames(names)));
   }
   Eigen::VectorXd q = neutral_;
   for (const auto& [joint, value] : it->second) q[body(jointId(joint)).idxQ] = value;
@@ -150,11 +150,13 @@ void Model::finalize() {
   for (std::size_t i = 0; i < bodies_.size(); ++i) totalMass_ += bodies_[i].inertia.mass();
   for (std::size_t i = 1; i < bodies_.size(); ++i) {
     const Body& b = bodies_[i];
-    for (int k = 0; k < b.nv; ++k) dofBody_[static_cast<std::size_t>(b.idxV + k)] = static_cast<int>(i);
+    for (int k = 0; k < b.nv; ++k)
+      dofBody_[static_cast<std::size_t>(b.idxV + k)] = static_cast<int>(i);
     if (b.jointType == JointType::FreeFlyer) {
       static const char* names[] = {"vx", "vy", "vz", "wx", "wy", "wz"};
       for (int k = 0; k < 6; ++k)
-        dofNames_[static_cast<std::size_t>(b.idxV + k)] = fmt::format("{}.{}", b.jointName, names[k]);
+        dofNames_[static_cast<std::size_t>(b.idxV + k)] =
+            fmt::format("{}.{}", b.jointName, names[k]);
       neutral_.segment<4>(b.idxQ + 3) << 0, 0, 0, 1;
     } else {
       dofNames_[static_cast<std::size_t>(b.idxV)] = b.jointName;
@@ -165,7 +167,9 @@ void Model::finalize() {
   }
 }
 
-ModelBuilder::ModelBuilder(std::string name) { model_.name_ = std::move(name); }
+ModelBuilder::ModelBuilder(std::string name) {
+  model_.name_ = std::move(name);
+}
 
 ModelBuilder& ModelBuilder::setRoot(const std::string& link, const Inertia& inertia,
                                     bool floating) {
@@ -210,7 +214,8 @@ ModelBuilder& ModelBuilder::addLink(const std::string& link, const std::string& 
                                     const JointSpec& joint, const Inertia& inertia) {
   if (!hasRoot_) throw ModelError(fmt::format("model '{}': addLink before setRoot", model_.name_));
   auto parentFrame = model_.findFrame(parentLink);
-  if (!parentFrame || model_.frames_[static_cast<std::size_t>(*parentFrame)].kind != FrameKind::Link)
+  if (!parentFrame ||
+      model_.frames_[static_cast<std::size_t>(*parentFrame)].kind != FrameKind::Link)
     throw ModelError(fmt::format("model '{}': joint '{}': parent link '{}' does not exist",
                                  model_.name_, joint.name, parentLink));
   if (hasLink(link))
@@ -228,8 +233,8 @@ ModelBuilder& ModelBuilder::addLink(const std::string& link, const std::string& 
   } else {
     double n = joint.axis.norm();
     if (!(n > 1e-9))
-      throw ModelError(fmt::format("model '{}': joint '{}': axis has zero length", model_.name_,
-                                   joint.name));
+      throw ModelError(
+          fmt::format("model '{}': joint '{}': axis has zero length", model_.name_, joint.name));
     Body b;
     b.name = link;
     b.jointName = joint.name;
@@ -255,8 +260,10 @@ ModelBuilder& ModelBuilder::addSurface(Surface s, const SE3& placement) {
     throw ModelError(fmt::format("model '{}': surface '{}': unknown link '{}' (links: {})",
                                  model_.name_, s.name, s.link, joinNames(linkNames())));
   if (model_.findFrame(s.name))
-    throw ModelError(fmt::format("model '{}': surface '{}': name already used by a link or "
-                                 "surface", model_.name_, s.name));
+    throw ModelError(
+        fmt::format("model '{}': surface '{}': name already used by a link or "
+                    "surface",
+                    model_.name_, s.name));
   const Frame& parent = model_.frames_[static_cast<std::size_t>(*lf)];
   Frame f;
   f.name = s.name;
@@ -276,7 +283,8 @@ ModelBuilder& ModelBuilder::addSurface(Surface s, const SE3& placement) {
 
 ModelBuilder& ModelBuilder::addVisual(Geometry g) {
   auto lf = model_.findFrame(g.link);
-  if (!lf) throw ModelError(fmt::format("model '{}': visual on unknown link '{}'", model_.name_, g.link));
+  if (!lf)
+    throw ModelError(fmt::format("model '{}': visual on unknown link '{}'", model_.name_, g.link));
   g.frame = *lf;
   model_.visuals_.push_back(std::move(g));
   return *this;
@@ -285,7 +293,8 @@ ModelBuilder& ModelBuilder::addVisual(Geometry g) {
 ModelBuilder& ModelBuilder::addCollision(Geometry g) {
   auto lf = model_.findFrame(g.link);
   if (!lf)
-    throw ModelError(fmt::format("model '{}': collision on unknown link '{}'", model_.name_, g.link));
+    throw ModelError(
+        fmt::format("model '{}': collision on unknown link '{}'", model_.name_, g.link));
   g.frame = *lf;
   model_.collisions_.push_back(std::move(g));
   return *this;

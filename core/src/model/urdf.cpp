@@ -72,9 +72,11 @@ XmlIndex checkXml(const fs::path& file, const std::string& text) {
                                  doc.ErrorCol(), doc.ErrorDesc()));
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot)
-    throw ModelError(fmt::format("{}: not a URDF: the root element must be <robot>", file.string()));
+    throw ModelError(
+        fmt::format("{}: not a URDF: the root element must be <robot>", file.string()));
   XmlIndex idx;
-  for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
+  for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
+       e = e->NextSiblingElement("link"))
     idx.linkRow[attr(e, "name")] = e->Row();
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
        e = e->NextSiblingElement("joint")) {
@@ -85,7 +87,8 @@ XmlIndex checkXml(const fs::path& file, const std::string& text) {
       if (!lim)
         throw ModelError(fmt::format(
             "{}:{}: joint '{}': a {} joint needs a <limit> element (lower, upper, effort, "
-            "velocity)", file.string(), e->Row(), name, type));
+            "velocity)",
+            file.string(), e->Row(), name, type));
       for (const char* key : {"effort", "velocity"})
         if (!lim->Attribute(key))
           throw ModelError(fmt::format("{}:{}: joint '{}': <limit> lacks the '{}' attribute",
@@ -93,7 +96,8 @@ XmlIndex checkXml(const fs::path& file, const std::string& text) {
     } else if (type == "floating" || type == "planar") {
       throw ModelError(fmt::format(
           "{}:{}: joint '{}': '{}' joints are not supported (the loader chooses the floating "
-          "base itself; remove the joint)", file.string(), e->Row(), name, type));
+          "base itself; remove the joint)",
+          file.string(), e->Row(), name, type));
     }
   }
   return idx;
@@ -126,11 +130,13 @@ Inertia toInertia(const fs::path& file, const XmlIndex& idx, const urdf::Link& l
   if (ev[0] < -tol)
     throw ModelError(fmt::format(
         "{}: link '{}': inertia is not positive semi-definite (principal moments {:.6g}, {:.6g}, "
-        "{:.6g})", loc, link.name, ev[0], ev[1], ev[2]));
+        "{:.6g})",
+        loc, link.name, ev[0], ev[1], ev[2]));
   if (ev[0] + ev[1] < ev[2] - tol)
     throw ModelError(fmt::format(
         "{}: link '{}': inertia violates the triangle inequality (principal moments {:.6g} + "
-        "{:.6g} < {:.6g}); no rigid body has such an inertia", loc, link.name, ev[0], ev[1], ev[2]));
+        "{:.6g} < {:.6g}); no rigid body has such an inertia",
+        loc, link.name, ev[0], ev[1], ev[2]));
   const SE3 o = toSE3(in.origin);
   return Inertia(in.mass, o.translation(), o.rotation() * I * o.rotation().transpose());
 }
@@ -230,10 +236,18 @@ JointSpec toJointSpec(const urdf::Joint& j) {
   s.origin = toSE3(j.parent_to_joint_origin_transform);
   s.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z);
   switch (j.type) {
-    case urdf::Joint::REVOLUTE: s.kind = JointKind::Revolute; break;
-    case urdf::Joint::CONTINUOUS: s.kind = JointKind::Continuous; break;
-    case urdf::Joint::PRISMATIC: s.kind = JointKind::Prismatic; break;
-    default: s.kind = JointKind::Fixed; break;
+    case urdf::Joint::REVOLUTE:
+      s.kind = JointKind::Revolute;
+      break;
+    case urdf::Joint::CONTINUOUS:
+      s.kind = JointKind::Continuous;
+      break;
+    case urdf::Joint::PRISMATIC:
+      s.kind = JointKind::Prismatic;
+      break;
+    default:
+      s.kind = JointKind::Fixed;
+      break;
   }
   if (j.limits) {
     if (s.kind != JointKind::Continuous) {
@@ -305,8 +319,9 @@ Model loadUrdf(const fs::path& file, const UrdfOptions& options) {
     urdfModel = urdf::parseURDF(text);
     console_bridge::restorePreviousOutputHandler();
     if (!urdfModel)
-      throw ModelError(fmt::format("{}: invalid URDF: {}", file.string(),
-                                   capture.joined().empty() ? "urdfdom rejected it" : capture.joined()));
+      throw ModelError(
+          fmt::format("{}: invalid URDF: {}", file.string(),
+                      capture.joined().empty() ? "urdfdom rejected it" : capture.joined()));
   }
   urdf::LinkConstSharedPtr root = urdfModel->getRoot();
   if (!root) throw ModelError(fmt::format("{}: URDF has no root link", file.string()));

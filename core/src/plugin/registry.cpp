@@ -77,7 +77,9 @@ void PluginRegistry::addSearchPath(const fs::path& dir) {
     searchPath_.push_back(n);
 }
 
-void PluginRegistry::setSearchPath(std::vector<fs::path> dirs) { searchPath_ = std::move(dirs); }
+void PluginRegistry::setSearchPath(std::vector<fs::path> dirs) {
+  searchPath_ = std::move(dirs);
+}
 
 void PluginRegistry::loadAll() {
   for (const fs::path& dir : searchPath_) {
@@ -110,10 +112,10 @@ void PluginRegistry::load(const std::string& nameOrPath) {
       return;
     }
   }
-  throw PluginError(fmt::format(
-      "plugin '{}': no {} in the plugin search path (searched: {}); add its folder to "
-      "MRQP_PLUGIN_PATH or to plugin_paths: in the configuration",
-      nameOrPath, file, joinPaths(searchPath_)));
+  throw PluginError(
+      fmt::format("plugin '{}': no {} in the plugin search path (searched: {}); add its folder to "
+                  "MRQP_PLUGIN_PATH or to plugin_paths: in the configuration",
+                  nameOrPath, file, joinPaths(searchPath_)));
 }
 
 void PluginRegistry::loadFile(const fs::path& file) {
@@ -123,7 +125,8 @@ void PluginRegistry::loadFile(const fs::path& file) {
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* err = dlerror();
-    throw PluginError(fmt::format("plugin library {}: cannot be loaded: {}", path, err ? err : "unknown error"));
+    throw PluginError(
+        fmt::format("plugin library {}: cannot be loaded: {}", path, err ? err : "unknown error"));
   }
   using EntryFn = const PluginEntry* (*)();
   auto entryFn = reinterpret_cast<EntryFn>(dlsym(handle, MRQP_PLUGIN_ENTRY_SYMBOL));
@@ -131,7 +134,8 @@ void PluginRegistry::loadFile(const fs::path& file) {
     dlclose(handle);
     throw PluginError(fmt::format(
         "plugin library {}: not an mrqp plugin (it does not export '{}'; define it with "
-        "MRQP_PLUGIN(...) from <mrqp/plugin/plugin.hpp>)", path, MRQP_PLUGIN_ENTRY_SYMBOL));
+        "MRQP_PLUGIN(...) from <mrqp/plugin/plugin.hpp>)",
+        path, MRQP_PLUGIN_ENTRY_SYMBOL));
   }
   const PluginEntry* entry = entryFn();
   if (!entry || entry->abiVersion != kPluginAbiVersion) {
@@ -140,8 +144,8 @@ void PluginRegistry::loadFile(const fs::path& file) {
     dlclose(handle);
     throw PluginError(fmt::format(
         "plugin library {}: plugin '{}' was built for plugin ABI version {}, but this mrqp "
-        "uses ABI version {}; rebuild the plugin against this mrqp", path, name, abi,
-        kPluginAbiVersion));
+        "uses ABI version {}; rebuild the plugin against this mrqp",
+        path, name, abi, kPluginAbiVersion));
   }
   registeringLibrary_ = path;
   try {
@@ -160,12 +164,13 @@ void PluginRegistry::add(std::map<std::string, Entry<Factory>>& table, PluginKin
                          TypeInfo info, Factory factory) {
   auto it = table.find(info.name);
   if (it != table.end())
-    throw PluginError(fmt::format("{} type '{}' is registered twice: by {} and by {}",
-                                  toString(kind), info.name, it->second.library,
-                                  registeringLibrary_.empty() ? "the application" : registeringLibrary_));
+    throw PluginError(fmt::format(
+        "{} type '{}' is registered twice: by {} and by {}", toString(kind), info.name,
+        it->second.library, registeringLibrary_.empty() ? "the application" : registeringLibrary_));
   std::string name = info.name;
-  table.emplace(name, Entry<Factory>{std::move(info), std::move(factory),
-                                     registeringLibrary_.empty() ? "(built in)" : registeringLibrary_});
+  table.emplace(name,
+                Entry<Factory>{std::move(info), std::move(factory),
+                               registeringLibrary_.empty() ? "(built in)" : registeringLibrary_});
 }
 
 template <class Factory>
@@ -204,7 +209,7 @@ std::unique_ptr<MocapSource> PluginRegistry::createMocapSource(const ConfigNode&
 }
 
 std::unique_ptr<Task> PluginRegistry::createTask(const ConfigNode& node,
-                                                const ControlContext& context) const {
+                                                 const ControlContext& context) const {
   const auto& e = lookup(tasks_, PluginKind::Task, node);
   auto task = e.factory(node, context);
   if (!task) node.fail(fmt::format("task type '{}' failed to build", e.info.name));
@@ -212,15 +217,15 @@ std::unique_ptr<Task> PluginRegistry::createTask(const ConfigNode& node,
 }
 
 std::unique_ptr<Constraint> PluginRegistry::createConstraint(const ConfigNode& node,
-                                                            const ControlContext& context) const {
+                                                             const ControlContext& context) const {
   const auto& e = lookup(constraints_, PluginKind::Constraint, node);
   auto c = e.factory(node, context);
   if (!c) node.fail(fmt::format("constraint type '{}' failed to build", e.info.name));
   return c;
 }
 
-std::unique_ptr<TelemetrySink> PluginRegistry::createTelemetrySink(const ConfigNode& node,
-                                                                  const TelemetryContext& context) const {
+std::unique_ptr<TelemetrySink> PluginRegistry::createTelemetrySink(
+    const ConfigNode& node, const TelemetryContext& context) const {
   const auto& e = lookup(sinks_, PluginKind::TelemetrySink, node);
   auto sink = e.factory(node, context);
   if (!sink) node.fail(fmt::format("telemetry sink type '{}' failed to build", e.info.name));
@@ -263,7 +268,8 @@ std::vector<RegisteredType> PluginRegistry::types() const {
   std::vector<RegisteredType> out;
   for (const auto& [n, e] : solvers_) out.push_back({PluginKind::Solver, e.info, e.library});
   for (const auto& [n, e] : tasks_) out.push_back({PluginKind::Task, e.info, e.library});
-  for (const auto& [n, e] : constraints_) out.push_back({PluginKind::Constraint, e.info, e.library});
+  for (const auto& [n, e] : constraints_)
+    out.push_back({PluginKind::Constraint, e.info, e.library});
   for (const auto& [n, e] : mocapSources_)
     out.push_back({PluginKind::MocapSource, e.info, e.library});
   for (const auto& [n, e] : sinks_) out.push_back({PluginKind::TelemetrySink, e.info, e.library});

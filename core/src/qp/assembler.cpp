@@ -15,8 +15,10 @@ std::string QpDescription::describe(const QpRowRef& row) const {
     case QpRowRef::Kind::Equality:
       return i < equalities.size() ? equalities[i] : fmt::format("equality row {}", row.index);
     case QpRowRef::Kind::Inequality:
-      return fmt::format("{} {}", i < inequalities.size() ? inequalities[i] : fmt::format("inequality row {}", row.index),
-                         row.upper ? "upper" : "lower");
+      return fmt::format(
+          "{} {}",
+          i < inequalities.size() ? inequalities[i] : fmt::format("inequality row {}", row.index),
+          row.upper ? "upper" : "lower");
     case QpRowRef::Kind::Bound: {
       const auto& owners = row.upper ? upperBounds : lowerBounds;
       const std::string var = i < variables.size() ? variables[i] : fmt::format("x[{}]", row.index);
@@ -39,12 +41,14 @@ void QpAssembler::layoutChanged(const VariableLayout& layout, const std::vector<
   int me = 0, mi = 0;
   for (const Constraint* c : constraints)
     for (const ConstraintRows& s : c->rowSets()) {
-      if (s.type() == ConstraintRows::Type::Equality) me += s.numRows();
-      else if (s.type() == ConstraintRows::Type::Inequality) mi += s.numRows();
+      if (s.type() == ConstraintRows::Type::Equality)
+        me += s.numRows();
+      else if (s.type() == ConstraintRows::Type::Inequality)
+        mi += s.numRows();
       else if (s.numRows() != layout.block(s.boundsBlock()).size)
-        throw Error(fmt::format("constraint '{}': bounds rows ({}) differ from the size of block '{}' ({})",
-                                c->name(), s.numRows(), layout.block(s.boundsBlock()).name,
-                                layout.block(s.boundsBlock()).size));
+        throw Error(fmt::format(
+            "constraint '{}': bounds rows ({}) differ from the size of block '{}' ({})", c->name(),
+            s.numRows(), layout.block(s.boundsBlock()).name, layout.block(s.boundsBlock()).size));
     }
   qp_.resize(n, me, mi);
   description_ = QpDescription();
@@ -55,9 +59,11 @@ void QpAssembler::layoutChanged(const VariableLayout& layout, const std::vector<
   for (const Constraint* c : constraints)
     for (const ConstraintRows& s : c->rowSets()) {
       if (s.type() == ConstraintRows::Type::Equality)
-        for (const auto& r : s.rowNames()) description_.equalities.push_back(r.empty() ? c->name() : r);
+        for (const auto& r : s.rowNames())
+          description_.equalities.push_back(r.empty() ? c->name() : r);
       else if (s.type() == ConstraintRows::Type::Inequality)
-        for (const auto& r : s.rowNames()) description_.inequalities.push_back(r.empty() ? c->name() : r);
+        for (const auto& r : s.rowNames())
+          description_.inequalities.push_back(r.empty() ? c->name() : r);
       else {
         const VariableBlock& b = layout.block(s.boundsBlock());
         for (int k = 0; k < b.size; ++k) {
@@ -71,7 +77,8 @@ void QpAssembler::layoutChanged(const VariableLayout& layout, const std::vector<
   weightedResidual_.clear();
   for (const Task* t : tasks) {
     int cols = 0;
-    for (int i = 0; i < t->rows().numBlocks(); ++i) cols = std::max(cols, layout.block(t->rows().layoutBlock(i)).size);
+    for (int i = 0; i < t->rows().numBlocks(); ++i)
+      cols = std::max(cols, layout.block(t->rows().layoutBlock(i)).size);
     weightedJ_.emplace_back(Eigen::MatrixXd::Zero(t->rows().dimension(), cols));
     weightedResidual_.emplace_back(Eigen::VectorXd::Zero(t->rows().dimension()));
   }
@@ -83,8 +90,9 @@ void QpAssembler::assemble(const std::vector<const Task*>& tasks,
   qp_.H.setZero();
   qp_.g.setZero();
   for (const VariableBlock& b : layout.blocks())
-    qp_.H.diagonal().segment(b.offset, b.size).setConstant(
-        b.kind == VariableBlock::Kind::Acceleration ? regAcc_ : regForce_);
+    qp_.H.diagonal()
+        .segment(b.offset, b.size)
+        .setConstant(b.kind == VariableBlock::Kind::Acceleration ? regAcc_ : regForce_);
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     const TaskRows& rows = tasks[t]->rows();
     const double w = tasks[t]->weight();
@@ -112,7 +120,8 @@ void QpAssembler::assemble(const std::vector<const Task*>& tasks,
         const VariableBlock& bj = layout.block(rows.layoutBlock(j));
         // Only the lower triangle: the upper one is mirrored once at the end.
         if (bj.offset > bi.offset) continue;
-        qp_.H.block(bi.offset, bj.offset, bi.size, bj.size).noalias() += WJi.transpose() * rows.jacobian(j);
+        qp_.H.block(bi.offset, bj.offset, bi.size, bj.size).noalias() +=
+            WJi.transpose() * rows.jacobian(j);
       }
     }
   }
@@ -153,12 +162,14 @@ void QpAssembler::assemble(const std::vector<const Task*>& tasks,
     }
 }
 
-double QpAssembler::taskCost(const Task& task, const VariableLayout& layout, const Eigen::VectorXd& x) {
+double QpAssembler::taskCost(const Task& task, const VariableLayout& layout,
+                             const Eigen::VectorXd& x) {
   const TaskRows& rows = task.rows();
   Eigen::VectorXd r = rows.bias() - rows.desired();
   if (rows.isSelection()) {
     const int off = layout.block(rows.selectionBlock()).offset;
-    for (int k = 0; k < rows.dimension(); ++k) r[k] += x[off + rows.selection()[static_cast<std::size_t>(k)]];
+    for (int k = 0; k < rows.dimension(); ++k)
+      r[k] += x[off + rows.selection()[static_cast<std::size_t>(k)]];
   } else {
     for (int i = 0; i < rows.numBlocks(); ++i) {
       const VariableBlock& b = layout.block(rows.layoutBlock(i));

@@ -18,7 +18,8 @@ void ConstraintRows::reset(Type type, int rows, int boundsBlock) {
 
 int ConstraintRows::addBlock(const VariableLayout& layout, int layoutBlock) {
   assert(type_ != Type::Bounds);
-  blocks_.push_back({layoutBlock, Eigen::MatrixXd::Zero(numRows(), layout.block(layoutBlock).size)});
+  blocks_.push_back(
+      {layoutBlock, Eigen::MatrixXd::Zero(numRows(), layout.block(layoutBlock).size)});
   return static_cast<int>(blocks_.size()) - 1;
 }
 

@@ -55,10 +55,12 @@ struct Reader {
     if (!a.is_array() || static_cast<Eigen::Index>(a.size()) != size)
       fail(key, fmt::format("expected an array of {} numbers", size));
     Eigen::VectorXd v(size);
-    for (Eigen::Index i = 0; i < size; ++i) v[i] = num(a[static_cast<std::size_t>(i)], fmt::format("{}[{}]", key, i));
+    for (Eigen::Index i = 0; i < size; ++i)
+      v[i] = num(a[static_cast<std::size_t>(i)], fmt::format("{}[{}]", key, i));
     return v;
   }
-  Eigen::MatrixXd mat(const json& j, const std::string& key, Eigen::Index rows, Eigen::Index cols) const {
+  Eigen::MatrixXd mat(const json& j, const std::string& key, Eigen::Index rows,
+                      Eigen::Index cols) const {
     const json& a = at(j, key);
     if (!a.is_array() || static_cast<Eigen::Index>(a.size()) != rows)
       fail(key, fmt::format("expected {} rows", rows));
@@ -83,8 +85,8 @@ struct Reader {
 };
 
 QpStatus statusFromString(const Reader& r, const std::string& s) {
-  for (QpStatus st : {QpStatus::Optimal, QpStatus::Infeasible, QpStatus::MaxIterations, QpStatus::NotConvex,
-                      QpStatus::NumericalFailure, QpStatus::InvalidInput})
+  for (QpStatus st : {QpStatus::Optimal, QpStatus::Infeasible, QpStatus::MaxIterations,
+                      QpStatus::NotConvex, QpStatus::NumericalFailure, QpStatus::InvalidInput})
     if (s == toString(st)) return st;
   r.fail("solution.status", fmt::format("unknown status '{}'", s));
 }
@@ -117,8 +119,9 @@ void writeQpFile(const std::filesystem::path& path, const QpFile& f) {
   if (f.solution) {
     const QpSolution& s = *f.solution;
     j["solution"] = {{"status", toString(s.status)}, {"objective", number(s.objective)},
-                     {"iterations", s.iterations}, {"x", vector(s.x)}, {"y_eq", vector(s.yEq)},
-                     {"y_ineq", vector(s.yIneq)}, {"y_bound", vector(s.yBound)}};
+                     {"iterations", s.iterations},   {"x", vector(s.x)},
+                     {"y_eq", vector(s.yEq)},        {"y_ineq", vector(s.yIneq)},
+                     {"y_bound", vector(s.yBound)}};
   }
   std::ofstream out(path);
   if (!out) throw DataError(fmt::format("{}: cannot write the QP file", path.string()));
@@ -138,9 +141,11 @@ QpFile readQpFile(const std::filesystem::path& path) {
   }
   Reader r{file};
   if (!j.is_object() || j.value("format", "") != "mrqp-qp")
-    throw DataError(fmt::format("{}: not an mrqp QP file (expected \"format\": \"mrqp-qp\")", file));
+    throw DataError(
+        fmt::format("{}: not an mrqp QP file (expected \"format\": \"mrqp-qp\")", file));
   if (j.value("version", 0) != 1)
-    r.fail("version", fmt::format("unsupported version {} (this mrqp reads version 1)", j.value("version", 0)));
+    r.fail("version", fmt::format("unsupported version {} (this mrqp reads version 1)",
+                                  j.value("version", 0)));
   auto size = [&](const char* key) {
     const json& v = r.at(j, key);
     if (!v.is_number_integer() || v.get<long>() < 0) r.fail(key, "expected a non-negative integer");

@@ -19,12 +19,18 @@ void QpProblem::resize(Eigen::Index n, Eigen::Index me, Eigen::Index mi) {
 
 const char* toString(QpStatus status) {
   switch (status) {
-    case QpStatus::Optimal: return "optimal";
-    case QpStatus::Infeasible: return "infeasible";
-    case QpStatus::MaxIterations: return "max-iterations";
-    case QpStatus::NotConvex: return "not-convex";
-    case QpStatus::NumericalFailure: return "numerical-failure";
-    case QpStatus::InvalidInput: return "invalid-input";
+    case QpStatus::Optimal:
+      return "optimal";
+    case QpStatus::Infeasible:
+      return "infeasible";
+    case QpStatus::MaxIterations:
+      return "max-iterations";
+    case QpStatus::NotConvex:
+      return "not-convex";
+    case QpStatus::NumericalFailure:
+      return "numerical-failure";
+    case QpStatus::InvalidInput:
+      return "invalid-input";
   }
   return "unknown";
 }
@@ -40,11 +46,15 @@ void sideResiduals(double v, double lo, double hi, double y, double scale, KktRe
   double viol = std::max({0.0, lo - v, v - hi});
   r.primalInequality = std::max(r.primalInequality, viol / scale);
   if (y > 0) {
-    if (hi == kInf) r.dualSign = std::max(r.dualSign, y);
-    else r.complementarity = std::max(r.complementarity, y * std::abs(hi - v) / scale);
+    if (hi == kInf)
+      r.dualSign = std::max(r.dualSign, y);
+    else
+      r.complementarity = std::max(r.complementarity, y * std::abs(hi - v) / scale);
   } else if (y < 0) {
-    if (lo == -kInf) r.dualSign = std::max(r.dualSign, -y);
-    else r.complementarity = std::max(r.complementarity, -y * std::abs(v - lo) / scale);
+    if (lo == -kInf)
+      r.dualSign = std::max(r.dualSign, -y);
+    else
+      r.complementarity = std::max(r.complementarity, -y * std::abs(v - lo) / scale);
   }
 }
 

@@ -19,11 +19,13 @@ void TaskRows::reset(int dimension) {
 
 int TaskRows::addBlock(const VariableLayout& layout, int layoutBlock) {
   assert(selection_.empty());
-  blocks_.push_back({layoutBlock, Eigen::MatrixXd::Zero(dimension(), layout.block(layoutBlock).size)});
+  blocks_.push_back(
+      {layoutBlock, Eigen::MatrixXd::Zero(dimension(), layout.block(layoutBlock).size)});
   return static_cast<int>(blocks_.size()) - 1;
 }
 
-void TaskRows::setSelection(const VariableLayout& layout, int layoutBlock, std::vector<int> columns) {
+void TaskRows::setSelection(const VariableLayout& layout, int layoutBlock,
+                            std::vector<int> columns) {
   assert(blocks_.empty() && static_cast<int>(columns.size()) == dimension());
   (void)layout;
   selectionBlock_ = layoutBlock;

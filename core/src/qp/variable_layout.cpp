@@ -44,7 +44,8 @@ std::string VariableLayout::columnName(int col) const {
   for (const VariableBlock& b : blocks_)
     if (col >= b.offset && col < b.offset + b.size) {
       const std::string& c = b.columnNames[static_cast<std::size_t>(col - b.offset)];
-      return c.empty() ? fmt::format("{}[{}]", b.name, col - b.offset) : fmt::format("{}.{}", b.name, c);
+      return c.empty() ? fmt::format("{}[{}]", b.name, col - b.offset)
+                       : fmt::format("{}.{}", b.name, c);
     }
   return fmt::format("x[{}]", col);
 }

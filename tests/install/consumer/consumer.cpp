@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
         mrqp::ConfigNode::loadString(std::string("type: ") + type + "\n", "consumer"));
     mrqp::QpSolution s;
     solver->solve(qp, s);
-    if (s.status != mrqp::QpStatus::Optimal || std::abs(s.x[0] + 1) > 1e-12 || std::abs(s.x[1] - 2) > 1e-12) {
+    if (s.status != mrqp::QpStatus::Optimal || std::abs(s.x[0] + 1) > 1e-12 ||
+        std::abs(s.x[1] - 2) > 1e-12) {
       std::cerr << type << ": wrong solution\n";
       return 1;
     }

@@ -39,7 +39,7 @@ struct Contact {
   /// A's surface frame in the frame of the B body it touches, latched when the contact was
   /// made: the no-slip constraint holds it there.
   SE3 anchor;
-  int bodyB = 0;                ///< B's body carrying surfaceB.
+  int bodyB = 0;                               ///< B's body carrying surfaceB.
   ContactKind kind = ContactKind::Unilateral;  ///< Resolved: Unilateral or Grasp.
   int points = 0;
   int numPoints() const { return points; }
@@ -50,15 +50,15 @@ struct Contact {
 
 /// Per-tick kinematics of one contact (world axes, at the origin of A's surface frame).
 struct ContactKinematics {
-  SE3 frameA;                       ///< A's surface frame in the world.
-  Matrix6Xd JA, JB;                 ///< Point Jacobians of A and of B's body (6 × nv).
-  Vector6d biasA, biasB;            ///< Jdot qdot of those points.
-  Vector6d velocityA, velocityB;    ///< Their twists.
-  Vector6d drift;                   ///< log of A's frame relative to the anchor (pose error).
+  SE3 frameA;                     ///< A's surface frame in the world.
+  Matrix6Xd JA, JB;               ///< Point Jacobians of A and of B's body (6 × nv).
+  Vector6d biasA, biasB;          ///< Jdot qdot of those points.
+  Vector6d velocityA, velocityB;  ///< Their twists.
+  Vector6d drift;                 ///< log of A's frame relative to the anchor (pose error).
   Eigen::Matrix<double, 6, Eigen::Dynamic> Gw;  ///< Wrench on A per unit generator weight.
-  Matrix3Xd points;                 ///< Contact points in the world.
-  Matrix3Xd generators;             ///< Unit force direction of each generator.
-  Eigen::MatrixXd JAtG, JBtG;       ///< J_Aᵀ Gw and J_Bᵀ Gw (nv × generators).
+  Matrix3Xd points;                             ///< Contact points in the world.
+  Matrix3Xd generators;                         ///< Unit force direction of each generator.
+  Eigen::MatrixXd JAtG, JBtG;                   ///< J_Aᵀ Gw and J_Bᵀ Gw (nv × generators).
 };
 
 }  // namespace mrqp

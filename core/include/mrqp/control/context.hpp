@@ -23,13 +23,16 @@ struct ControlContext {
 int configEntity(const ConfigNode& node, const World& world, std::string_view key = "entity");
 /// Reads a frame (link or surface) name of entity `entity` at `key`; ConfigError listing the
 /// known frames when unknown.
-int configFrame(const ConfigNode& node, const World& world, int entity, std::string_view key = "frame");
+int configFrame(const ConfigNode& node, const World& world, int entity,
+                std::string_view key = "frame");
 /// Reads a surface name of `entity` at `key`; ConfigError listing the surfaces when unknown.
-int configSurface(const ConfigNode& node, const World& world, int entity, std::string_view key = "surface");
+int configSurface(const ConfigNode& node, const World& world, int entity,
+                  std::string_view key = "surface");
 /// Reads `name` (default: the type name) of a task or constraint.
 std::string configName(const ConfigNode& node, const std::string& typeName);
 /// Reads the parameters every task has (`weight`, `stiffness`, both non-negative) into it.
-void configureTask(const ConfigNode& node, Task& task, double defaultWeight, double defaultStiffness);
+void configureTask(const ConfigNode& node, Task& task, double defaultWeight,
+                   double defaultStiffness);
 /// ParamInfo of the parameters every task has, for TypeInfo lists.
 std::vector<ParamInfo> commonTaskParams(double defaultWeight, double defaultStiffness);
 

@@ -25,7 +25,7 @@ const char* toString(EntityKind kind);
 
 /// A passive joint spring and damper: tau = −stiffness (q − rest) − damping qdot.
 struct JointSpring {
-  int dof = 0;          ///< Velocity index in the entity's model.
+  int dof = 0;  ///< Velocity index in the entity's model.
   double stiffness = 0;
   double damping = 0;
   double rest = 0;

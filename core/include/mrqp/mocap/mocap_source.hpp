@@ -28,13 +28,13 @@ inline double streamTime(const MocapInfo& info, double sourceTime) {
 
 /// What a live stream did so far (file sources report only `delivered`).
 struct MocapStreamStats {
-  long received = 0;     ///< Frames that arrived.
-  long delivered = 0;    ///< Frames handed to the consumer, in order.
-  long duplicates = 0;   ///< Repeated frame indices, dropped.
-  long reordered = 0;    ///< Frames that arrived out of order and were put back in order.
-  long late = 0;         ///< Frames older than one already delivered, dropped.
-  long missing = 0;      ///< Frame indices never received (gaps).
-  long malformed = 0;    ///< Truncated, foreign (wrong fingerprint) or NaN messages, dropped.
+  long received = 0;    ///< Frames that arrived.
+  long delivered = 0;   ///< Frames handed to the consumer, in order.
+  long duplicates = 0;  ///< Repeated frame indices, dropped.
+  long reordered = 0;   ///< Frames that arrived out of order and were put back in order.
+  long late = 0;        ///< Frames older than one already delivered, dropped.
+  long missing = 0;     ///< Frame indices never received (gaps).
+  long malformed = 0;   ///< Truncated, foreign (wrong fingerprint) or NaN messages, dropped.
 };
 
 /// A stream of human motion frames. File sources are finite; live sources may block.

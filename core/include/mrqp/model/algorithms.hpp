@@ -63,7 +63,8 @@ void pointJacobian(const Model& model, const Data& data, int body, const Eigen::
 Vector6d pointClassicalAcceleration(const Model& model, const Data& data, int body,
                                     const Eigen::Vector3d& point);
 /// Twist (world axes) of the material point of body `body` at world position `point`.
-Vector6d pointVelocity(const Model& model, const Data& data, int body, const Eigen::Vector3d& point);
+Vector6d pointVelocity(const Model& model, const Data& data, int body,
+                       const Eigen::Vector3d& point);
 
 /// Joint-space inertia matrix M(q) by the composite-rigid-body algorithm (full, symmetric).
 const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::VectorXd& q);
@@ -71,8 +72,8 @@ const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::VectorX
 const Eigen::VectorXd& rnea(const Model& model, Data& data, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& v, const Eigen::VectorXd& a);
 /// N(q, v): Coriolis, centrifugal and gravity torques.
-const Eigen::VectorXd& nonLinearEffects(const Model& model, Data& data,
-                                        const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+const Eigen::VectorXd& nonLinearEffects(const Model& model, Data& data, const Eigen::VectorXd& q,
+                                        const Eigen::VectorXd& v);
 /// Gravity torques G(q).
 const Eigen::VectorXd& computeGeneralizedGravity(const Model& model, Data& data,
                                                  const Eigen::VectorXd& q);

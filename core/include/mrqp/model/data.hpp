@@ -62,10 +62,10 @@ class Data {
   friend struct detail::DataAccess;
 
   std::vector<SE3> liMi_, oMi_, oMf_;
-  std::vector<Vector6d> v_, a_, ag_, f_;   // ag_: acceleration with gravity (RNEA)
+  std::vector<Vector6d> v_, a_, ag_, f_;  // ag_: acceleration with gravity (RNEA)
   std::vector<double> subtreeMass_;
-  std::vector<Eigen::Vector3d> subtreeMc_;   // mass-weighted subtree CoM in world frame
-  std::vector<double> worldMass_;            // for world-frame CRBA: m, m c, I about origin
+  std::vector<Eigen::Vector3d> subtreeMc_;  // mass-weighted subtree CoM in world frame
+  std::vector<double> worldMass_;           // for world-frame CRBA: m, m c, I about origin
   std::vector<Eigen::Vector3d> worldH_;
   std::vector<Eigen::Matrix3d> worldI_;
   Matrix6Xd J_;

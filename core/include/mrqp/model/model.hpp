@@ -25,7 +25,7 @@ enum class JointType : std::uint8_t {
   RevoluteX,
   RevoluteY,
   RevoluteZ,
-  Revolute,   ///< About an arbitrary unit axis.
+  Revolute,  ///< About an arbitrary unit axis.
   PrismaticX,
   PrismaticY,
   PrismaticZ,
@@ -39,24 +39,24 @@ inline bool isRevolute(JointType t) {
 }
 /// Whether a joint type translates (prismatic family).
 inline bool isPrismatic(JointType t) {
-  return t == JointType::PrismaticX || t == JointType::PrismaticY ||
-         t == JointType::PrismaticZ || t == JointType::Prismatic;
+  return t == JointType::PrismaticX || t == JointType::PrismaticY || t == JointType::PrismaticZ ||
+         t == JointType::Prismatic;
 }
 
 /// A moving body: one joint and every link rigidly attached after it (fixed joints merged).
 struct Body {
-  std::string name;           ///< The link the joint moves (first link of the merged group).
-  std::string jointName;      ///< Joint name ("" for the universe, "root" for a free flyer).
-  int parent = -1;            ///< Parent body index (bodies are ordered parents first).
+  std::string name;       ///< The link the joint moves (first link of the merged group).
+  std::string jointName;  ///< Joint name ("" for the universe, "root" for a free flyer).
+  int parent = -1;        ///< Parent body index (bodies are ordered parents first).
   JointType jointType = JointType::Universe;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< Unit joint axis in the joint frame.
-  SE3 jointPlacement;         ///< Joint frame in the parent body frame at q = 0.
-  int idxQ = 0;               ///< First configuration index.
-  int idxV = 0;               ///< First velocity index.
-  int nq = 0;                 ///< Configuration size of the joint.
-  int nv = 0;                 ///< Velocity size of the joint.
-  bool continuous = false;    ///< A revolute joint without position limits.
-  Inertia inertia;            ///< Inertia of the merged links, in the body frame.
+  SE3 jointPlacement;       ///< Joint frame in the parent body frame at q = 0.
+  int idxQ = 0;             ///< First configuration index.
+  int idxV = 0;             ///< First velocity index.
+  int nq = 0;               ///< Configuration size of the joint.
+  int nv = 0;               ///< Velocity size of the joint.
+  bool continuous = false;  ///< A revolute joint without position limits.
+  Inertia inertia;          ///< Inertia of the merged links, in the body frame.
 };
 
 /// What a frame stands for.
@@ -65,10 +65,10 @@ enum class FrameKind : std::uint8_t { Link, Surface };
 /// A named frame rigidly attached to a body.
 struct Frame {
   std::string name;
-  int body = 0;        ///< Body the frame moves with.
-  SE3 placement;       ///< Frame in the body frame.
+  int body = 0;   ///< Body the frame moves with.
+  SE3 placement;  ///< Frame in the body frame.
   FrameKind kind = FrameKind::Link;
-  std::string link;    ///< The URDF link carrying it (its own name for link frames).
+  std::string link;  ///< The URDF link carrying it (its own name for link frames).
 };
 
 /// A contact surface: a frame whose z axis is the outward normal, and contact points in it.
@@ -76,11 +76,11 @@ struct Surface {
   /// A rectangle in the frame's xy plane, or an explicit point set (grippers).
   enum class Shape : std::uint8_t { Planar, Points };
   std::string name;
-  std::string link;                     ///< URDF link the surface is declared on.
-  int frame = -1;                       ///< Index of the surface's own frame.
+  std::string link;  ///< URDF link the surface is declared on.
+  int frame = -1;    ///< Index of the surface's own frame.
   Shape shape = Shape::Planar;
   Eigen::Vector2d size = Eigen::Vector2d::Zero();  ///< Planar: full length (x) and width (y).
-  std::vector<Eigen::Vector3d> points;  ///< Contact points in the surface frame.
+  std::vector<Eigen::Vector3d> points;             ///< Contact points in the surface frame.
 };
 
 /// Visual or collision geometry attached to a link.
@@ -88,17 +88,17 @@ struct Geometry {
   /// Primitive kind; meshes are loaded by the renderer through assimp.
   enum class Shape : std::uint8_t { Box, Cylinder, Sphere, Mesh };
   Shape shape = Shape::Box;
-  std::string link;            ///< Owning link.
-  int frame = -1;              ///< Frame of that link.
-  SE3 origin;                  ///< Geometry frame in the link frame.
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< Box: full side lengths.
-  double radius = 0;           ///< Cylinder, sphere.
-  double length = 0;           ///< Cylinder (along its z axis).
-  std::string meshUri;         ///< Mesh: the URI as written in the model.
-  std::string meshFile;        ///< Mesh: the resolved file on disk.
+  std::string link;                                 ///< Owning link.
+  int frame = -1;                                   ///< Frame of that link.
+  SE3 origin;                                       ///< Geometry frame in the link frame.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();   ///< Box: full side lengths.
+  double radius = 0;                                ///< Cylinder, sphere.
+  double length = 0;                                ///< Cylinder (along its z axis).
+  std::string meshUri;                              ///< Mesh: the URI as written in the model.
+  std::string meshFile;                             ///< Mesh: the resolved file on disk.
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< Mesh scale.
   Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);  ///< Colour (visuals).
-  bool hasColor = false;       ///< Whether rgba came from the model.
+  bool hasColor = false;  ///< Whether rgba came from the model.
 };
 
 /// An immutable multibody model. Body 0 is the model's fixed world ("universe"); a floating
@@ -159,9 +159,7 @@ class Model {
     return supportDofs_[static_cast<std::size_t>(body)];
   }
   /// Named joint configurations (e.g. "half_sitting"), by joint name.
-  const std::map<std::string, std::map<std::string, double>>& postures() const {
-    return postures_;
-  }
+  const std::map<std::string, std::map<std::string, double>>& postures() const { return postures_; }
 
   /// Total mass of all bodies (the universe's own links included).
   double totalMass() const { return totalMass_; }
@@ -211,12 +209,12 @@ struct JointSpec {
   std::string name;
   JointKind kind = JointKind::Fixed;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  ///< In the joint frame.
-  SE3 origin;                  ///< Joint frame in the parent link frame.
-  double lower = -kInfinity;   ///< Position limits (ignored for continuous and fixed).
+  SE3 origin;                                       ///< Joint frame in the parent link frame.
+  double lower = -kInfinity;  ///< Position limits (ignored for continuous and fixed).
   double upper = kInfinity;
-  double velocity = kInfinity; ///< Velocity limit.
-  double effort = kInfinity;   ///< Effort limit.
-  double damping = 0;          ///< Viscous damping.
+  double velocity = kInfinity;  ///< Velocity limit.
+  double effort = kInfinity;    ///< Effort limit.
+  double damping = 0;           ///< Viscous damping.
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 };
 

@@ -93,9 +93,9 @@ class PluginRegistrar {
 
 /// What `mrqp_plugin_entry` returns.
 struct PluginEntry {
-  int abiVersion;                            ///< Must equal kPluginAbiVersion.
-  const char* name;                          ///< Plugin (library) name, for messages.
-  void (*registerTypes)(PluginRegistrar&);   ///< Registers the plugin's types.
+  int abiVersion;                           ///< Must equal kPluginAbiVersion.
+  const char* name;                         ///< Plugin (library) name, for messages.
+  void (*registerTypes)(PluginRegistrar&);  ///< Registers the plugin's types.
 };
 
 }  // namespace mrqp
@@ -104,12 +104,12 @@ struct PluginEntry {
 #define MRQP_PLUGIN_ENTRY_SYMBOL "mrqp_plugin_entry"
 
 /// Defines the plugin's entry point; the body that follows registers types on `registrar`.
-#define MRQP_PLUGIN(PLUGIN_NAME)                                                          \
-  static void mrqpRegisterPluginTypes(::mrqp::PluginRegistrar& registrar);               \
-  extern "C" __attribute__((visibility("default"))) const ::mrqp::PluginEntry*            \
-  mrqp_plugin_entry() {                                                                   \
-    static const ::mrqp::PluginEntry entry{::mrqp::kPluginAbiVersion, PLUGIN_NAME,        \
-                                           &mrqpRegisterPluginTypes};                     \
-    return &entry;                                                                        \
-  }                                                                                       \
+#define MRQP_PLUGIN(PLUGIN_NAME)                                                   \
+  static void mrqpRegisterPluginTypes(::mrqp::PluginRegistrar& registrar);         \
+  extern "C" __attribute__((visibility("default"))) const ::mrqp::PluginEntry*     \
+  mrqp_plugin_entry() {                                                            \
+    static const ::mrqp::PluginEntry entry{::mrqp::kPluginAbiVersion, PLUGIN_NAME, \
+                                           &mrqpRegisterPluginTypes};              \
+    return &entry;                                                                 \
+  }                                                                                \
   static void mrqpRegisterPluginTypes([[maybe_unused]] ::mrqp::PluginRegistrar& registrar)

@@ -9,15 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "mrqp/plugin/plugin.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/control/telemetry.hpp"
+#include "mrqp/plugin/plugin.hpp"
 // ContactEventDetector: mrqp/mocap/event_detector.hpp (not included here: its scene types
 // would clash with the renderer's in files that include both).
 #include "mrqp/mocap/mocap_source.hpp"
 #include "mrqp/qp/constraint.hpp"
-#include "mrqp/qp/task.hpp"
 #include "mrqp/qp/qp_solver.hpp"
+#include "mrqp/qp/task.hpp"
 
 namespace mrqp {
 
@@ -72,7 +72,8 @@ class PluginRegistry final : public PluginRegistrar {
   /// createSolver, plus the task's own (unknown entity, missing link, bad stiffness...).
   std::unique_ptr<Task> createTask(const ConfigNode& node, const ControlContext& context) const;
   /// Creates the constraint described by `node`; errors as for createTask.
-  std::unique_ptr<Constraint> createConstraint(const ConfigNode& node, const ControlContext& context) const;
+  std::unique_ptr<Constraint> createConstraint(const ConfigNode& node,
+                                               const ControlContext& context) const;
   /// Creates the mocap source described by `node` (`type:` plus parameters); errors as
   /// for createSolver.
   std::unique_ptr<MocapSource> createMocapSource(const ConfigNode& node) const;
@@ -85,7 +86,8 @@ class PluginRegistry final : public PluginRegistrar {
   void addMocapSource(TypeInfo info, MocapSourceFactory factory) override;
   void addTelemetrySink(TypeInfo info, TelemetrySinkFactory factory) override;
   /// Creates the telemetry sink described by `node`; errors as for createSolver.
-  std::unique_ptr<TelemetrySink> createTelemetrySink(const ConfigNode& node, const TelemetryContext& context) const;
+  std::unique_ptr<TelemetrySink> createTelemetrySink(const ConfigNode& node,
+                                                     const TelemetryContext& context) const;
   void addTask(TypeInfo info, TaskFactory factory) override;
   void addConstraint(TypeInfo info, ConstraintFactory factory) override;
 
@@ -98,8 +100,8 @@ class PluginRegistry final : public PluginRegistrar {
   };
   // Looks a type up for `node`, checking its parameter keys; fails naming the known types.
   template <class Factory>
-  const Entry<Factory>& lookup(const std::map<std::string, Entry<Factory>>& table,
-                               PluginKind kind, const ConfigNode& node) const;
+  const Entry<Factory>& lookup(const std::map<std::string, Entry<Factory>>& table, PluginKind kind,
+                               const ConfigNode& node) const;
   template <class Factory>
   void add(std::map<std::string, Entry<Factory>>& table, PluginKind kind, TypeInfo info,
            Factory factory);

@@ -29,7 +29,9 @@ class ConstraintRows {
   int numBlocks() const { return static_cast<int>(blocks_.size()); }
   int layoutBlock(int i) const { return blocks_[static_cast<std::size_t>(i)].layoutBlock; }
   Eigen::MatrixXd& coefficients(int i) { return blocks_[static_cast<std::size_t>(i)].C; }
-  const Eigen::MatrixXd& coefficients(int i) const { return blocks_[static_cast<std::size_t>(i)].C; }
+  const Eigen::MatrixXd& coefficients(int i) const {
+    return blocks_[static_cast<std::size_t>(i)].C;
+  }
   /// The block bounded by a Bounds set.
   int boundsBlock() const { return boundsBlock_; }
   Eigen::VectorXd& lower() { return lower_; }

@@ -62,23 +62,23 @@ struct QpRowRef {
 /// upper side is active and a negative one the lower side (zero when inactive).
 struct QpSolution {
   QpStatus status = QpStatus::InvalidInput;
-  Eigen::VectorXd x;        ///< n primal solution.
-  Eigen::VectorXd yEq;      ///< me multipliers of A x = b.
-  Eigen::VectorXd yIneq;    ///< mi multipliers of l ≤ C x ≤ u.
-  Eigen::VectorXd yBound;   ///< n multipliers of xl ≤ x ≤ xu.
-  double objective = 0.0;   ///< ½ xᵀHx + gᵀx at x.
-  int iterations = 0;       ///< Solver-specific count (active-set changes, ADMM steps).
+  Eigen::VectorXd x;       ///< n primal solution.
+  Eigen::VectorXd yEq;     ///< me multipliers of A x = b.
+  Eigen::VectorXd yIneq;   ///< mi multipliers of l ≤ C x ≤ u.
+  Eigen::VectorXd yBound;  ///< n multipliers of xl ≤ x ≤ xu.
+  double objective = 0.0;  ///< ½ xᵀHx + gᵀx at x.
+  int iterations = 0;      ///< Solver-specific count (active-set changes, ADMM steps).
   /// When Infeasible: a small set of rows that cannot hold together (as found by the solver).
   std::vector<QpRowRef> conflict;
 };
 
 /// Scaled KKT residuals of a solution, used by tests and by solvers to check themselves.
 struct KktResiduals {
-  double stationarity = 0.0;     ///< ‖Hx + g + Aᵀy + Cᵀz + w‖∞ / scale
-  double primalEquality = 0.0;   ///< ‖Ax − b‖∞ / scale
-  double primalInequality = 0.0; ///< worst violation of l ≤ Cx ≤ u and bounds / scale
-  double dualSign = 0.0;         ///< worst multiplier with the wrong sign for its side
-  double complementarity = 0.0;  ///< worst |y_i| · slack of the side it claims
+  double stationarity = 0.0;      ///< ‖Hx + g + Aᵀy + Cᵀz + w‖∞ / scale
+  double primalEquality = 0.0;    ///< ‖Ax − b‖∞ / scale
+  double primalInequality = 0.0;  ///< worst violation of l ≤ Cx ≤ u and bounds / scale
+  double dualSign = 0.0;          ///< worst multiplier with the wrong sign for its side
+  double complementarity = 0.0;   ///< worst |y_i| · slack of the side it claims
   /// Largest of all the above.
   double max() const;
 };

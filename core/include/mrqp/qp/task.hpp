@@ -89,7 +89,8 @@ class Task {
                          const Eigen::VectorXd& acceleration);
   /// Sets a pose target with its twist and acceleration (world axes). Throws Error for
   /// tasks without a pose target.
-  virtual void setTargetPose(const SE3& pose, const Vector6d& velocity, const Vector6d& acceleration);
+  virtual void setTargetPose(const SE3& pose, const Vector6d& velocity,
+                             const Vector6d& acceleration);
 
   const TaskRows& rows() const { return rows_; }
   /// Task-space error g − g_ref and its rate ġ − ġ_ref after the last update.

@@ -13,10 +13,10 @@ struct VariableBlock {
   /// Accelerations of an entity (its nv), or generator weights of a contact's forces.
   enum class Kind { Acceleration, ContactForce };
   Kind kind = Kind::Acceleration;
-  int owner = -1;       ///< Entity index (Acceleration) or contact index (ContactForce).
-  int offset = 0;       ///< First column in x.
-  int size = 0;         ///< Number of columns.
-  std::string name;     ///< e.g. "robot", "LeftFoot/ground".
+  int owner = -1;    ///< Entity index (Acceleration) or contact index (ContactForce).
+  int offset = 0;    ///< First column in x.
+  int size = 0;      ///< Number of columns.
+  std::string name;  ///< e.g. "robot", "LeftFoot/ground".
   std::vector<std::string> columnNames;  ///< One per column, for QP dumps and messages.
 };
 

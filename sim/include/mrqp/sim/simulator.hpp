@@ -28,28 +28,29 @@ struct SimEntityOptions {
   Eigen::VectorXd kp, kd;
   /// Passive joint spring stiffness, damping and rest position (size: joints; empty = none).
   Eigen::VectorXd springStiffness, springDamping, springRest;
-  double friction = 0.8;     ///< Coulomb friction of this entity's colliders.
-  bool isStatic = false;     ///< Fixed in the world and never moves (table, ground).
+  double friction = 0.8;  ///< Coulomb friction of this entity's colliders.
+  bool isStatic = false;  ///< Fixed in the world and never moves (table, ground).
 };
 
 /// Options of a simulator.
 struct SimOptions {
-  double timeStep = 1e-3;                  ///< Physics step (s).
+  double timeStep = 1e-3;  ///< Physics step (s).
   Eigen::Vector3d gravity{0, 0, -9.81};
-  bool ground = true;                      ///< An infinite static plane z = 0.
+  bool ground = true;  ///< An infinite static plane z = 0.
   double groundFriction = 0.8;
-  int solverIterations = 50;               ///< Constraint solver iterations per step.
+  int solverIterations = 50;  ///< Constraint solver iterations per step.
 };
 
 /// One contact point reported by the simulator (world frame).
 struct ContactReport {
-  int entityA = -1;          ///< Entity of the first body (-1: the ground plane).
-  int linkA = -1;            ///< Body index in entityA's Model (1: a floating base; 0: the universe of a fixed base; -1: the ground plane).
+  int entityA = -1;  ///< Entity of the first body (-1: the ground plane).
+  int linkA = -1;    ///< Body index in entityA's Model (1: a floating base; 0: the universe of a
+                     ///< fixed base; -1: the ground plane).
   int entityB = -1;
   int linkB = -1;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< From B towards A.
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< Applied on A (B gets the opposite).
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< From B towards A.
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();    ///< Applied on A (B gets the opposite).
 };
 
 /// A physics simulator. Not copyable; one per run; deterministic for the same inputs.
