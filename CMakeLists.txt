@@ -119,7 +119,8 @@ endif()
 include(CMakePackageConfigHelpers)
 install(EXPORT mrqpTargets NAMESPACE mrqp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
 configure_package_config_file(cmake/mrqpConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/mrqpConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+  ${PROJECT_BINARY_DIR}/mrqpConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp
+  PATH_VARS MRQP_PLUGIN_SUBDIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mrqpConfig.cmake ${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
