@@ -36,11 +36,9 @@ class PluginYaml : public ::testing::Test {
 };
 
 TEST_F(PluginYaml, EveryTypeLoadsByName) {
+  const std::vector<std::string> tasks = scene_->registry.typeNames(PluginKind::Task);
   for (const char* t : {"posture", "com", "transform", "surface_orientation", "surface_transform"})
-    EXPECT_NE(std::find(scene_->registry.typeNames(PluginKind::Task).begin(),
-                        scene_->registry.typeNames(PluginKind::Task).end(), t),
-              scene_->registry.typeNames(PluginKind::Task).end())
-        << t;
+    EXPECT_NE(std::find(tasks.begin(), tasks.end(), t), tasks.end()) << t;
   EXPECT_EQ(taskError("type: transform\nentity: robot\nframe: RightHand\n"), "(no error)");
   EXPECT_EQ(
       taskError("type: surface_transform\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"

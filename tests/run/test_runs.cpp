@@ -112,6 +112,29 @@ TEST(Runs, SetOverridesAreAppliedAndChecked) {
   EXPECT_THROW(loadScenario(kConfigs / "stand.yaml", {"nonsense"}), ConfigError);
 }
 
+TEST(Runs, GoalDefaultsAreTheDocumentedOnes) {
+  // reach: the robot when no entity is named; holding: within 0.5 m of the robot, or the
+  // tolerance given.
+  auto reach = loadScenario(kConfigs / "reach.yaml",
+                            {"goals=[{reach: {frame: RightHand, target: [0.4, -0.2, 0.93]}}]"});
+  ASSERT_EQ(reach->goals().size(), 1u);
+  EXPECT_EQ(reach->goals()[0].entity, "robot");
+  EXPECT_DOUBLE_EQ(reach->goals()[0].tolerance, 0.01);
+  auto hold = loadScenario(kConfigs / "box_hold.yaml", {});
+  ASSERT_EQ(hold->goals().size(), 1u);
+  EXPECT_DOUBLE_EQ(hold->goals()[0].tolerance, 0.5);
+  auto hold2 = loadScenario(kConfigs / "box_hold.yaml",
+                            {"goals=[{holding: {object: box, tolerance: 0.3}}]"});
+  EXPECT_THAT(hold2->goals()[0].text, HasSubstr("within 0.3 m of the robot"));
+  // Keys that used to be accepted and ignored are errors now.
+  try {
+    loadScenario(kConfigs / "stand.yaml", {"robot.base=fixed"});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("robot.base: unknown key 'base'"));
+  }
+}
+
 TEST(Runs, BoxGripOffsetMovesTheSideSurfacesWithinTheirFaces) {
   // box_hold's box is 0.22 × 0.30 × 0.22 m: its side faces are 0.22 long (x) and 0.22 high (z).
   auto s = loadScenario(kConfigs / "box_hold.yaml", {"objects.box.grip_offset=[-0.03, 0.05]"});

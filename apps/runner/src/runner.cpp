@@ -651,7 +651,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     } else if (g.kind == Goal::Kind::Holding) {
       gr.value = distanceToRobot(rm, simData, qs, qe.head<3>());
       gr.met = !failed || sum.reason.find("dropped") == std::string::npos;
-      gr.met = gr.met && gr.value < 0.5;
+      gr.met = gr.met && gr.value <= g.tolerance;
     } else if (g.kind == Goal::Kind::Opened) {
       const std::size_t gi = static_cast<std::size_t>(&g - sc.goals().data());
       gr.value = std::isfinite(openedMax[gi]) ? openedMax[gi] : qe[openedJoint[gi]];

@@ -156,8 +156,9 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
       const ConfigNode r = g["reach"];
       r.checkKeys({"entity", "frame", "target", "tolerance"});
       goal.kind = Goal::Kind::Reach;
-      goal.entity = r.get<std::string>("entity", "robot");
-      const int e = configEntity(r, s->world_, "entity");
+      // The robot unless another entity is named.
+      const int e = r.has("entity") ? configEntity(r, s->world_, "entity") : s->robot_;
+      goal.entity = s->world_.entity(e).name();
       configFrame(r, s->world_, e, "frame");
       goal.frame = r.get<std::string>("frame");
       goal.target = r.get<Eigen::Vector3d>("target");
@@ -170,8 +171,9 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
       goal.kind = Goal::Kind::Holding;
       configEntity(h, s->world_, "object");
       goal.entity = h.get<std::string>("object");
-      goal.tolerance = h.getPositive("tolerance", 0.05);
-      goal.text = fmt::format("{} not dropped", goal.entity);
+      goal.tolerance = h.getPositive("tolerance", 0.5);
+      goal.text = fmt::format("{} not dropped (ends within {} m of the robot)", goal.entity,
+                              goal.tolerance);
     } else if (g.has("on")) {
       const ConfigNode o = g["on"];
       o.checkKeys({"object", "surface", "tolerance"});
@@ -272,7 +274,7 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
 
 void Scenario::loadRobot(const ConfigNode& n) {
   n.checkKeys({"name", "module", "urdf", "surfaces", "package_paths", "posture", "joints",
-               "position", "yaw", "stance", "friction", "base"});
+               "position", "yaw", "stance", "friction"});
   std::vector<fs::path> pkg;
   for (const ConfigNode& p : n["package_paths"].elements())
     pkg.push_back(n.resolvePath(p.as<std::string>()));
@@ -395,7 +397,7 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
     ek = EntityKind::Environment;
     model = std::make_shared<const Model>(makeTable(name, p).placedAt(poseFrom(n)));
   } else {
-    allow({"urdf", "surfaces", "package_paths", "base", "mass"});
+    allow({"urdf", "surfaces", "package_paths", "base"});
     UrdfOptions opt;
     for (const ConfigNode& p : n["package_paths"].elements())
       opt.packagePaths.push_back(n.resolvePath(p.as<std::string>()));

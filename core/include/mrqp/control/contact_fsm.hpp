@@ -22,7 +22,7 @@
 
 namespace mrqp {
 
-/// Settings of the state machine (YAML `demonstration:`; docs/configuration.md).
+/// Settings of the state machine (YAML `demonstration:`; docs/retargeting.md).
 struct FsmOptions {
   double speed = 1.0;  ///< Demonstration playback speed.
   /// CoM reference: the centre of the support polygon h(E1), or the human's CoM through

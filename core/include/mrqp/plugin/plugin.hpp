@@ -7,7 +7,7 @@
 /// @code
 ///   MRQP_PLUGIN("my_tasks") {
 ///     registrar.addTask({"my_task", "What it does", {{"weight", "number", "1", "task weight"}}},
-///                       [](const mrqp::ConfigNode& cfg, const mrqp::TaskContext& ctx) {...});
+///                       [](const mrqp::ConfigNode& cfg, const mrqp::ControlContext& ctx) {...});
 ///   }
 /// @endcode
 
@@ -30,8 +30,10 @@ const char* toString(PluginKind kind);
 
 /// One parameter a plugin type accepts in YAML, for `mrqp plugins` and key checking.
 struct ParamInfo {
-  std::string name;          ///< YAML key.
-  std::string type;          ///< "number", "string", "bool", "vector", "list", "map".
+  std::string name;  ///< YAML key.
+  /// "number", "string", "bool", "vector", "list", "map", or alternatives ("string or
+  /// vector"): shown by `mrqp plugins`; the factory checks the value itself.
+  std::string type;
   std::string defaultValue;  ///< Empty when required.
   std::string doc;           ///< One line: meaning and unit.
   bool required = false;

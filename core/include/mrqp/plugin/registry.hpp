@@ -54,8 +54,9 @@ class PluginRegistry final : public PluginRegistrar {
   /// Loads every `libmrqp_plugin_*.so` on the search path that is not loaded yet.
   void loadAll();
   /// Loads one plugin: a file path, or a name NAME found as `libmrqp_plugin_NAME.so` on the
-  /// search path. Throws PluginError: not found (listing the folders searched), not a plugin
-  /// (no entry point), ABI mismatch, or a type name another library already registered.
+  /// search path. Throws PluginError: not found (listing the folders searched), no such file
+  /// (a path), cannot be loaded (dlopen's message), not a plugin (no entry point), ABI
+  /// mismatch, or a type name another library already registered.
   void load(const std::string& nameOrPath);
 
   /// Every registered type, by kind then name.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// A scenario: the world (robot, objects, ground), its initial contacts and the controller,
-/// built from a YAML file (configs/*.yaml; every key in docs/configuration.md).
+/// built from a YAML file (configs/*.yaml; every key in docs/scenarios.md).
 
 #include <filesystem>
 #include <memory>
@@ -93,7 +93,7 @@ class Scenario {
   const std::vector<Disturbance>& disturbances() const { return disturbances_; }
   const std::vector<Goal>& goals() const { return goals_; }
   const SnapshotSettings& snapshots() const { return snapshots_; }
-  /// Objects that must not be dropped (free objects in contact with the robot at the start).
+  /// Objects that must not be dropped: those named by `holding` goals.
   const std::vector<int>& heldObjects() const { return held_; }
   /// The setup phase: QP-only settling before physics starts (hands onto a box...).
   void runSetup(std::ostream* log);
