@@ -404,7 +404,7 @@ void LdlSymbolic::layout(const UpperCsc& pattern) {
 
 void LdlNumeric::prepare(const LdlSymbolic& s) {
   const int n = s.n_;
-  ax_.resize(s.rowIdx_.size());
+  ax_.resize(s.numEntries());
   l_.resize(s.storage_);
   d_.assign(n, 0.0);
   // Scratch of factorize(): the leading pivots' columns and their scaled copies, the panel
@@ -556,6 +556,32 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
     return Block{
         first, k, rowPtr[t + 1] - rowPtr[t], leads[t], k - leads[t], superRows.data() + rowPtr[t]};
   };
+  // The part of a step past the leads, for one or several right-hand sides alike (x's block
+  // xj, the gathered g: the rest's rows first, then the rows below). Forward: the rest's
+  // triangle is solved after the leads' update, and updates the rows below. Backward: the
+  // rows below update the rest, whose triangle is then solved, and g takes its values for
+  // the leads.
+  auto forwardRest = [](const ConstMatrixMap& a, int k, int r, int lead, int rest, auto& xj,
+                        auto& g) {
+    if (rest == 0) return;
+    auto xr = xj.bottomRows(rest);
+    xr -= g.topRows(rest);
+    if (rest > 1)
+      a.block(lead, lead, rest, rest).template triangularView<Eigen::UnitLower>().solveInPlace(xr);
+    if (r > 0) g.bottomRows(r).noalias() += a.block(k, lead, r, rest) * xr;
+  };
+  auto backwardRest = [](const ConstMatrixMap& a, int k, int r, int lead, int rest, auto& xj,
+                         auto& g) {
+    if (rest == 0) return;
+    auto xr = xj.bottomRows(rest);
+    if (r > 0) xr.noalias() -= a.block(k, lead, r, rest).transpose() * g.bottomRows(r);
+    if (rest > 1)
+      a.block(lead, lead, rest, rest)
+          .transpose()
+          .template triangularView<Eigen::UnitUpper>()
+          .solveInPlace(xr);
+    g.topRows(rest) = xr;
+  };
   for (int t = 0; t < ns && half != LdlNumeric::Half::Upper; ++t) {
     const auto [first, k, r, lead, rest, rows] = blockOf(t);
     ConstMatrixMap a(l + superStart[t], k + r, k);
@@ -573,28 +599,12 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
         if (xi == 0.0 || (decoupled && decoupled[first + i])) continue;
         g.noalias() += xi * a.col(i).tail(rest + r);
       }
-      if (rest > 0) {
-        auto xr = xj.tail(rest);
-        xr -= g.head(rest);
-        if (rest > 1)
-          a.block(lead, lead, rest, rest)
-              .template triangularView<Eigen::UnitLower>()
-              .solveInPlace(xr);
-        if (r > 0) g.tail(r).noalias() += a.block(k, lead, r, rest) * xr;
-      }
+      forwardRest(a, k, r, lead, rest, xj, g);
       for (int i = 0; i < r; ++i) x[rows[i]] -= g[rest + i];
     } else {
       MatrixMap g(gather, rest + r, count);
       g.noalias() = a.block(lead, 0, rest + r, lead) * xj.topRows(lead);
-      if (rest > 0) {
-        auto xr = xj.bottomRows(rest);
-        xr -= g.topRows(rest);
-        if (rest > 1)
-          a.block(lead, lead, rest, rest)
-              .template triangularView<Eigen::UnitLower>()
-              .solveInPlace(xr);
-        if (r > 0) g.bottomRows(r).noalias() += a.block(k, lead, r, rest) * xr;
-      }
+      forwardRest(a, k, r, lead, rest, xj, g);
       for (int c = 0; c < count; ++c) {
         for (int i = 0; i < r; ++i) x(rows[i], c) -= g(rest + i, c);
       }
@@ -612,16 +622,7 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
     if constexpr (kVector) {
       Eigen::Map<Eigen::VectorXd> g(gather, rest + r);
       for (int i = 0; i < r; ++i) g[rest + i] = x[rows[i]];
-      if (rest > 0) {
-        auto xr = xj.tail(rest);
-        if (r > 0) xr.noalias() -= a.block(k, lead, r, rest).transpose() * g.tail(r);
-        if (rest > 1)
-          a.block(lead, lead, rest, rest)
-              .transpose()
-              .template triangularView<Eigen::UnitUpper>()
-              .solveInPlace(xr);
-        g.head(rest) = xr;
-      }
+      backwardRest(a, k, r, lead, rest, xj, g);
       for (int i = 0; i < lead; ++i) {
         if (decoupled && decoupled[first + i]) continue;
         xj[i] -= a.col(i).tail(rest + r).dot(g);
@@ -631,16 +632,7 @@ void substitute(const LdlSymbolic& s, const std::vector<int>& superFirst,
       for (int c = 0; c < count; ++c) {
         for (int i = 0; i < r; ++i) g(rest + i, c) = x(rows[i], c);
       }
-      if (rest > 0) {
-        auto xr = xj.bottomRows(rest);
-        if (r > 0) xr.noalias() -= a.block(k, lead, r, rest).transpose() * g.bottomRows(r);
-        if (rest > 1)
-          a.block(lead, lead, rest, rest)
-              .transpose()
-              .template triangularView<Eigen::UnitUpper>()
-              .solveInPlace(xr);
-        g.topRows(rest) = xr;
-      }
+      backwardRest(a, k, r, lead, rest, xj, g);
       xj.topRows(lead).noalias() -= a.block(lead, 0, rest + r, lead).transpose() * g;
     }
   }

@@ -97,10 +97,10 @@ class LdlSymbolic {
   // column in the final order; per pivot, its diagonal entry.
   std::vector<long> entryPos_;
   std::vector<int> entryRow_, entryCol_, diagEntry_;
-  int maxRows_ = 0;                      // largest row count below a supernode
-  std::vector<int> lowPtr_, lowRow_;     // lower triangle by columns (of colPtr_)
-  std::vector<int> pinv_;                // inverse of perm_ (after analyze())
-  std::vector<int> next_, flag_, work_;  // workspace of analyze()
+  int maxRows_ = 0;                   // largest row count below a supernode
+  std::vector<int> lowPtr_, lowRow_;  // lower triangle by columns (of colPtr_)
+  std::vector<int> pinv_;             // inverse of perm_ (after analyze())
+  std::vector<int> next_, flag_;      // workspace of analyze()
 };
 
 /// One numeric LDLᵀ factorization on an LdlSymbolic pattern.
