@@ -426,6 +426,35 @@ TEST(Bullet, PairFrictionOverridesTheProductRule) {
 }
 
 // ---------------------------------------------------------------------------------------
+// A ball spinning on the ground touches it at one point, which resists no twist; with a
+// contact patch of radius a the twist meets (2/3) mu a m g, so the spin decelerates at
+// that over the ball's inertia (2/5) m r^2.
+TEST(Bullet, ContactPatchRadiusBrakesASpinningBallAtTheTorsionalFrictionLimit) {
+  const double m = 1.0, r = 0.05, mu = 0.5, a = 0.02, w0 = 10.0;
+  auto model = std::make_shared<const Model>(testing::ball(m, r));
+  auto spinRate = [&](double radius, int steps) {
+    SimOptions o;
+    o.contactPatchRadius = radius;
+    auto sim = makeBulletSimulator(o);
+    Eigen::VectorXd q0 = model->neutralConfiguration(), v0 = Eigen::VectorXd::Zero(6);
+    q0[2] = r;
+    v0[5] = w0;
+    const int e = sim->addEntity("ball", model, q0, v0, {});
+    sim->setPairFriction(e, -1, mu);
+    for (int i = 0; i < steps; ++i) sim->step();
+    Eigen::VectorXd q, v;
+    sim->state(e, q, v);
+    return v[5];
+  };
+  EXPECT_GT(spinRate(0.0, 100), 0.99 * w0);
+  const double alpha = torsionalFriction(mu, a) * m * kG / (0.4 * m * r * r);
+  // The slope between two instants, past the first contact's transient.
+  const double measured = (spinRate(a, 20) - spinRate(a, 80)) / 0.06;
+  EXPECT_NEAR(measured, alpha, 0.05 * alpha);
+  EXPECT_NEAR(torsionalFriction(mu, a), 2.0 / 3.0 * mu * a, 1e-15);
+}
+
+// ---------------------------------------------------------------------------------------
 // Torque control: torques act as commanded and saturate at the effort limit.
 TEST(Bullet, TorqueControlAppliesClampedTorques) {
   ModelBuilder b("wheel");

@@ -91,6 +91,18 @@ Model pendulumChain(int n, double length, double mass) {
   return b.build();
 }
 
+Model ball(double mass, double radius) {
+  ModelBuilder b("ball");
+  b.setRoot("ball", Inertia::sphere(mass, radius), true);
+  Geometry g;
+  g.shape = Geometry::Shape::Sphere;
+  g.link = "ball";
+  g.radius = radius;
+  b.addCollision(g);
+  b.addVisual(g);
+  return b.build();
+}
+
 std::filesystem::path humanoidModule() {
   return std::filesystem::path(MRQP_SOURCE_DIR) / "models/mrqp_humanoid/robot.yaml";
 }

@@ -20,6 +20,9 @@ Model randomTree(std::mt19937& rng, int numJoints, bool floating);
 /// `length`, mass `mass` at the link centre with a rod-like inertia.
 Model pendulumChain(int n, double length = 0.3, double mass = 1.0);
 
+/// A free-floating solid ball (collision and visual sphere) of `mass` and `radius`.
+Model ball(double mass, double radius);
+
 /// The project's humanoid robot module (models/mrqp_humanoid/robot.yaml).
 std::filesystem::path humanoidModule();
 /// Loads the project's humanoid.

@@ -47,6 +47,7 @@ SimMirror buildSimulator(Scenario& sc) {
   SimOptions so;
   so.timeStep = sc.sim().dt;
   so.groundFriction = sc.sim().groundFriction;
+  so.contactPatchRadius = sc.sim().contactPatchRadius;
   so.solverIterations = sc.sim().solverIterations;
   SimMirror m;
   m.sim = makeSimulator(sc.sim().backend, so);
@@ -674,7 +675,8 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       Data od(om);
       forwardKinematics(om, od, qe);
       const SE3 bottom = updateFramePlacement(om, od, om.surface(om.surfaceId("Bottom")).frame);
-      gr.value = top.actInvPoint(bottom.translation()).z();
+      gr.position = top.actInvPoint(bottom.translation());
+      gr.value = gr.position.z();
       gr.met = gr.value >= g.height;
       if (!g.gripper.empty()) {
         forwardKinematics(rm, simData, qs);
@@ -702,6 +704,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       forwardKinematics(om, od, qe);
       const SE3 bottom = updateFramePlacement(om, od, om.frameId("Bottom"));
       const Eigen::Vector3d rel = top.actInvPoint(bottom.translation());
+      gr.position = rel;
       const Surface& ts = sm.surface(sm.surfaceId(g.surface));
       gr.value = std::abs(rel.z());
       gr.met = gr.value <= g.tolerance && std::abs(rel.x()) <= ts.size.x() / 2 &&
@@ -790,7 +793,10 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   j["peak_torques_holding"] = tqh;
   json goals = json::array();
   for (const auto& g : s.goals)
-    goals.push_back({{"goal", g.text}, {"met", g.met}, {"value", g.value}});
+    goals.push_back({{"goal", g.text},
+                     {"met", g.met},
+                     {"value", g.value},
+                     {"position", {g.position.x(), g.position.y(), g.position.z()}}});
   j["goals"] = goals;
   j["snapshots"] = s.snapshots;
   j["events"] = s.events;
@@ -872,8 +878,13 @@ void printSummary(std::ostream& out, const RunSummary& s) {
                          s.torquesHolding[i].peak, s.torquesHolding[i].limit,
                          100 * s.torquesHolding[i].peak / s.torquesHolding[i].limit);
   }
-  for (const auto& g : s.goals)
-    out << fmt::format("  goal: {} -> {} ({:.4f})\n", g.text, g.met ? "met" : "NOT met", g.value);
+  for (const auto& g : s.goals) {
+    out << fmt::format("  goal: {} -> {} ({:.4f})", g.text, g.met ? "met" : "NOT met", g.value);
+    if (!g.position.isZero())
+      out << fmt::format(", Bottom at ({:.3f}, {:.3f}, {:.3f}) m in the surface's frame",
+                         g.position.x(), g.position.y(), g.position.z());
+    out << "\n";
+  }
   if (!s.phases.empty()) {
     out << "  per-phase tracking of E2/E3 links (rms / max position error, m):\n";
     for (const auto& p : s.phases) {

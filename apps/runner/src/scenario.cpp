@@ -104,11 +104,13 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   for (const ConfigNode& c : root["contacts"].elements()) s->addContact(c);
 
   const ConfigNode sim = root["sim"];
-  sim.checkKeys(
-      {"backend", "dt", "ground_friction", "feedforward", "solver_iterations", "servo", "grip"});
+  sim.checkKeys({"backend", "dt", "ground_friction", "contact_patch_radius", "feedforward",
+                 "solver_iterations", "servo", "grip"});
   s->sim_.backend = sim.getChoice("backend", {"bullet", "ode"}, "bullet");
   s->sim_.dt = sim.getPositive("dt", 0.001);
   s->sim_.groundFriction = sim.getPositive("ground_friction", 0.8);
+  s->sim_.contactPatchRadius =
+      sim.getNonNegative("contact_patch_radius", s->sim_.contactPatchRadius);
   s->sim_.feedforward = sim.get<bool>("feedforward", true);
   s->sim_.solverIterations = sim.get<int>("solver_iterations", 50);
   const ConfigNode servo = sim["servo"];

@@ -52,6 +52,7 @@ void tag(btCollisionObject& o, int entity, int body, int flags) {
 /// Friction coefficients: per entity (and the ground), with per-pair overrides.
 struct FrictionTable {
   double ground = 0.8;
+  double patchRadius = 0.0;  // contact patch radius: torsional friction (SimOptions)
   std::vector<double> entity;
   std::map<std::pair<int, int>, double> pairs;
 
@@ -71,8 +72,9 @@ bool onContactAdded(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int
   const btCollisionObject* b = w1->getCollisionObject();
   const void* owner = a->getUserPointer() ? a->getUserPointer() : b->getUserPointer();
   if (owner) {
-    cp.m_combinedFriction =
-        static_cast<const FrictionTable*>(owner)->between(a->getUserIndex(), b->getUserIndex());
+    const auto& table = *static_cast<const FrictionTable*>(owner);
+    cp.m_combinedFriction = table.between(a->getUserIndex(), b->getUserIndex());
+    cp.m_combinedSpinningFriction = torsionalFriction(cp.m_combinedFriction, table.patchRadius);
     cp.m_combinedRestitution = 0;
   }
   return true;
@@ -185,6 +187,7 @@ BulletSimulator::BulletSimulator(const SimOptions& options) : options_(options) 
   world_->getPairCache()->setOverlapFilterCallback(&filter_);
   gContactAddedCallback = &onContactAdded;
   friction_.ground = options.groundFriction;
+  friction_.patchRadius = options.contactPatchRadius;
   if (options.ground) {
     ground_ = std::make_unique<btCollisionObject>();
     ground_->setCollisionShape(shapes_.groundPlane());

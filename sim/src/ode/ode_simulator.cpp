@@ -489,6 +489,14 @@ void OdeSimulator::collide(dGeomID o1, dGeomID o2) {
     pc.contact.geom = found[k];
     pc.contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
     pc.contact.surface.mu = mu;
+    if (const double spin = torsionalFriction(mu, options_.contactPatchRadius); spin > 0) {
+      // Without dContactAxisDep ODE applies one rolling coefficient to all three axes; with
+      // it, mu2 must repeat mu (the second friction direction would be frictionless).
+      pc.contact.surface.mode |= dContactRolling | dContactAxisDep;
+      pc.contact.surface.mu2 = mu;
+      pc.contact.surface.rho = pc.contact.surface.rho2 = 0;
+      pc.contact.surface.rhoN = spin;
+    }
     pc.contact.surface.soft_erp = kContactErp;
     pc.contact.surface.soft_cfm = kContactCfm;
     pc.entityA = a.entity;

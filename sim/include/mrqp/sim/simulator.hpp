@@ -39,7 +39,18 @@ struct SimOptions {
   bool ground = true;  ///< An infinite static plane z = 0.
   double groundFriction = 0.8;
   int solverIterations = 50;  ///< Constraint solver iterations per step.
+  /// Radius (m) of the contact patch each contact point stands for. Point contacts resist
+  /// no twist about their normal, so a palm's grip would let a box turn freely in the hands;
+  /// a disc of radius a under uniform pressure resists a twist up to (2/3) mu a times its
+  /// normal force, which both backends apply at every contact point (0: none).
+  double contactPatchRadius = 0.0;
 };
+
+/// Torsional friction coefficient (m) of a contact patch of radius `radius` with Coulomb
+/// friction `mu`: the largest twisting moment per newton of normal force.
+inline double torsionalFriction(double mu, double radius) {
+  return 2.0 / 3.0 * mu * radius;
+}
 
 /// One contact point reported by the simulator (world frame).
 struct ContactReport {

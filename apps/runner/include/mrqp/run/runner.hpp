@@ -3,6 +3,7 @@
 /// Running a scenario: the controller in closed loop with a physics simulator, checked for
 /// falls, dropped objects and QP failures, with snapshots and a summary.
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <iosfwd>
 #include <map>
@@ -60,6 +61,8 @@ struct RunSummary {
     std::string text;
     bool met = false;
     double value = 0;
+    /// `on` and `lifted`: where the object's Bottom ends in the surface's frame (m).
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
   };
   std::vector<GoalResult> goals;
   std::vector<std::string> snapshots;  ///< PNG files written.

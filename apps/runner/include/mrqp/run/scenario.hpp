@@ -20,6 +20,8 @@ struct SimSettings {
   std::string backend = "bullet";  ///< bullet or ode.
   double dt = 0.001;               ///< Physics step (s); the controller period is a multiple.
   double groundFriction = 0.8;
+  /// Contact patch radius (m): torsional friction at every contact point (SimOptions).
+  double contactPatchRadius = 0.0;
   bool feedforward = true;  ///< Send the QP's torques as feed-forward to the servos.
   int solverIterations = 50;
   /// Position servos: kp = effort limit / saturation (the error at which a joint gives its
