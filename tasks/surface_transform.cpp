@@ -1,6 +1,11 @@
 // surface_transform: drive a surface of one entity onto a target surface of another
 // (normals opposed, distance to zero, or to an offset along the target's normal) — the
-// contact-approach task of the paper.
+// contact-approach task of the paper. An optional in-plane `region` leaves x and y free
+// within a rectangle around the target's centre: an object set down need only land with its
+// centre inside the top, and every centimetre it is carried further costs balance.
+
+#include <algorithm>
+#include <cmath>
 
 #include "mrqp/control/context.hpp"
 #include "mrqp/control/surface_relation.hpp"
@@ -29,6 +34,13 @@ class SurfaceTransformTask final : public Task {
             "expected 6 non-negative weights [x, y, z, rx, ry, rz] in the target frame");
       dims_ = d;
     }
+    region_.setZero();
+    if (cfg.has("region")) {
+      const Eigen::VectorXd r = cfg.get<Eigen::VectorXd>("region");
+      if (r.size() != 2 || (r.array() < 0).any())
+        cfg["region"].fail("expected 2 non-negative half-extents [x, y] in the target frame (m)");
+      region_ = r;
+    }
     error_.setZero(6);
     errorSpeed_.setZero(6);
     zero_.setZero();
@@ -45,6 +57,13 @@ class SurfaceTransformTask final : public Task {
   void update() override {
     relation_.update(rows_, error_, errorSpeed_);
     setDesiredFromErrors(zero_);
+    // Inside the region only the damping acts; outside it, the stiffness pulls to its border.
+    // error() stays the offset from the centre (the state machine judges placements by it).
+    for (int i = 0; i < 2; ++i) {
+      const double e = error_[i];
+      const double excess = std::copysign(std::max(0.0, std::abs(e) - region_[i]), e);
+      rows_.desired()[i] += stiffness() * (e - excess);
+    }
   }
 
   /// A vector target of one value sets the approach offset (m).
@@ -58,6 +77,7 @@ class SurfaceTransformTask final : public Task {
  private:
   SurfaceRelation relation_;
   Vector6d dims_, zero_;
+  Eigen::Vector2d region_;
 };
 
 }  // namespace
@@ -73,6 +93,8 @@ MRQP_PLUGIN("task_surface_transform") {
   params.push_back({"offset", "number", "0", "stop this far along the target's normal (m)"});
   params.push_back({"dimensions", "vector", "[1,1,1,1,1,1]",
                     "weights [x y z rx ry rz] in the target frame (z: approach direction)"});
+  params.push_back({"region", "vector", "[0,0]",
+                    "half-extents [x y] around the target's centre where x y are not driven (m)"});
   registrar.addTask(
       {"surface_transform", "Bring a surface onto a target surface (contact approach)", params},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {

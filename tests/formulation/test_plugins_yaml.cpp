@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "mrqp/error.hpp"
 #include "mrqp/model/objects.hpp"
 #include "scenes.hpp"
@@ -110,6 +113,39 @@ TEST_F(PluginYaml, BadReferencesAndValuesAreNamed) {
             "constraints.yaml:2:8: scale: expected a positive number, got 0");
   EXPECT_EQ(constraintError("type: friction_cone\nmin_normal_force: -1\n"),
             "constraints.yaml:2:19: min_normal_force: expected a non-negative number, got -1");
+}
+
+// surface_transform's region: inside it the in-plane offset is not driven (damping only);
+// outside it the stiffness pulls to its border, not to the centre. error() stays the offset
+// from the centre.
+TEST_F(PluginYaml, SurfaceTransformRegionDrivesOnlyTheOffsetBeyondIt) {
+  auto check = [&](const std::string& region, const Eigen::Vector2d& half) {
+    scene_->qp->removeTask("t");
+    const Task& t = scene_->addTask(
+        "type: surface_transform\nname: t\nentity: robot\nsurface: RightFoot\n"
+        "target_entity: ground\ntarget_surface: Ground\nstiffness: 25\n" +
+        region);
+    scene_->qp->tick();
+    const double kp = 25, kd = 10;
+    for (int i = 0; i < 2; ++i) {
+      const double e = t.error()[i];
+      const double excess = std::copysign(std::max(0.0, std::abs(e) - half[i]), e);
+      EXPECT_NEAR(t.rows().desired()[i], -kd * t.errorSpeed()[i] - kp * excess, 1e-12)
+          << region << " dimension " << i;
+    }
+    // Out of the plane, as without a region.
+    EXPECT_NEAR(t.rows().desired()[2], -kd * t.errorSpeed()[2] - kp * t.error()[2], 1e-12);
+    return t.error();
+  };
+  // The right sole stands 0.1 m to the side of the ground's centre.
+  const Eigen::VectorXd e = check("", Eigen::Vector2d::Zero());
+  ASSERT_GT(std::abs(e[1]), 0.06);
+  check("region: [0, 0.05]\n", Eigen::Vector2d(0, 0.05));
+  check("region: [1, 1]\n", Eigen::Vector2d(1, 1));
+  EXPECT_EQ(taskError("type: surface_transform\nentity: robot\nsurface: LeftFoot\n"
+                      "target_entity: ground\ntarget_surface: Ground\nregion: [0.1]\n"),
+            "tasks.yaml:6:9: region: expected 2 non-negative half-extents [x, y] in the target "
+            "frame (m)");
 }
 
 TEST_F(PluginYaml, PostureOnAnEntityWithoutJointsIsRejected) {

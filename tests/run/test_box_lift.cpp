@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -103,6 +104,22 @@ TEST(BoxLiftAdaptation, SingleRobotQpFailsWithTheHeavyBox) {
   EXPECT_FALSE(r.goals[0].met);
 }
 
+// Placed by its centre (approach.placement: centre), the box is set down where it is carried,
+// over the table's near half, instead of being drawn towards the middle of the top as the
+// default placement (wholly on the top) does: the box ends 8 cm before the middle then.
+TEST(BoxLiftPlacement, PlacedByItsCentreTheBoxStaysOverTheNearHalfOfTheTop) {
+  const RunSummary r = runBoxLift({"demonstration.approach.placement=centre"});
+  ASSERT_TRUE(r.success) << r.reason << "\n" << r.firstFailure;
+  ASSERT_EQ(r.goals.size(), 1u);
+  ASSERT_TRUE(r.goals[0].met);
+  // The top is 0.52 m deep: the centre is at least the margin (0.03 m) inside its near edge,
+  // and nearer that edge than the default placement's -0.08 m (measured: -0.173 m).
+  const double x = r.goals[0].position.x();
+  EXPECT_GE(x, -0.26 + 0.03);
+  EXPECT_LT(x, -0.13);
+  EXPECT_LT(std::abs(r.goals[0].position.y()), 0.05);
+}
+
 TEST(BoxLiftConfig, BadDemonstrationKeysAreNamed) {
   try {
     runBoxLift({"demonstration.approach.stifness=3"});
@@ -115,6 +132,13 @@ TEST(BoxLiftConfig, BadDemonstrationKeysAreNamed) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("nothing.events.yaml"));
+  }
+  try {
+    runBoxLift({"demonstration.approach.placement=middle"});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("placement"));
+    EXPECT_THAT(e.what(), HasSubstr("centre"));
   }
 }
 

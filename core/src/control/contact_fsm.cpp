@@ -12,6 +12,13 @@
 namespace mrqp {
 namespace {
 
+// An object placed by its centre is drawn this far past the placement margin (m), so that
+// it settles inside the margin instead of tending to it.
+constexpr double kPlacementInset = 0.01;
+// A touch sensed with the object not yet in place is judged again this often (s): each
+// check re-estimates the object from the simulator.
+constexpr double kTouchRecheckPeriod = 0.1;
+
 bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
@@ -243,6 +250,7 @@ std::string RetargetingFsm::entityOf(const ContactEvent& e, bool second) const {
 void RetargetingFsm::beginEvent(const ContactEvent& e) {
   current_ = e;
   eventStart_ = time_;
+  touchShortLogged_ = false;
   const std::string first = entityOf(e, false), second = entityOf(e, true);
   const int secondId = world_.findEntity(second).value_or(-1);
   if (secondId < 0) {
@@ -288,12 +296,21 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
                                                                   : "[0, 0, 1, 1, 1, 0]";
     if (e.pair == ContactPair::ObjectEnvironment) {
       reestimateObject(world_.entityId(e.object));
-      addTask(
-          fmt::format("type: surface_transform\nname: approach_{0}\nentity: {0}\nsurface: "
-                      "{1}\ntarget_entity: {2}\n"
-                      "target_surface: {3}\nweight: {4}\nstiffness: {5}\ndimensions: {6}\n",
-                      e.object, e.surface, second, secondSurface, opt_.approachWeight,
-                      opt_.approachStiffness, dims));
+      // Placed by its centre: drawn only into the rectangle where the centre is inside by
+      // the margin, and a centimetre further so that it ends there rather than tending to it.
+      Eigen::Vector2d region = Eigen::Vector2d::Zero();
+      if (opt_.placement == FsmOptions::Placement::Centre) {
+        const Model& tm = world_.entity(secondId).model();
+        const Eigen::Vector2d half = 0.5 * tm.surface(tm.surfaceId(secondSurface)).size;
+        region = (half.array() - opt_.placementMargin - kPlacementInset).max(0.0);
+      }
+      addTask(fmt::format(
+          "type: surface_transform\nname: approach_{0}\nentity: {0}\nsurface: "
+          "{1}\ntarget_entity: {2}\n"
+          "target_surface: {3}\nweight: {4}\nstiffness: {5}\ndimensions: {6}\nregion: [{7}, "
+          "{8}]\n",
+          e.object, e.surface, second, secondSurface, opt_.approachWeight, opt_.approachStiffness,
+          dims, region.x(), region.y()));
     } else {
       setTracking(e.link, false);
       const std::string r = world_.entity(robot_).name();
@@ -371,25 +388,17 @@ void RetargetingFsm::stepEvent() {
     // In the target surface's frame: z is the gap along the normal, x y the offset within the
     // surface (harmless while the surfaces overlap), rx ry the tilt between the normals.
     const double gap = std::abs(t->error()[2]);
-    double slide = t->error().head<2>().norm();
-    if (onEnvironment_) {
-      // On the target surface when the moving surface lies wholly within its rectangle (an
-      // object set down half over a table's edge would topple once released).
-      const std::string second = entityOf(e, true);
-      const Entity& se = world_.entity(world_.entityId(second));
-      const Surface& ts = se.model().surface(se.model().surfaceId(
-          e.pair == ContactPair::ObjectEnvironment ? e.environmentSurface : e.surface));
-      const Entity& me = world_.entity(world_.entityId(entityOf(e, false)));
-      const Surface& ms = me.model().surface(me.model().surfaceId(e.firstSurface()));
-      const double r = ms.shape == Surface::Shape::Planar ? 0.5 * ms.size.maxCoeff() : 0.0;
-      const double ox = std::max(0.0, std::abs(t->error()[0]) + r - ts.size.x() / 2);
-      const double oy = std::max(0.0, std::abs(t->error()[1]) + r - ts.size.y() / 2);
-      slide = std::hypot(ox, oy);
-    }
+    const double slide =
+        onEnvironment_ ? placementExcess(e, t->error().head<2>()) : t->error().head<2>().norm();
+    // Placed by its centre, the margin is the tolerance.
+    const double slideTolerance =
+        e.pair == ContactPair::ObjectEnvironment && opt_.placement == FsmOptions::Placement::Centre
+            ? 0.001
+            : opt_.approachSlideTolerance;
     const double ang = t->error().segment<2>(3).norm();
     if (!closing_) {
       // Aligned in front of the surface at the standoff: now move in along the normal.
-      if (gap < 2 * opt_.approachTolerance && slide < opt_.approachSlideTolerance &&
+      if (gap < 2 * opt_.approachTolerance && slide < slideTolerance &&
           ang < opt_.approachAngleTolerance) {
         closing_ = true;
         bestGap_ = gap;
@@ -422,16 +431,30 @@ void RetargetingFsm::stepEvent() {
     // Not for hands or feet: they close in slowly and must really touch.
     const bool settled = e.pair == ContactPair::ObjectEnvironment &&
                          gap < 1.5 * opt_.approachTolerance && elapsed - lastProgress_ > 1.0;
-    if ((gap < opt_.approachTolerance || settled) && slide < opt_.approachSlideTolerance &&
+    if ((gap < opt_.approachTolerance || settled) && slide < slideTolerance &&
         ang < opt_.approachAngleTolerance) {
       if (gap >= opt_.approachTolerance)
         log(fmt::format("{}: settled {:.1f} mm from the surface", e.describe(), 1000 * gap));
       finishEvent();
-    } else if (touched > opt_.approachTouchForce && slide < opt_.approachSlideTolerance &&
-               ang < 2 * opt_.approachAngleTolerance) {
-      log(fmt::format("{}: touch sensed ({:.0f} N) {:.1f} mm before the planned contact",
-                      e.describe(), touched, 1000 * gap));
-      finishEvent();
+    } else if (touched > opt_.approachTouchForce && slide < slideTolerance &&
+               ang < 2 * opt_.approachAngleTolerance && time_ >= nextTouchCheck_) {
+      // Touching where the plan has it in place is not enough: an object that sagged in
+      // the hands may be on the surface's edge. Judge where the simulator has it (its
+      // offset only: a box tilted in the hands settles flat once let go).
+      reestimateObject(world_.entityId(e.object), !touchShortLogged_);
+      const Placement now = placementNow(e);
+      const double real = placementExcess(e, now.offset);
+      if (real < slideTolerance) {
+        log(fmt::format("{}: touch sensed ({:.0f} N) {:.1f} mm before the planned contact",
+                        e.describe(), touched, 1000 * now.gap));
+        finishEvent();
+      } else {
+        if (!touchShortLogged_)
+          log(fmt::format("{}: touch sensed ({:.0f} N), but {:.1f} mm short of its place: going on",
+                          e.describe(), touched, 1000 * real));
+        touchShortLogged_ = true;
+        nextTouchCheck_ = time_ + kTouchRecheckPeriod;
+      }
     } else if (elapsed > opt_.approachTimeout) {
       failure_ = fmt::format(
           "{}: the approach did not converge in {:.1f} s (gap {:.1f} mm, offset {:.1f} mm, tilt "
@@ -475,6 +498,36 @@ void RetargetingFsm::stepEvent() {
       failure_ += fmt::format(", or {} was not eased back (spring torque {:.1f} N m)", e.object,
                               springTorque(held));
   }
+}
+
+RetargetingFsm::Placement RetargetingFsm::placementNow(const ContactEvent& e) const {
+  const Entity& me = world_.entity(world_.entityId(entityOf(e, false)));
+  const Entity& se = world_.entity(world_.entityId(entityOf(e, true)));
+  const int fa = me.model().surface(me.model().surfaceId(e.firstSurface())).frame;
+  const int fb = se.model().surface(se.model().surfaceId(e.environmentSurface)).frame;
+  const SE3& oMa = me.data().framePlacement(fa);
+  const SE3& oMb = se.data().framePlacement(fb);
+  const Eigen::Vector3d p = oMb.rotation().transpose() * (oMa.translation() - oMb.translation());
+  return {p.head<2>(), std::abs(p.z())};
+}
+
+double RetargetingFsm::placementExcess(const ContactEvent& e, const Eigen::Vector2d& offset) const {
+  // On the target surface when the moving surface lies wholly within its rectangle (an
+  // object set down half over a table's edge would topple once released), or, placed by
+  // its centre, when the centre is the margin inside it.
+  const Entity& se = world_.entity(world_.entityId(entityOf(e, true)));
+  const Surface& ts = se.model().surface(se.model().surfaceId(
+      e.pair == ContactPair::ObjectEnvironment ? e.environmentSurface : e.surface));
+  const Entity& me = world_.entity(world_.entityId(entityOf(e, false)));
+  const Surface& ms = me.model().surface(me.model().surfaceId(e.firstSurface()));
+  const bool byCentre =
+      e.pair == ContactPair::ObjectEnvironment && opt_.placement == FsmOptions::Placement::Centre;
+  const double r = byCentre                             ? opt_.placementMargin
+                   : ms.shape == Surface::Shape::Planar ? 0.5 * ms.size.maxCoeff()
+                                                        : 0.0;
+  const double ox = std::max(0.0, std::abs(offset.x()) + r - ts.size.x() / 2);
+  const double oy = std::max(0.0, std::abs(offset.y()) + r - ts.size.y() / 2);
+  return std::hypot(ox, oy);
 }
 
 void RetargetingFsm::finishEvent() {
@@ -781,7 +834,7 @@ void RetargetingFsm::update(double dt) {
     com->setTarget(commanded, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
 }
 
-void RetargetingFsm::reestimateObject(int object) {
+void RetargetingFsm::reestimateObject(int object, bool report) {
   if (!estimate_) return;
   Entity& o = world_.entity(object);
   Eigen::VectorXd& q = estQ_;
@@ -797,7 +850,9 @@ void RetargetingFsm::reestimateObject(int object) {
       world_.shiftContactAnchor(i, Eigen::Vector3d(0, 0, opt_.gripDepth));
   }
   world_.updateDynamics();
-  log(fmt::format("{} re-estimated: {:.1f} mm from the controller's own", o.name(), 1000 * moved));
+  if (report)
+    log(fmt::format("{} re-estimated: {:.1f} mm from the controller's own", o.name(),
+                    1000 * moved));
 }
 
 std::pair<double, double> RetargetingFsm::freeExcursionX(const std::string& surface) const {
@@ -842,7 +897,12 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
     o.trackWeights[s] = tr["weights"].getNonNegative(s);
   const ConfigNode ap = n["approach"];
   ap.checkKeys({"weight", "stiffness", "tolerance", "slide_tolerance", "angle_tolerance", "timeout",
-                "standoff", "environment_stiffness", "touch_force", "hold_weight"});
+                "standoff", "environment_stiffness", "touch_force", "hold_weight", "placement",
+                "placement_margin"});
+  o.placement = ap.getChoice("placement", {"whole", "centre"}, "whole") == "centre"
+                    ? FsmOptions::Placement::Centre
+                    : FsmOptions::Placement::Whole;
+  o.placementMargin = ap.getNonNegative("placement_margin", o.placementMargin);
   o.approachHoldWeight = ap.getNonNegative("hold_weight", o.approachHoldWeight);
   o.approachTouchForce = ap.getPositive("touch_force", o.approachTouchForce);
   o.approachEnvironmentStiffness =

@@ -48,6 +48,13 @@ struct FsmOptions {
   /// `approachAngleTolerance`.
   double approachTolerance = 0.005, approachSlideTolerance = 0.03, approachAngleTolerance = 0.05;
   double approachTimeout = 5.0;
+  /// When an object set down on the environment is placed: `Whole`, its surface lies within
+  /// the target surface (to within approachSlideTolerance), drawn towards the middle on the
+  /// way down; `Centre`, its surface's centre (a box's CoM) is at least `placementMargin`
+  /// inside the target surface's edges, drawn only as far as that (a robot near its torque
+  /// limits sets the box down by the edge it reaches instead of carrying it to the middle).
+  enum class Placement { Whole, Centre } placement = Placement::Whole;
+  double placementMargin = 0.03;
   /// Weight holding a robot link's horizontal position (world x y) where it is while it is
   /// brought onto an environment surface: a hand put on a table must land where the human's
   /// did, not drift off the edge (0: free, fine on a floor).
@@ -213,13 +220,25 @@ class RetargetingFsm {
   std::vector<FsmPhase> phases_;
   mutable std::vector<Eigen::Vector2d> pts_, hull_;
   std::function<double(int, int)> touch_;
+  double nextTouchCheck_ = 0;      // a touch short of its place is judged again from then (s)
+  bool touchShortLogged_ = false;  // said once per event
   ObjectEstimator estimate_;
   std::unique_ptr<MocapSource> live_;
   double liveT0_ = 0, liveSilent_ = 0;
   long liveWaits_ = 0;
   void pollLive(double dt);
   Eigen::VectorXd estQ_, estV_;
-  void reestimateObject(int object);
+  void reestimateObject(int object, bool report = true);
+  // Where an object's surface is on the environment surface it is set down on, from the
+  // world's current state: in-plane offset (in the latter's frame) and gap.
+  struct Placement {
+    Eigen::Vector2d offset;
+    double gap;
+  };
+  Placement placementNow(const ContactEvent& e) const;
+  // How far (m) an in-plane offset is from placing the moving surface on the target's
+  // rectangle (the rule of FsmOptions::placement); 0 when in place.
+  double placementExcess(const ContactEvent& e, const Eigen::Vector2d& offset) const;
 };
 
 /// Loads the `demonstration:` section of a scenario (source, events, retargeting map,
