@@ -7,11 +7,12 @@
 # (demos/box_lift.scene.yaml: 0.269 m, at x = 0.431 m), the table is NOT (see below).
 # Status: the run does NOT complete. JVRC-1 makes both grasps (6.4 s, 8.3 s), lifts the box
 # off the floor (9.6 s), stands up with it, stands on its left leg with the right one pushed
-# back (15.7 s) and carries the box over the table, where it ends resting on the top (0.7 mm
-# above it); but before the controller has set it down (its approach still draws the box
-# towards the middle of the top, 0.3 m forward of where it arrives) the stance leg's hip
-# pitch is at its torque limit, the leg folds and the box leaves the hands (19.2 s: the run
-# ends "dropped box"). tests/run/test_box_lift_jvrc1.cpp asserts what works.
+# back (15.7 s), sets the box down on the table (19.3 s) and lets go of it with the left hand
+# (20.3 s), then the right (its contact removed at 20.3 s); 0.07 s later it falls. Through
+# the set-down and the releases its stance hip pitch and its waist pitch are at their 85 N m
+# limits in the QP and the planned CoM is 5-7 cm ahead of its reference: leaning over the
+# table on one leg, JVRC-1 has no torque left to stand back up once its hands let go.
+# tests/run/test_box_lift_jvrc1.cpp asserts what works.
 # What the lift needed on JVRC-1 (it carries 30 kg, 16 kg of arms, above a 100 N m waist
 # pitch, and every joint stops at 100 N m):
 # - Its palms grasp the box where the human's did, 9 cm above and 3 cm behind each side
@@ -35,10 +36,17 @@
 # x = 0.494) overhangs the box by 7 cm, and the human's box path rises to 4 mm under the
 # scaled top before it is drawn back; JVRC-1 lags that path and its box stuck under the top
 # and was torn from its hands at 11.9-12.0 s (every variant). Here the front edge is at
-# x = 0.63 (clear of the lift), the top is lower (0.60 m: JVRC-1 carries the box 10-14 cm
-# below the human's path and 7-20 deg pitched in its hands, and at 0.62-0.673 it caught the
-# table's edge) and shallower (0.30 m: with the scaled depth and that edge, the set-down
-# draws the box to x = 0.90 and the robot fell over it on one leg).
+# x = 0.615, clear of the lift (the box's front face passes the top's height at x = 0.61),
+# and the top is shallower (0.30 m: with the scaled depth the set-down drew the box to
+# x = 0.90 and the robot fell over it on one leg) and lower (0.50 m). At 0.60 m the set-down
+# could not reach the top: with the box's centre only just over the edge (placement centre,
+# margin 0), it stopped 14 mm short with the left shoulder roll at its limit, even with every
+# joint given 150 N m instead of 100 (a diagnostic run); at 100 N m the robot fell reaching.
+# The box is set down by its centre (approach.placement: centre, 2 cm inside the top's
+# edge), not drawn to the middle of the top, 0.15 m further than JVRC-1 reaches on one leg.
+# The simulated palms have torsional friction (sim.contact_patch_radius 0.02 m): with point
+# contacts the box turned 20 deg in the hands while carried (under 1 deg with it) and, tilted,
+# caught the table's edge.
 scenario: box_lift_jvrc1
 duration: 40.0          # upper bound: the run ends when the demonstration does
 robot:
@@ -48,7 +56,7 @@ robot:
 objects:
   # JVRC-1's own table (see above): the scaled demonstration's is 0.673 m high, 0.539 m
   # deep, at x = 0.763.
-  table: {kind: table, height: 0.600, top: [0.300, 0.898], position: [0.780, 0.0]}
+  table: {kind: table, height: 0.500, top: [0.300, 0.898], position: [0.765, 0.0]}
   # grip_offset: the palms close in 8.1 cm above and 2.7 cm behind each side face's centre,
   # where the demonstration's palms are (9 and 3 cm on its 0.3 m box), not on the centre.
   box: {kind: box, size: [0.269, 0.269, 0.269], mass: 0.35, on: ground/Ground, position: [0.431, 0.0], grip_offset: [-0.027, 0.081]}
@@ -85,13 +93,13 @@ controller:
         # JVRC-1's trunk is longer than the human's: bent over the box as the human is, its
         # head reaches under the table top's edge.
         - {name: head, entity: robot, link: NECK_P_S, type: box, size: [0.196, 0.197, 0.23], origin: {xyz: [0.013, 0, 0.098]}}
-        # The top's lower half only (the 4 cm top ends at the table's height, 0.60): it
+        # The top's lower half only (the 4 cm top ends at the table's height, 0.50): it
         # guards the edge and the underside, while a box resting on the top (2 cm above
         # this volume) is allowed.
-        - {name: table_top, entity: table, link: table, type: box, size: [0.300, 0.898, 0.02], origin: {xyz: [0, 0, 0.570]}}
+        - {name: table_top, entity: table, link: table, type: box, size: [0.300, 0.898, 0.02], origin: {xyz: [0, 0, 0.470]}}
         # The whole 4 cm top, for the head: bent over the box, the head reaches the top's
         # edge at its height, where the lower half alone does not guard it.
-        - {name: table_slab, entity: table, link: table, type: box, size: [0.300, 0.898, 0.04], origin: {xyz: [0, 0, 0.580]}}
+        - {name: table_slab, entity: table, link: table, type: box, size: [0.300, 0.898, 0.04], origin: {xyz: [0, 0, 0.480]}}
       pairs:
         - {shape: box/box, entity: robot}
         - [box/box, table_top]
@@ -123,13 +131,14 @@ demonstration:
   # distance keeps their swing off the box's top edge. slide_tolerance 0.03 (the default):
   # squatting with its hips and waist at their limits, the right hand stopped 27 mm short of
   # the grip point, and its approach timed out with 0.01.
-  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08}
+  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08, placement: centre, placement_margin: 0.02}
   removal: {margin: 0.035, speed: 0.05, timeout: 5}
 goals:
   - on: {object: box, surface: table/Top}
 sim:
   backend: bullet
   dt: 0.001
+  contact_patch_radius: 0.02   # torsional friction of the palms' grip (see above)
   # Compliant arms: a grip is the QP's feed-forward torques, not millimetres of servo error.
   # JVRC-1 gives every joint a 100 N m effort, so the default saturation (4 mrad) is a
   # 25 000 N m/rad servo even on the wrists and fingers.
