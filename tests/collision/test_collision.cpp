@@ -6,79 +6,21 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <random>
 
 #include <fmt/format.h>
 
+#include "allocation_counter.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/convex_distance.hpp"
 #include "mrqp/model/objects.hpp"
 #include "scenes.hpp"
-
-// Counts the executable's heap allocations while gCounting is set. Eigen allocates with
-// std::malloc, not operator new, so the malloc family is interposed too (glibc exports its
-// own as __libc_malloc and friends); operator new goes through it and is counted there.
-namespace {
-std::atomic<long> gAllocations{0};
-std::atomic<bool> gCounting{false};
-void countAllocation() {
-  if (gCounting.load(std::memory_order_relaxed))
-    gAllocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-#if defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  countAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_realloc(ptr, size);
-}
-}
-#endif
-
-// Not inlined: GCC would otherwise pair an inlined malloc or free with `new` or `delete`
-// and warn of a mismatch.
-[[gnu::noinline]] void* operator new(std::size_t n) {
-#if !defined(__GLIBC__)
-  countAllocation();
-#endif
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace mrqp {
 namespace {
@@ -948,34 +890,32 @@ TEST(CollisionAllocations, TwoHundredTicksWithActivePairsAllocateNothing) {
     s->qp->integrate(0.005);
   }
   // The counter sees both ways of allocating.
-  gAllocations = 0;
-  gCounting = true;
   {
-    const std::vector<int> v(10);
-    const Eigen::VectorXd e = Eigen::VectorXd::Zero(10);
+    testing::AllocationCounter probe;
+    {
+      const std::vector<int> v(10);
+      const Eigen::VectorXd e = Eigen::VectorXd::Zero(10);
+    }
+    ASSERT_EQ(probe.count(), 2);
   }
-  gCounting = false;
-  ASSERT_EQ(gAllocations.load(), 2);
   int activeTicks = 0, failed = 0;
-  long inUpdate = 0;
-  gAllocations = 0;
+  long inUpdate = 0, inTicks = 0;
   for (int i = 0; i < 200; ++i) {
-    gCounting = true;
-    if (s->qp->tick().status != QpStatus::Optimal) ++failed;
-    s->qp->integrate(0.005);
-    gCounting = false;
-    const long before = gAllocations.load();
-    gCounting = true;
+    {
+      testing::AllocationCounter counter;
+      if (s->qp->tick().status != QpStatus::Optimal) ++failed;
+      s->qp->integrate(0.005);
+      inTicks += counter.count();
+    }
+    testing::AllocationCounter counter;
     c.update();
-    gCounting = false;
-    inUpdate += gAllocations.load() - before;
-    gAllocations = before;
+    inUpdate += counter.count();
     activeTicks += c.rowSets()[0].lower().array().isFinite().any() ? 1 : 0;
   }
   EXPECT_EQ(failed, 0);
   EXPECT_EQ(activeTicks, 200);
   EXPECT_EQ(inUpdate, 0);
-  EXPECT_EQ(gAllocations.load(), 0);
+  EXPECT_EQ(inTicks, 0);
 }
 
 }  // namespace

@@ -3,39 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "allocation_counter.hpp"
 #include "mrqp/model/objects.hpp"
 #include "scenes.hpp"
-
-namespace {
-std::atomic<long> gAllocations{0};
-std::atomic<bool> gCounting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (gCounting.load(std::memory_order_relaxed))
-    gAllocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace mrqp {
 namespace {
@@ -64,16 +34,18 @@ TEST(TickAllocations, ThousandTicksWithABoxAndFourContactsAllocateNothing) {
     s->qp->tick();
     s->qp->integrate(0.005);
   }
-  gAllocations = 0;
-  gCounting = true;
   int failed = 0;
-  for (int i = 0; i < 1000; ++i) {
-    if (s->qp->tick().status != QpStatus::Optimal) ++failed;
-    s->qp->integrate(0.005);
+  long allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    for (int i = 0; i < 1000; ++i) {
+      if (s->qp->tick().status != QpStatus::Optimal) ++failed;
+      s->qp->integrate(0.005);
+    }
+    allocations = counter.count();
   }
-  gCounting = false;
   EXPECT_EQ(failed, 0);
-  EXPECT_EQ(gAllocations.load(), 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

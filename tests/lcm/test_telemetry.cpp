@@ -14,9 +14,9 @@
 #include <mrqp_lcm/run_info_t.hpp>
 #include <mrqp_lcm/solver_stats_t.hpp>
 #include <mrqp_lcm/task_errors_t.hpp>
-#include <new>
 #include <thread>
 
+#include "allocation_counter.hpp"
 #include "lcm_test_util.hpp"
 #include "mrqp/control/support_polygon.hpp"
 #include "mrqp/lcm/async_writer.hpp"
@@ -24,62 +24,6 @@
 #include "mrqp/lcm/lcm_sinks.hpp"
 #include "mrqp/model/objects.hpp"
 #include "scenes.hpp"
-
-// Counts every allocation of the test binary while gCounting is set: operator new, and
-// malloc too, since Eigen allocates with std::malloc (glibc exports its allocator as
-// __libc_malloc and friends for this purpose).
-namespace {
-std::atomic<long> gAllocations{0};
-std::atomic<bool> gCounting{false};
-void countAllocation() {
-  if (gCounting.load(std::memory_order_relaxed))
-    gAllocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-#if defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  countAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_realloc(ptr, size);
-}
-}
-#endif
-
-// These pair malloc with free by construction, which GCC cannot see through inlining.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
 
 namespace mrqp {
 namespace {
@@ -210,17 +154,22 @@ TEST(TelemetryCapture, CaptureAndEncodingAllocateNothingOnceWarm) {
     s->qp->integrate(kDt);
   }
   long ticks = 0;
-  gAllocations = 0;
-  for (int k = 5; k < 205; ++k) {
-    s->qp->tick();
-    gCounting = true;
-    captureTelemetry(*s->qp, s->robot, k, f);
-    encoder.publish(f, k * 5000, out);  // crosses a run_info period too
-    gCounting = false;
-    s->qp->integrate(kDt);
-    ++ticks;
+  long allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    for (int k = 5; k < 205; ++k) {
+      counter.pause();
+      s->qp->tick();
+      counter.resume();
+      captureTelemetry(*s->qp, s->robot, k, f);
+      encoder.publish(f, k * 5000, out);  // crosses a run_info period too
+      counter.pause();
+      s->qp->integrate(kDt);
+      ++ticks;
+    }
+    allocations = counter.count();
   }
-  EXPECT_EQ(gAllocations.load(), 0) << "over " << ticks << " ticks";
+  EXPECT_EQ(allocations, 0) << "over " << ticks << " ticks";
   EXPECT_EQ(encoder.counts().at("MRQP_RUN_INFO"), 2);
   EXPECT_GT(out.bytes, 0);
 }

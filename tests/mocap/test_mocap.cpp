@@ -3,35 +3,18 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <set>
 #include <string_view>
 
+#include "allocation_counter.hpp"
 #include "mocap_test_util.hpp"
 #include "mrqp/mocap/demonstrations.hpp"
 #include "mrqp/mocap/human_model.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
-
-// Counts the test binary's operator new calls, to check that sampling does not allocate.
-namespace {
-std::atomic<long> gNews{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  gNews.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace mrqp {
 namespace {
@@ -82,9 +65,9 @@ TEST(HumanMotion, SampleDoesNotAllocate) {
   const HumanMotion m = sampleDemo(*makeDemoScript("wave"), 30);
   HumanFrame out;
   m.sample(0.5, out);
-  const long before = gNews.load();
+  testing::AllocationCounter counter;
   for (int i = 0; i < 1000; ++i) m.sample(-1.0 + 0.013 * i, out);
-  EXPECT_EQ(gNews.load(), before);
+  EXPECT_EQ(counter.count(), 0);
 }
 
 TEST(HumanMotion, RejectsNonFiniteFramesAndUnorderedTimes) {

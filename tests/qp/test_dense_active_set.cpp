@@ -5,103 +5,28 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "dense_active_set.hpp"
 #include "mrqp/config/config.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/plugin/registry.hpp"
 #include "random_qp.hpp"
 
-// ---- allocation counting ---------------------------------------------------------------
-// Every allocation of the test binary goes through these while gCounting is set. Eigen
-// allocates with std::malloc rather than operator new, so malloc is interposed as well
-// (glibc exports its allocator as __libc_malloc and friends for exactly this purpose).
-namespace {
-std::atomic<bool> gCounting{false};
-std::atomic<long> gAllocations{0};
-void countAllocation() {
-  if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
-}
-}  // namespace
-
-#if defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  countAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_realloc(ptr, size);
-}
-}
-#endif
-
-// These pair malloc with free by construction, which GCC cannot see through inlining.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  countAllocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  countAllocation();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return operator new(size, std::nothrow);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
-
 namespace mrqp {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using testing::AllocationCounter;
 using testing::RandomQpOptions;
 
 constexpr double kKktTol = 1e-8;
-
-// Counts allocations made while alive.
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    gAllocations = 0;
-    gCounting = true;
-  }
-  ~AllocationCounter() { gCounting = false; }
-  long count() const { return gAllocations.load(); }
-};
 
 double kktMax(const QpProblem& qp, const QpSolution& s) {
   return kktResiduals(qp, s).max();

@@ -5,50 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "mrqp/config/config.hpp"
 #include "mrqp/error.hpp"
 #include "random_qp.hpp"
 #include "sparse_qp.hpp"
-
-// ---- allocation counting -------------------------------------------------------------------
-// While gCount is set, every heap allocation of this binary is counted: operator new, and
-// malloc itself (Eigen and SuiteSparse allocate through it), which glibc lets a program
-// replace by forwarding to its __libc_* entry points.
-namespace {
-std::atomic<bool> gCount{false};
-std::atomic<long> gAllocs{0};
-void noteAllocation() {
-  if (gCount.load(std::memory_order_relaxed)) gAllocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-#if defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_realloc(ptr, size);
-}
-}
-#endif
 
 namespace mrqp {
 namespace {
@@ -516,13 +483,15 @@ TEST(SparseQp, WarmSolveWithUnchangedActiveSetAllocatesNothing) {
   solver.solve(seq[0], sol);
   solver.solve(seq[0], sol);  // same problem: the previous active set is right again
   ASSERT_EQ(sol.status, QpStatus::Optimal);
-  gAllocs = 0;
-  gCount = true;
-  solver.solve(seq[0], sol);
-  gCount = false;
+  long allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    solver.solve(seq[0], sol);
+    allocations = counter.count();
+  }
   EXPECT_EQ(sol.status, QpStatus::Optimal);
   EXPECT_EQ(sol.iterations, 0);
-  EXPECT_EQ(gAllocs.load(), 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 // ---- options --------------------------------------------------------------------------------
