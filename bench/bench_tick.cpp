@@ -6,7 +6,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "mrqp/error.hpp"
 #include "mrqp/model/objects.hpp"
 #include "scenes.hpp"
 
@@ -79,6 +84,63 @@ BENCHMARK_CAPTURE(BM_Tick, dense, std::string("dense-active-set"))
 BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(3000);
+
+// The controller's own multi-entity QPs, in a control loop: humanoids side by side, some
+// holding a box, the others leaning both hands on a table (testing::multiRobotScene), each
+// with a slowly moving hand target. The solve time is what the sparse solver is for: between
+// contact events the pattern is the same, every tick warm-started from the last.
+void BM_MultiRobotSolve(benchmark::State& state, const std::string& solver) {
+  const int robots = static_cast<int>(state.range(0));
+  const int boxes = static_cast<int>(state.range(1));
+  std::unique_ptr<testing::Scene> s;
+  try {
+    s = testing::multiRobotScene(robots, boxes, true, solver);
+  } catch (const Error& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  std::vector<Task*> sway;
+  for (int k = 0; k < robots; ++k) sway.push_back(s->qp->findTask("sway" + std::to_string(k)));
+  std::vector<Eigen::Vector3d> start;
+  for (Task* t : sway) {
+    s->qp->tick();
+    start.push_back(t->error().head<3>());  // the hand's offset from the origin target
+  }
+  std::vector<double> solve;
+  long tick = 0;
+  int failures = 0;
+  for (auto _ : state) {
+    const double t = 0.005 * static_cast<double>(tick++);
+    for (int k = 0; k < robots; ++k)
+      sway[static_cast<std::size_t>(k)]->setTargetPose(
+          SE3(Eigen::Matrix3d::Identity(),
+              start[static_cast<std::size_t>(k)] +
+                  Eigen::Vector3d(0, 0.02 * std::sin(t + k), 0.01 * std::cos(t))),
+          Vector6d::Zero(), Vector6d::Zero());
+    const TickReport& r = s->qp->tick();
+    failures += r.status != QpStatus::Optimal;
+    s->qp->integrate(0.005);
+    solve.push_back(r.solveSeconds * 1e6);
+  }
+  state.counters["solve_med_us"] = percentile(solve, 0.5);
+  state.counters["solve_p90_us"] = percentile(solve, 0.9);
+  state.counters["solve_p99_us"] = percentile(solve, 0.99);
+  state.counters["variables"] = s->qp->layout().size();
+  state.counters["entities"] = robots + boxes;
+  state.counters["failures"] = failures;
+  state.SetLabel(solver);
+}
+
+// {robots, boxes}: 2 entities (n = 204), 3 (n = 210, 306), 4 (n = 216, 312, 408).
+void multiArgs(benchmark::internal::Benchmark* b) {
+  for (auto [r, bx] : {std::pair{2, 0}, std::pair{2, 1}, std::pair{3, 0}, std::pair{2, 2},
+                       std::pair{3, 1}, std::pair{4, 0}})
+    b->Args({r, bx});
+  b->ArgNames({"robots", "boxes"})->Unit(benchmark::kMicrosecond)->Iterations(1000);
+}
+
+BENCHMARK_CAPTURE(BM_MultiRobotSolve, dense, std::string("dense-active-set"))->Apply(multiArgs);
+BENCHMARK_CAPTURE(BM_MultiRobotSolve, sparse, std::string("sparse"))->Apply(multiArgs);
 
 }  // namespace
 

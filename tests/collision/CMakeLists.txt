@@ -1,1 +1,1 @@
-mrqp_add_test(test_collision test_collision.cpp LIBS mrqp_test_support)
+mrqp_add_test(test_collision test_collision.cpp LIBS mrqp_test_support mrqp_test_allocations)

@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
+#include "mrqp/config/config.hpp"
 #include "mrqp/control/support_polygon.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/objects.hpp"
@@ -359,6 +361,36 @@ INSTANTIATE_TEST_SUITE_P(Periods, Formulation, ::testing::Values(0.005, 0.001),
                          [](const auto& info) {
                            return info.param == 0.005 ? std::string("5ms") : std::string("1ms");
                          });
+
+// The controller's multi-entity QPs (two humanoids, one holding a box, the other leaning its
+// hands on a table: the shapes bench_tick's BM_MultiRobotSolve times): the dense and the
+// sparse solver both meet the KKT conditions on every tick's QP, and agree on the solution.
+TEST(MultiRobotQp, DenseAndSparseSolversAgreeOnTheControllersOwnQps) {
+  auto s = testing::multiRobotScene(2, 1, true);
+  EXPECT_EQ(s->qp->layout().size(), 0);  // built at the first tick
+  auto sparse = s->registry.createSolver(ConfigNode::loadString("type: sparse\n", "<test>"));
+  QpSolution other;
+  double worstDense = 0, worstSparse = 0, worstGap = 0;
+  for (int k = 0; k < 40; ++k) {
+    const TickReport& r = s->qp->tick();
+    ASSERT_EQ(r.status, QpStatus::Optimal) << r.failure;
+    const QpProblem& qp = s->qp->assembler().problem();
+    worstDense = std::max(worstDense, kktResiduals(qp, s->qp->solution()).max());
+    sparse->solve(qp, other);
+    ASSERT_EQ(other.status, QpStatus::Optimal) << "tick " << k;
+    worstSparse = std::max(worstSparse, kktResiduals(qp, other).max());
+    worstGap = std::max(worstGap, (other.x - s->qp->solution().x).lpNorm<Eigen::Infinity>() /
+                                      (1 + s->qp->solution().x.lpNorm<Eigen::Infinity>()));
+    s->qp->integrate(0.005);
+  }
+  std::cout << "worst KKT dense " << worstDense << ", sparse " << worstSparse << ", gap "
+            << worstGap << "\n";
+  // 2 x (38 + 2 feet x 16) + 6 + 2 hands x 16 on the box + 2 hands x 16 on the table.
+  EXPECT_EQ(s->qp->layout().size(), 2 * 70 + 6 + 32 + 32);
+  EXPECT_LT(worstDense, 1e-8);
+  EXPECT_LT(worstSparse, 1e-6);
+  EXPECT_LT(worstGap, 1e-5);
+}
 
 }  // namespace
 }  // namespace mrqp

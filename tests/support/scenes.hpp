@@ -35,4 +35,14 @@ double baseHeightOnGround(const Model& robot, const Eigen::VectorXd& q);
 /// com (current, weight 1000) and posture (half_sitting, weight 1).
 std::unique_ptr<Scene> standingScene(double dt, const std::string& solver = "dense-active-set");
 
+/// Several humanoids side by side (1.5 m apart along y), standing on the ground: `robots`
+/// entities robot0, robot1, ...; the first `boxes` of them hold a 3 kg box (box0, ...) in
+/// both hands; with `handsOnTable` the others lean both hands on a table in front of them.
+/// The constraints of standingScene, a CoM task (the robot and its box) and a posture task
+/// per robot, a slowly movable hand target `sway<k>` per robot; multi-robot mode. A real
+/// multi-entity QP of this controller: 38 accelerations per robot and 6 per box, 16
+/// generator weights per foot and per hand contact.
+std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
+                                       const std::string& solver = "dense-active-set");
+
 }  // namespace mrqp::testing
