@@ -139,8 +139,53 @@ void multiArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"robots", "boxes"})->Unit(benchmark::kMicrosecond)->Iterations(1000);
 }
 
+// The same QPs at a contact event every tick: the last robot's right foot leaves the ground
+// and comes back on alternate ticks, so every solve meets a new layout and, for the sparse
+// solver, a new pattern to analyze. The worst case; a controller meets it at events.
+void BM_MultiRobotContactChange(benchmark::State& state, const std::string& solver) {
+  const int robots = static_cast<int>(state.range(0));
+  const int boxes = static_cast<int>(state.range(1));
+  std::unique_ptr<testing::Scene> s;
+  try {
+    s = testing::multiRobotScene(robots, boxes, true, solver);
+  } catch (const Error& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const std::string robot = "robot" + std::to_string(robots - 1);
+  const ContactSpec foot{robot, "RightFoot", "ground", "Ground", 0.8, 0.0, robot + ".RightFoot"};
+  s->qp->tick();
+  std::vector<double> solve;
+  bool off = false;
+  int failures = 0;
+  for (auto _ : state) {
+    if (off)
+      s->world.addContact(foot);
+    else
+      s->world.removeContact(foot.name);
+    off = !off;
+    const TickReport& r = s->qp->tick();
+    failures += r.status != QpStatus::Optimal;
+    s->qp->integrate(0.005);
+    solve.push_back(r.solveSeconds * 1e6);
+  }
+  state.counters["solve_med_us"] = percentile(solve, 0.5);
+  state.counters["solve_p90_us"] = percentile(solve, 0.9);
+  state.counters["variables"] = s->qp->layout().size();
+  state.counters["failures"] = failures;
+  state.SetLabel(solver);
+}
+
+void changeArgs(benchmark::internal::Benchmark* b) {
+  multiArgs(b);
+  b->Iterations(200);
+}
+
 BENCHMARK_CAPTURE(BM_MultiRobotSolve, dense, std::string("dense-active-set"))->Apply(multiArgs);
 BENCHMARK_CAPTURE(BM_MultiRobotSolve, sparse, std::string("sparse"))->Apply(multiArgs);
+BENCHMARK_CAPTURE(BM_MultiRobotContactChange, dense, std::string("dense-active-set"))
+    ->Apply(changeArgs);
+BENCHMARK_CAPTURE(BM_MultiRobotContactChange, sparse, std::string("sparse"))->Apply(changeArgs);
 
 }  // namespace
 
