@@ -85,6 +85,19 @@ BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(3000);
 
+// The scene of a {robots, boxes} benchmark argument pair, or null (the run skipped, saying
+// why) when it cannot be built.
+std::unique_ptr<testing::Scene> multiRobotScene(benchmark::State& state,
+                                                const std::string& solver) {
+  try {
+    return testing::multiRobotScene(static_cast<int>(state.range(0)),
+                                    static_cast<int>(state.range(1)), true, solver);
+  } catch (const Error& e) {
+    state.SkipWithError(e.what());
+    return nullptr;
+  }
+}
+
 // The controller's own multi-entity QPs, in a control loop: humanoids side by side, some
 // holding a box, the others leaning both hands on a table (testing::multiRobotScene), each
 // with a slowly moving hand target. The solve time is what the sparse solver is for: between
@@ -92,13 +105,8 @@ BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))
 void BM_MultiRobotSolve(benchmark::State& state, const std::string& solver) {
   const int robots = static_cast<int>(state.range(0));
   const int boxes = static_cast<int>(state.range(1));
-  std::unique_ptr<testing::Scene> s;
-  try {
-    s = testing::multiRobotScene(robots, boxes, true, solver);
-  } catch (const Error& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
+  auto s = multiRobotScene(state, solver);
+  if (!s) return;
   std::vector<Task*> sway;
   for (int k = 0; k < robots; ++k) sway.push_back(s->qp->findTask("sway" + std::to_string(k)));
   std::vector<Eigen::Vector3d> start;
@@ -144,14 +152,8 @@ void multiArgs(benchmark::internal::Benchmark* b) {
 // solver, a new pattern to analyze. The worst case; a controller meets it at events.
 void BM_MultiRobotContactChange(benchmark::State& state, const std::string& solver) {
   const int robots = static_cast<int>(state.range(0));
-  const int boxes = static_cast<int>(state.range(1));
-  std::unique_ptr<testing::Scene> s;
-  try {
-    s = testing::multiRobotScene(robots, boxes, true, solver);
-  } catch (const Error& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
+  auto s = multiRobotScene(state, solver);
+  if (!s) return;
   const std::string robot = "robot" + std::to_string(robots - 1);
   const ContactSpec foot{robot, "RightFoot", "ground", "Ground", 0.8, 0.0, robot + ".RightFoot"};
   s->qp->tick();

@@ -16,6 +16,7 @@
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/objects.hpp"
 #include "mrqp/sim/simulator.hpp"
+#include "spin_test.hpp"
 #include "test_models.hpp"
 
 namespace mrqp {
@@ -430,28 +431,12 @@ TEST(Bullet, PairFrictionOverridesTheProductRule) {
 // contact patch of radius a the twist meets (2/3) mu a m g, so the spin decelerates at
 // that over the ball's inertia (2/5) m r^2.
 TEST(Bullet, ContactPatchRadiusBrakesASpinningBallAtTheTorsionalFrictionLimit) {
-  const double m = 1.0, r = 0.05, mu = 0.5, a = 0.02, w0 = 10.0;
-  auto model = std::make_shared<const Model>(testing::ball(m, r));
-  auto spinRate = [&](double radius, int steps) {
-    SimOptions o;
-    o.contactPatchRadius = radius;
-    auto sim = makeBulletSimulator(o);
-    Eigen::VectorXd q0 = model->neutralConfiguration(), v0 = Eigen::VectorXd::Zero(6);
-    q0[2] = r;
-    v0[5] = w0;
-    const int e = sim->addEntity("ball", model, q0, v0, {});
-    sim->setPairFriction(e, -1, mu);
-    for (int i = 0; i < steps; ++i) sim->step();
-    Eigen::VectorXd q, v;
-    sim->state(e, q, v);
-    return v[5];
-  };
-  EXPECT_GT(spinRate(0.0, 100), 0.99 * w0);
-  const double alpha = torsionalFriction(mu, a) * m * kG / (0.4 * m * r * r);
-  // The slope between two instants, past the first contact's transient.
-  const double measured = (spinRate(a, 20) - spinRate(a, 80)) / 0.06;
-  EXPECT_NEAR(measured, alpha, 0.05 * alpha);
-  EXPECT_NEAR(torsionalFriction(mu, a), 2.0 / 3.0 * mu * a, 1e-15);
+  const double a = 0.02;
+  const testing::SpinResult r =
+      testing::spinBallOnTheGround([](const SimOptions& o) { return makeBulletSimulator(o); }, a);
+  EXPECT_GT(r.rateWithoutPatch, 9.9);
+  const double expected = testing::expectedSpinDeceleration(a);
+  EXPECT_NEAR(r.deceleration, expected, 0.05 * expected);
 }
 
 // ---------------------------------------------------------------------------------------
