@@ -98,6 +98,24 @@ std::unique_ptr<testing::Scene> multiRobotScene(benchmark::State& state,
   }
 }
 
+// Solve times and failures of a multi-robot benchmark's ticks, reported as its counters.
+struct SolveLog {
+  std::vector<double> us;
+  int failures = 0;
+  void add(const TickReport& r) {
+    failures += r.status != QpStatus::Optimal;
+    us.push_back(r.solveSeconds * 1e6);
+  }
+  void report(benchmark::State& state, const MultiRobotQp& qp, const std::string& solver) const {
+    state.counters["solve_med_us"] = percentile(us, 0.5);
+    state.counters["solve_p90_us"] = percentile(us, 0.9);
+    state.counters["solve_p99_us"] = percentile(us, 0.99);
+    state.counters["variables"] = qp.layout().size();
+    state.counters["failures"] = failures;
+    state.SetLabel(solver);
+  }
+};
+
 // The controller's own multi-entity QPs, in a control loop: humanoids side by side, some
 // holding a box, the others leaning both hands on a table (testing::multiRobotScene), each
 // with a slowly moving hand target. The solve time is what the sparse solver is for: between
@@ -114,9 +132,8 @@ void BM_MultiRobotSolve(benchmark::State& state, const std::string& solver) {
     s->qp->tick();
     start.push_back(t->error().head<3>());  // the hand's offset from the origin target
   }
-  std::vector<double> solve;
+  SolveLog log;
   long tick = 0;
-  int failures = 0;
   for (auto _ : state) {
     const double t = 0.005 * static_cast<double>(tick++);
     for (int k = 0; k < robots; ++k)
@@ -125,18 +142,11 @@ void BM_MultiRobotSolve(benchmark::State& state, const std::string& solver) {
               start[static_cast<std::size_t>(k)] +
                   Eigen::Vector3d(0, 0.02 * std::sin(t + k), 0.01 * std::cos(t))),
           Vector6d::Zero(), Vector6d::Zero());
-    const TickReport& r = s->qp->tick();
-    failures += r.status != QpStatus::Optimal;
+    log.add(s->qp->tick());
     s->qp->integrate(0.005);
-    solve.push_back(r.solveSeconds * 1e6);
   }
-  state.counters["solve_med_us"] = percentile(solve, 0.5);
-  state.counters["solve_p90_us"] = percentile(solve, 0.9);
-  state.counters["solve_p99_us"] = percentile(solve, 0.99);
-  state.counters["variables"] = s->qp->layout().size();
+  log.report(state, *s->qp, solver);
   state.counters["entities"] = robots + boxes;
-  state.counters["failures"] = failures;
-  state.SetLabel(solver);
 }
 
 // {robots, boxes}: 2 entities (n = 204), 3 (n = 210, 306), 4 (n = 216, 312, 408).
@@ -157,25 +167,18 @@ void BM_MultiRobotContactChange(benchmark::State& state, const std::string& solv
   const std::string robot = "robot" + std::to_string(robots - 1);
   const ContactSpec foot{robot, "RightFoot", "ground", "Ground", 0.8, 0.0, robot + ".RightFoot"};
   s->qp->tick();
-  std::vector<double> solve;
+  SolveLog log;
   bool off = false;
-  int failures = 0;
   for (auto _ : state) {
     if (off)
       s->world.addContact(foot);
     else
       s->world.removeContact(foot.name);
     off = !off;
-    const TickReport& r = s->qp->tick();
-    failures += r.status != QpStatus::Optimal;
+    log.add(s->qp->tick());
     s->qp->integrate(0.005);
-    solve.push_back(r.solveSeconds * 1e6);
   }
-  state.counters["solve_med_us"] = percentile(solve, 0.5);
-  state.counters["solve_p90_us"] = percentile(solve, 0.9);
-  state.counters["variables"] = s->qp->layout().size();
-  state.counters["failures"] = failures;
-  state.SetLabel(solver);
+  log.report(state, *s->qp, solver);
 }
 
 void changeArgs(benchmark::internal::Benchmark* b) {
