@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "mrqp/error.hpp"
-#include "mrqp/model/objects.hpp"
 #include "scenes.hpp"
 
 namespace {
@@ -20,20 +19,7 @@ namespace {
 using namespace mrqp;
 
 std::unique_ptr<testing::Scene> boxHoldScene(const std::string& solver) {
-  auto s = testing::standingScene(0.005, solver);
-  BoxParams bp;
-  bp.size = Eigen::Vector3d(0.22, 0.30, 0.22);
-  bp.mass = 3.0;
-  Entity box("box", std::make_shared<const Model>(makeBox("box", bp)), EntityKind::Object);
-  Eigen::VectorXd qb = box.model().neutralConfiguration();
-  qb.head<3>() << 0.28, 0.0, 0.84;
-  box.setState(qb, Eigen::VectorXd::Zero(6));
-  s->world.addEntity(std::move(box));
-  for (const char* side : {"Left", "Right"})
-    s->world.addContact({"robot", std::string(side) + "Hand", "box", side, 0.8, 0.0, ""});
-  s->qp->setMode(ControllerMode::MultiRobot);
-  s->qp->removeTask("com");
-  s->addTask("type: com\nentities: [robot, box]\nweight: 1000\nstiffness: 50\n");
+  auto s = testing::boxHoldScene(0.005, solver);
   s->addTask(
       "type: transform\nname: sway\nentity: robot\nframe: RightHand\ncomponents: position\nweight: "
       "10\n");

@@ -22,7 +22,6 @@
 #include "mrqp/lcm/async_writer.hpp"
 #include "mrqp/lcm/lcm_log.hpp"
 #include "mrqp/lcm/lcm_sinks.hpp"
-#include "mrqp/model/objects.hpp"
 #include "scenes.hpp"
 
 namespace mrqp {
@@ -34,20 +33,7 @@ constexpr double kDt = 0.005;
 
 // The standing humanoid holding a 3 kg box between its hands.
 std::unique_ptr<testing::Scene> boxScene() {
-  auto s = testing::standingScene(kDt);
-  BoxParams bp;
-  bp.size = Eigen::Vector3d(0.22, 0.30, 0.22);
-  bp.mass = 3.0;
-  Entity box("box", std::make_shared<const Model>(makeBox("box", bp)), EntityKind::Object);
-  Eigen::VectorXd qb = box.model().neutralConfiguration();
-  qb.head<3>() << 0.28, 0.0, 0.84;
-  box.setState(qb, Eigen::VectorXd::Zero(6));
-  s->world.addEntity(std::move(box));
-  for (const char* side : {"Left", "Right"})
-    s->world.addContact({"robot", std::string(side) + "Hand", "box", side, 0.8, 0.0, ""});
-  s->qp->removeTask("com");
-  s->addTask("type: com\nentities: [robot, box]\nweight: 1000\nstiffness: 50\n");
-  return s;
+  return testing::boxHoldScene(kDt);
 }
 
 TEST(TelemetryCapture, DescribesEveryEntityWithItsDofNames) {

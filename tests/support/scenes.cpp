@@ -33,69 +33,109 @@ double baseHeightOnGround(const Model& robot, const Eigen::VectorXd& q) {
   return -lowest;
 }
 
-std::unique_ptr<Scene> standingScene(double dt, const std::string& solver) {
+namespace {
+
+// A scene with its plugins loaded.
+std::unique_ptr<Scene> emptyScene() {
   auto s = std::make_unique<Scene>();
   s->registry.loadAll();
-  auto robot = std::make_shared<const Model>(loadHumanoid());
-  Entity r("robot", robot, EntityKind::Robot);
+  return s;
+}
+
+void addGround(Scene& s) {
+  s.ground = s.world.addEntity(
+      Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));
+}
+
+// Adds the humanoid `name` at half-sitting, its soles on z = 0, `y` m to the side.
+int addHumanoid(Scene& s, const std::shared_ptr<const Model>& robot, const std::string& name,
+                double y) {
+  Entity r(name, robot, EntityKind::Robot);
   Eigen::VectorXd q = robot->postureConfiguration("half_sitting");
+  q[1] = y;
   q[2] = baseHeightOnGround(*robot, q);
   r.setState(q, Eigen::VectorXd::Zero(robot->nv()));
-  s->robot = s->world.addEntity(std::move(r));
-  s->ground = s->world.addEntity(
-      Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));
+  return s.world.addEntity(std::move(r));
+}
+
+// Both feet of `robot` on the ground (contacts named `<contactPrefix>LeftFoot`..., or the
+// default names when the prefix is empty).
+void addFeetOnGround(Scene& s, const std::string& robot, const std::string& contactPrefix) {
   for (const char* foot : {"LeftFoot", "RightFoot"})
-    s->world.addContact({"robot", foot, "ground", "Ground", 0.8, 0.0, ""});
+    s.world.addContact({robot, foot, "ground", "Ground", 0.8, 0.0,
+                        contactPrefix.empty() ? "" : contactPrefix + foot});
+}
+
+// The controller with `solver` and the constraints every scene has.
+void addController(Scene& s, double dt, const std::string& solver) {
   ControllerOptions opt;
   opt.dt = dt;
-  s->qp = std::make_unique<MultiRobotQp>(
-      s->world,
-      s->registry.createSolver(ConfigNode::loadString("type: " + solver + "\n", "<test solver>")),
+  s.qp = std::make_unique<MultiRobotQp>(
+      s.world,
+      s.registry.createSolver(ConfigNode::loadString("type: " + solver + "\n", "<test solver>")),
       opt);
   for (const char* c : {"type: dynamics", "type: torque_limits", "type: contact",
                         "type: friction_cone", "type: joint_limits"})
-    s->addConstraint(c);
+    s.addConstraint(c);
+}
+
+}  // namespace
+
+std::unique_ptr<Scene> standingScene(double dt, const std::string& solver) {
+  auto s = emptyScene();
+  // The robot is entity 0 and the ground 1, as tests index them.
+  s->robot = addHumanoid(*s, std::make_shared<const Model>(loadHumanoid()), "robot", 0.0);
+  addGround(*s);
+  addFeetOnGround(*s, "robot", "");
+  addController(*s, dt, solver);
   s->addTask("type: com\nentity: robot\nweight: 1000\nstiffness: 50\n");
   s->addTask("type: posture\nentity: robot\nposture: half_sitting\nweight: 1\nstiffness: 10\n");
   return s;
 }
 
-std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
-                                       const std::string& solver) {
-  auto s = std::make_unique<Scene>();
-  s->registry.loadAll();
-  auto robot = std::make_shared<const Model>(loadHumanoid());
-  Eigen::VectorXd q = robot->postureConfiguration("half_sitting");
-  q[2] = baseHeightOnGround(*robot, q);
-  s->ground = s->world.addEntity(
-      Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));
+int addHeldBox(Scene& s, const std::string& robot, const std::string& box, double y,
+               const std::string& contactPrefix) {
   BoxParams bp;
   bp.size = Eigen::Vector3d(0.22, 0.30, 0.22);
   bp.mass = 3.0;
-  auto box = std::make_shared<const Model>(makeBox("box", bp));
+  Entity e(box, std::make_shared<const Model>(makeBox(box, bp)), EntityKind::Object);
+  Eigen::VectorXd qb = e.model().neutralConfiguration();
+  qb.head<3>() << 0.28, y, 0.84;
+  e.setState(qb, Eigen::VectorXd::Zero(6));
+  const int id = s.world.addEntity(std::move(e));
+  // The contacts latch where the hands are now: the QP holds them there.
+  for (const char* side : {"Left", "Right"}) {
+    const std::string hand = std::string(side) + "Hand";
+    s.world.addContact(
+        {robot, hand, box, side, 0.8, 0.0, contactPrefix.empty() ? "" : contactPrefix + hand});
+  }
+  return id;
+}
+
+std::unique_ptr<Scene> boxHoldScene(double dt, const std::string& solver) {
+  auto s = standingScene(dt, solver);
+  addHeldBox(*s, "robot", "box");
+  s->qp->removeTask("com");
+  s->addTask("type: com\nentities: [robot, box]\nweight: 1000\nstiffness: 50\n");
+  return s;
+}
+
+std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
+                                       const std::string& solver) {
+  auto s = emptyScene();
+  addGround(*s);
+  auto robot = std::make_shared<const Model>(loadHumanoid());
   std::vector<std::string> tasks;  // added once the controller exists
   for (int k = 0; k < robots; ++k) {
     const std::string name = fmt::format("robot{}", k);
     const double y = 1.5 * k;
-    Entity r(name, robot, EntityKind::Robot);
-    q[1] = y;
-    r.setState(q, Eigen::VectorXd::Zero(robot->nv()));
-    const int id = s->world.addEntity(std::move(r));
+    const int id = addHumanoid(*s, robot, name, y);
     if (k == 0) s->robot = id;
-    for (const char* foot : {"LeftFoot", "RightFoot"})
-      s->world.addContact({name, foot, "ground", "Ground", 0.8, 0.0, name + "." + foot});
+    addFeetOnGround(*s, name, name + ".");
     std::string comEntities = name;
     if (k < boxes) {
       const std::string b = fmt::format("box{}", k);
-      Entity e(b, box, EntityKind::Object);
-      Eigen::VectorXd qb = box->neutralConfiguration();
-      qb.head<3>() << 0.28, y, 0.84;
-      e.setState(qb, Eigen::VectorXd::Zero(6));
-      s->world.addEntity(std::move(e));
-      // The contacts latch where the hands are now: the QP holds them there.
-      for (const char* side : {"Left", "Right"})
-        s->world.addContact(
-            {name, std::string(side) + "Hand", b, side, 0.8, 0.0, name + "." + side + "Hand"});
+      addHeldBox(*s, name, b, y, name + ".");
       comEntities += ", " + b;
     } else if (handsOnTable) {
       const std::string t = fmt::format("table{}", k);
@@ -117,16 +157,7 @@ std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
                     "position\nweight: 10\n",
                     k, name));
   }
-  ControllerOptions opt;
-  opt.dt = 0.005;
-  s->qp = std::make_unique<MultiRobotQp>(
-      s->world,
-      s->registry.createSolver(ConfigNode::loadString("type: " + solver + "\n", "<test solver>")),
-      opt);
-  s->qp->setMode(ControllerMode::MultiRobot);
-  for (const char* c : {"type: dynamics", "type: torque_limits", "type: contact",
-                        "type: friction_cone", "type: joint_limits"})
-    s->addConstraint(c);
+  addController(*s, 0.005, solver);
   for (const std::string& t : tasks) s->addTask(t);
   return s;
 }

@@ -35,6 +35,17 @@ double baseHeightOnGround(const Model& robot, const Eigen::VectorXd& q);
 /// com (current, weight 1000) and posture (half_sitting, weight 1).
 std::unique_ptr<Scene> standingScene(double dt, const std::string& solver = "dense-active-set");
 
+/// Puts a 3 kg box (0.22 x 0.30 x 0.22 m) between the hands of the humanoid `robot`, which
+/// stands `y` m to the side of the origin, and latches both hands on its sides where they
+/// are (contacts named `<contactPrefix>LeftHand` and `...RightHand`, or the default names
+/// when the prefix is empty). Returns the box's entity index.
+int addHeldBox(Scene& s, const std::string& robot, const std::string& box, double y = 0.0,
+               const std::string& contactPrefix = "");
+
+/// standingScene holding a box (addHeldBox), its CoM task over the robot and the box:
+/// 38 + 6 accelerations, 64 generator weights.
+std::unique_ptr<Scene> boxHoldScene(double dt, const std::string& solver = "dense-active-set");
+
 /// Several humanoids side by side (1.5 m apart along y), standing on the ground: `robots`
 /// entities robot0, robot1, ...; the first `boxes` of them hold a 3 kg box (box0, ...) in
 /// both hands; with `handsOnTable` the others lean both hands on a table in front of them.
