@@ -299,7 +299,7 @@ void RetargetingFsm::beginEvent(const ContactEvent& e) {
       // Placed by its centre: drawn only into the rectangle where the centre is inside by
       // the margin, and a centimetre further so that it ends there rather than tending to it.
       Eigen::Vector2d region = Eigen::Vector2d::Zero();
-      if (opt_.placement == FsmOptions::Placement::Centre) {
+      if (placedByCentre(e)) {
         const Model& tm = world_.entity(secondId).model();
         const Eigen::Vector2d half = 0.5 * tm.surface(tm.surfaceId(secondSurface)).size;
         region = (half.array() - opt_.placementMargin - kPlacementInset).max(0.0);
@@ -391,10 +391,7 @@ void RetargetingFsm::stepEvent() {
     const double slide =
         onEnvironment_ ? placementExcess(e, t->error().head<2>()) : t->error().head<2>().norm();
     // Placed by its centre, the margin is the tolerance.
-    const double slideTolerance =
-        e.pair == ContactPair::ObjectEnvironment && opt_.placement == FsmOptions::Placement::Centre
-            ? 0.001
-            : opt_.approachSlideTolerance;
+    const double slideTolerance = placedByCentre(e) ? 0.001 : opt_.approachSlideTolerance;
     const double ang = t->error().segment<2>(3).norm();
     if (!closing_) {
       // Aligned in front of the surface at the standoff: now move in along the normal.
@@ -500,6 +497,11 @@ void RetargetingFsm::stepEvent() {
   }
 }
 
+bool RetargetingFsm::placedByCentre(const ContactEvent& e) const {
+  return e.pair == ContactPair::ObjectEnvironment &&
+         opt_.placement == FsmOptions::Placement::Centre;
+}
+
 RetargetingFsm::Placement RetargetingFsm::placementNow(const ContactEvent& e) const {
   const Entity& me = world_.entity(world_.entityId(entityOf(e, false)));
   const Entity& se = world_.entity(world_.entityId(entityOf(e, true)));
@@ -520,9 +522,7 @@ double RetargetingFsm::placementExcess(const ContactEvent& e, const Eigen::Vecto
       e.pair == ContactPair::ObjectEnvironment ? e.environmentSurface : e.surface));
   const Entity& me = world_.entity(world_.entityId(entityOf(e, false)));
   const Surface& ms = me.model().surface(me.model().surfaceId(e.firstSurface()));
-  const bool byCentre =
-      e.pair == ContactPair::ObjectEnvironment && opt_.placement == FsmOptions::Placement::Centre;
-  const double r = byCentre                             ? opt_.placementMargin
+  const double r = placedByCentre(e)                    ? opt_.placementMargin
                    : ms.shape == Surface::Shape::Planar ? 0.5 * ms.size.maxCoeff()
                                                         : 0.0;
   const double ox = std::max(0.0, std::abs(offset.x()) + r - ts.size.x() / 2);

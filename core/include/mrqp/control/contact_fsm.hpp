@@ -229,6 +229,8 @@ class RetargetingFsm {
   void pollLive(double dt);
   Eigen::VectorXd estQ_, estV_;
   void reestimateObject(int object, bool report = true);
+  // Whether `e` sets an object down by its centre (FsmOptions::placement).
+  bool placedByCentre(const ContactEvent& e) const;
   // Where an object's surface is on the environment surface it is set down on, from the
   // world's current state: in-plane offset (in the latter's frame) and gap.
   struct Placement {
