@@ -657,37 +657,8 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       const std::size_t gi = static_cast<std::size_t>(&g - sc.goals().data());
       gr.value = std::isfinite(openedMax[gi]) ? openedMax[gi] : qe[openedJoint[gi]];
       gr.met = gr.value >= g.angle;
-    } else if (g.kind == Goal::Kind::Lifted) {
-      // Height of the object's Bottom above the surface's plane (anywhere over it or not: a
-      // bag brought back over the table's edge is still lifted off it).
-      const int se = w.entityId(g.surfaceEntity);
-      const Model& sm = w.entity(se).model();
-      Eigen::VectorXd qsurf, vsurf;
-      const int ssi = mirror.index[static_cast<std::size_t>(se)];
-      if (ssi >= 0)
-        sim.state(ssi, qsurf, vsurf);
-      else
-        qsurf = w.entity(se).q();
-      Data d(sm);
-      forwardKinematics(sm, d, qsurf);
-      const SE3 top = updateFramePlacement(sm, d, sm.surface(sm.surfaceId(g.surface)).frame);
-      const Model& om = w.entity(e).model();
-      Data od(om);
-      forwardKinematics(om, od, qe);
-      const SE3 bottom = updateFramePlacement(om, od, om.surface(om.surfaceId("Bottom")).frame);
-      gr.position = top.actInvPoint(bottom.translation());
-      gr.value = gr.position.z();
-      gr.met = gr.value >= g.height;
-      if (!g.gripper.empty()) {
-        forwardKinematics(rm, simData, qs);
-        const double gap =
-            (updateFramePlacement(om, od, om.surface(om.surfaceId(g.grip)).frame).translation() -
-             updateFramePlacement(rm, simData, rm.surface(rm.surfaceId(g.gripper)).frame)
-                 .translation())
-                .norm();
-        gr.met = gr.met && gap <= g.tolerance;
-      }
     } else {
+      // Where the object's Bottom is in the frame of the goal's surface, in the simulator.
       const int se = w.entityId(g.surfaceEntity);
       const Model& sm = w.entity(se).model();
       Eigen::VectorXd qsurf, vsurf;
@@ -698,17 +669,32 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
         qsurf = w.entity(se).q();
       Data d(sm);
       forwardKinematics(sm, d, qsurf);
-      const SE3 top = updateFramePlacement(sm, d, sm.surface(sm.surfaceId(g.surface)).frame);
+      const Surface& ts = sm.surface(sm.surfaceId(g.surface));
+      const SE3 top = updateFramePlacement(sm, d, ts.frame);
       const Model& om = w.entity(e).model();
       Data od(om);
       forwardKinematics(om, od, qe);
-      const SE3 bottom = updateFramePlacement(om, od, om.frameId("Bottom"));
-      const Eigen::Vector3d rel = top.actInvPoint(bottom.translation());
-      gr.position = rel;
-      const Surface& ts = sm.surface(sm.surfaceId(g.surface));
-      gr.value = std::abs(rel.z());
-      gr.met = gr.value <= g.tolerance && std::abs(rel.x()) <= ts.size.x() / 2 &&
-               std::abs(rel.y()) <= ts.size.y() / 2 && ve.head<3>().norm() < 0.1;
+      gr.position =
+          top.actInvPoint(updateFramePlacement(om, od, om.frameId("Bottom")).translation());
+      if (g.kind == Goal::Kind::Lifted) {
+        // Height above the surface's plane (anywhere over it or not: a bag brought back over
+        // the table's edge is still lifted off it).
+        gr.value = gr.position.z();
+        gr.met = gr.value >= g.height;
+        if (!g.gripper.empty()) {
+          forwardKinematics(rm, simData, qs);
+          const double gap =
+              (updateFramePlacement(om, od, om.surface(om.surfaceId(g.grip)).frame).translation() -
+               updateFramePlacement(rm, simData, rm.surface(rm.surfaceId(g.gripper)).frame)
+                   .translation())
+                  .norm();
+          gr.met = gr.met && gap <= g.tolerance;
+        }
+      } else {
+        gr.value = std::abs(gr.position.z());
+        gr.met = gr.value <= g.tolerance && std::abs(gr.position.x()) <= ts.size.x() / 2 &&
+                 std::abs(gr.position.y()) <= ts.size.y() / 2 && ve.head<3>().norm() < 0.1;
+      }
     }
     goalsMet = goalsMet && gr.met;
     sum.goals.push_back(gr);
