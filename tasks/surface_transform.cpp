@@ -26,21 +26,11 @@ class SurfaceTransformTask final : public Task {
                                 "target_surface")) {
     configureTask(cfg, *this, 100.0, 30.0);
     relation_.setOffset(cfg.get<double>("offset", 0.0));
-    dims_.setOnes();
-    if (cfg.has("dimensions")) {
-      const Eigen::VectorXd d = cfg.get<Eigen::VectorXd>("dimensions");
-      if (d.size() != 6 || (d.array() < 0).any())
-        cfg["dimensions"].fail(
-            "expected 6 non-negative weights [x, y, z, rx, ry, rz] in the target frame");
-      dims_ = d;
-    }
-    region_.setZero();
-    if (cfg.has("region")) {
-      const Eigen::VectorXd r = cfg.get<Eigen::VectorXd>("region");
-      if (r.size() != 2 || (r.array() < 0).any())
-        cfg["region"].fail("expected 2 non-negative half-extents [x, y] in the target frame (m)");
-      region_ = r;
-    }
+    dims_ = configNonNegativeVector(cfg, "dimensions", Vector6d::Ones(),
+                                    "6 non-negative weights [x, y, z, rx, ry, rz] in the target "
+                                    "frame");
+    region_ = configNonNegativeVector(cfg, "region", Eigen::Vector2d::Zero(),
+                                      "2 non-negative half-extents [x, y] in the target frame (m)");
     error_.setZero(6);
     errorSpeed_.setZero(6);
     zero_.setZero();

@@ -18,13 +18,8 @@ class TransformTask final : public Task {
     configureTask(cfg, *this, 100.0, 50.0);
     entity_ = configEntity(cfg, world_);
     frame_ = configFrame(cfg, world_, entity_);
-    dims_.setOnes();
-    if (cfg.has("dimensions")) {
-      const Eigen::VectorXd d = cfg.get<Eigen::VectorXd>("dimensions");
-      if (d.size() != 6 || (d.array() < 0).any())
-        cfg["dimensions"].fail("expected 6 non-negative weights [x, y, z, rx, ry, rz]");
-      dims_ = d;
-    }
+    dims_ = configNonNegativeVector(cfg, "dimensions", Vector6d::Ones(),
+                                    "6 non-negative weights [x, y, z, rx, ry, rz]");
     const std::string comp = cfg.getChoice("components", {"all", "position", "orientation"}, "all");
     if (comp == "position") dims_.tail<3>().setZero();
     if (comp == "orientation") dims_.head<3>().setZero();

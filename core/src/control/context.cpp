@@ -49,6 +49,16 @@ std::string configName(const ConfigNode& node, const std::string& typeName) {
   return node.get<std::string>("name", typeName);
 }
 
+Eigen::VectorXd configNonNegativeVector(const ConfigNode& node, std::string_view key,
+                                        const Eigen::VectorXd& fallback,
+                                        std::string_view expected) {
+  if (!node.has(key)) return fallback;
+  const Eigen::VectorXd v = node.get<Eigen::VectorXd>(key);
+  if (v.size() != fallback.size() || (v.array() < 0).any())
+    node[key].fail(fmt::format("expected {}", expected));
+  return v;
+}
+
 void configureTask(const ConfigNode& node, Task& task, double defaultWeight,
                    double defaultStiffness) {
   task.setWeight(node.getNonNegative("weight", defaultWeight));

@@ -30,6 +30,10 @@ int configSurface(const ConfigNode& node, const World& world, int entity,
                   std::string_view key = "surface");
 /// Reads `name` (default: the type name) of a task or constraint.
 std::string configName(const ConfigNode& node, const std::string& typeName);
+/// Reads an optional list of `fallback.size()` non-negative numbers at `key` (per-axis
+/// weights, half-extents); a ConfigError at that key says "expected <expected>" otherwise.
+Eigen::VectorXd configNonNegativeVector(const ConfigNode& node, std::string_view key,
+                                        const Eigen::VectorXd& fallback, std::string_view expected);
 /// Reads the parameters every task has (`weight`, `stiffness`, both non-negative) into it.
 void configureTask(const ConfigNode& node, Task& task, double defaultWeight,
                    double defaultStiffness);
