@@ -143,14 +143,17 @@ void RetargetingFsm::supportPolygonOf(const std::vector<std::string>& supports,
   const Entity& r = world_.entity(robot_);
   const Model& m = r.model();
   pts_.clear();
+  double z = 0;
   for (const std::string& s : supports) {
     const Surface& surf = m.surface(m.surfaceId(s));
     const SE3& M = r.data().framePlacement(surf.frame);
     for (const auto& p : surf.points) {
       const Eigen::Vector3d w = M.actPoint(p);
       pts_.emplace_back(w.x(), w.y());
+      z += w.z();
     }
   }
+  supportHeight_ = pts_.empty() ? 0.0 : z / static_cast<double>(pts_.size());
   convexHull(pts_, hull);
 }
 
@@ -480,11 +483,17 @@ void RetargetingFsm::stepEvent() {
   Eigen::Vector3d vel;
   const Eigen::Vector3d c = comNow(comEntities(removalRobotOnly_), &vel);
   const double margin = polygonMargin(hull_, c.head<2>());
+  const double needed =
+      std::min(opt_.removalMargin, 0.5 * polygonMargin(hull_, polygonCentroid(hull_)));
+  // Not waiting for a CoM drifting inwards to stop: the contact being removed may be what
+  // props the robot up meanwhile (a hand on a box on a table), longer than it can.
+  const bool ready =
+      comReadyForRemoval(hull_, c, vel, c.z() - supportHeight_,
+                         world_.entity(robot_).model().gravity().norm(), needed, opt_.removalSpeed);
   const int held = e.pair == ContactPair::RobotObject ? world_.entityId(e.object) : -1;
   const bool unloaded = held < 0 || !qp_.findTask("unload_" + e.object) ||
                         springTorque(held) <= opt_.removalUnloadTorque;
-  if (margin >= std::min(opt_.removalMargin, 0.5 * polygonMargin(hull_, polygonCentroid(hull_))) &&
-      vel.head<2>().norm() < opt_.removalSpeed && unloaded) {
+  if (ready && unloaded) {
     qp_.removeTask("unload_" + e.object);
     finishEvent();
   } else if (elapsed > opt_.removalTimeout) {

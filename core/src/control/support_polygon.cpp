@@ -82,6 +82,21 @@ double polygonMargin(const std::vector<Eigen::Vector2d>& h, const Eigen::Vector2
   return out ? -outside : inside;
 }
 
+Eigen::Vector2d capturePoint(const Eigen::Vector3d& com, const Eigen::Vector3d& vel, double height,
+                             double gravity) {
+  // Below 10 cm the pendulum's time constant would make any drift look like a fall.
+  const double omega = std::sqrt(gravity / std::max(0.1, height));
+  return com.head<2>() + vel.head<2>() / omega;
+}
+
+bool comReadyForRemoval(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector3d& com,
+                        const Eigen::Vector3d& vel, double height, double gravity, double margin,
+                        double speed) {
+  if (polygonMargin(hull, com.head<2>()) < margin) return false;
+  return vel.head<2>().norm() < speed ||
+         polygonMargin(hull, capturePoint(com, vel, height, gravity)) >= margin;
+}
+
 void supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>& points,
                     std::vector<Eigen::Vector2d>& hull) {
   points.clear();

@@ -219,6 +219,7 @@ class RetargetingFsm {
   std::map<std::string, std::pair<double, double>> excursion_;
   std::vector<FsmPhase> phases_;
   mutable std::vector<Eigen::Vector2d> pts_, hull_;
+  mutable double supportHeight_ = 0;  ///< Mean height of the last support polygon's points.
   std::function<double(int, int)> touch_;
   double nextTouchCheck_ = 0;      // a touch short of its place is judged again from then (s)
   bool touchShortLogged_ = false;  // said once per event

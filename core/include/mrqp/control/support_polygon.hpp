@@ -18,6 +18,17 @@ Eigen::Vector2d polygonCentroid(const std::vector<Eigen::Vector2d>& hull);
 /// Signed distance from `p` to the polygon's boundary: positive inside, negative outside.
 double polygonMargin(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p);
 
+/// Capture point of a linear inverted pendulum: where a CoM at `com` moving at `vel`, at
+/// height `height` above its supports, would have to step to come to rest (ground plane).
+Eigen::Vector2d capturePoint(const Eigen::Vector3d& com, const Eigen::Vector3d& vel, double height,
+                             double gravity);
+/// Whether a support may be let go of, leaving `hull`: the CoM is `margin` inside it, and
+/// has either settled (slower than `speed`) or has its capture point `margin` inside too (a
+/// CoM drifting inwards need not stop first).
+bool comReadyForRemoval(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector3d& com,
+                        const Eigen::Vector3d& vel, double height, double gravity, double margin,
+                        double speed);
+
 /// Support polygon of entity `entity`: its contacts with environment entities (E1), after
 /// World::updateDynamics. `points` is a scratch buffer.
 void supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>& points,
