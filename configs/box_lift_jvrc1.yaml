@@ -1,18 +1,27 @@
 # The box lift (configs/box_lift.yaml) on JVRC-1 instead of the project's humanoid: squat,
 # grasp the 0.35 kg box from the floor with both hands, stand, shift onto the left leg
-# pushing the right one back, place the box on the table, release it, put the foot down.
-# Same demonstration and events. JVRC-1 (../shared/data/robots/jvrc1, not part of the
-# repository) stands with its base 0.826 m high against the human's 0.920 m pelvis, so the
-# retargeting scales the human by 0.898. The box is the demonstration's scaled by that ratio
-# (demos/box_lift.scene.yaml: 0.269 m, at x = 0.431 m), the table is NOT (see below).
-# Status: the run does NOT complete. JVRC-1 makes both grasps (6.4 s, 8.3 s), lifts the box
-# off the floor (9.6 s), stands up with it, stands on its left leg with the right one pushed
-# back (15.7 s), sets the box down on the table (19.3 s) and lets go of it with the left hand
-# (20.3 s), then the right (its contact removed at 20.3 s); 0.07 s later it falls. Through
-# the set-down and the releases its stance hip pitch and its waist pitch are at their 85 N m
-# limits in the QP and the planned CoM is 5-7 cm ahead of its reference: leaning over the
-# table on one leg, JVRC-1 has no torque left to stand back up once its hands let go.
-# tests/run/test_box_lift_jvrc1.cpp asserts what works.
+# pushing the right one back, place the box on the table, put the foot down, release it.
+# Same demonstration; JVRC-1's own events (configs/jvrc1/box_lift.events.yaml: the foot is
+# put down before the hands let go, not after). JVRC-1 (../shared/data/robots/jvrc1, not
+# part of the repository) stands with its base 0.826 m high against the human's 0.920 m
+# pelvis, so the retargeting scales the human by 0.898. The box is the demonstration's scaled
+# by that ratio (demos/box_lift.scene.yaml: 0.269 m, at x = 0.431 m), the table is NOT (see
+# below).
+# The run completes (tests/run/test_box_lift_jvrc1.cpp): both grasps (6.4 s, 8.3 s), the
+# box off the floor (9.6 s), the right foot up (15.7 s), the box on the table (19.2 s), the
+# right foot down (23.1 s), both hands off the box (23.2 s, 23.9 s), the demonstration
+# played to its end (27.9 s), the box's centre 7.7 cm inside the top's near edge.
+# The events' order: with the human's (let go on one leg, then put the foot down) JVRC-1
+# set the box down and let go with both hands but fell 0.07 s after the second: leaning
+# over the table on its left leg, its stance hip pitch and its waist pitch were at their
+# 85 N m QP limits, and only the hands resting on the box kept the trunk up. In this order,
+# before a removal waited for the CoM to stop (docs/retargeting.md, break), the second hand
+# propped the robot while its CoM drifted inwards, slid off the box, and the robot fell.
+# How far it holds (one run each): it also completes with a 0.3 or 0.4 kg box, placement
+# margins of 15 or 25 mm, grip forces of 35 or 45 N, a table 0.51, 0.52 or 0.55 m high, and
+# hold_weight 300 or 3000; it falls with a 0.5 kg box, a 30 mm margin, the table 1 cm
+# further, or 0.53, 0.54, 0.56 or 0.58 m high (leaning on the box on one leg before the foot
+# is down, or standing up from the stoop after letting go).
 # What the lift needed on JVRC-1 (it carries 30 kg, 16 kg of arms, above a 100 N m waist
 # pitch, and every joint stops at 100 N m):
 # - Its palms grasp the box where the human's did, 9 cm above and 3 cm behind each side
@@ -115,7 +124,7 @@ controller:
     - {type: transform, name: chest_upright, entity: robot, frame: WAIST_R_S, components: orientation, target: {xyz: [0, 0, 0], rpy: [0, 0, 0]}, dimensions: [0, 0, 0, 1, 0, 1], weight: 2, stiffness: 30}
 demonstration:
   source: {type: bvh, file: ../demos/box_lift.bvh, mapping: ../demos/xsens23.mapping.yaml}
-  events: ../demos/box_lift.events.yaml
+  events: jvrc1/box_lift.events.yaml   # the foot down before the hands let go (see above)
   retargeting: jvrc1/retarget.yaml
   com_reference: support_polygon
   # The CoM height follows the human's squat: with it held at standing height the robot
@@ -131,7 +140,10 @@ demonstration:
   # distance keeps their swing off the box's top edge. slide_tolerance 0.03 (the default):
   # squatting with its hips and waist at their limits, the right hand stopped 27 mm short of
   # the grip point, and its approach timed out with 0.01.
-  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08, placement: centre, placement_margin: 0.02}
+  # hold_weight: the right foot comes down where it is. Without it, the leg straightened
+  # backwards as the foot came down, under a pelvis still pitched over the table, and the QP
+  # failed after the first hand let go.
+  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08, placement: centre, placement_margin: 0.02, hold_weight: 1000}
   removal: {margin: 0.035, speed: 0.05, timeout: 5}
 goals:
   - on: {object: box, surface: table/Top}

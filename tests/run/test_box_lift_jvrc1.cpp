@@ -1,17 +1,13 @@
 // The box lift (configs/box_lift_jvrc1.yaml) on JVRC-1 in closed loop with Bullet: the same
-// demonstration and contact events as configs/box_lift.yaml, retargeted through
-// configs/jvrc1/retarget.yaml onto the real robot model of ../shared/data/robots/jvrc1. The
-// model is not part of a user's clone, so the tests skip when it is absent.
+// demonstration as configs/box_lift.yaml, retargeted through configs/jvrc1/retarget.yaml onto
+// the real robot model of ../shared/data/robots/jvrc1, with JVRC-1's own contact events
+// (configs/jvrc1/box_lift.events.yaml: the right foot is put down before the hands let go
+// of the box, where the human lets go on one leg). The model is not part of a user's clone,
+// so the tests skip when it is absent.
 //
-// The whole lift does NOT succeed on JVRC-1 yet (configs/box_lift_jvrc1.yaml, Status). Its
-// palms grasp the box where the human's did (above and behind the side faces' centres) and
-// it squats with its legs, its waist kept straight: both grasps are made, the box is lifted
-// off the floor, the robot stands up with it, shifts onto its left leg and pushes the right
-// one back, sets the box down on its table (JVRC-1's own, lower and nearer than the scaled
-// demonstration's: see the config) and lets go of it. Leaning over the table on one leg, its
-// stance hip and waist pitch at their torque limits, it falls 0.07 s after the right hand's
-// contact is removed. These tests assert what works; when the lift succeeds, the goal and
-// the remaining transitions of test_box_lift.cpp belong here.
+// Its palms grasp the box where the human's did (above and behind the side faces' centres),
+// it squats with its legs, its waist kept straight, and it sets the box down on its own
+// table (lower and nearer than the scaled demonstration's: see the config).
 
 #include <gtest/gtest.h>
 
@@ -59,24 +55,40 @@ TEST(BoxLiftJvrc1, FollowsTheDemonstrationUpToTheGrasp) {
   EXPECT_GT(r.demoTime, 4.4);
 }
 
-// The whole demonstration: asserts the part that works (see the file comment).
-TEST(BoxLiftJvrc1, LiftsTheBoxCarriesItOnOneLegAndSetsItDownOnTheTable) {
+// The whole demonstration, as for the project's humanoid (test_box_lift.cpp): the box ends
+// on the table and the robot never falls.
+TEST(BoxLiftJvrc1, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   if (!fs::exists(kUrdf)) GTEST_SKIP() << skipReason();
   const RunSummary r = runJvrc1({});
+  ASSERT_TRUE(r.success) << r.reason << "\n" << r.firstFailure;
   EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
-  // Measured: grasps at 6.4 and 8.3 s, lift-off done at 9.6 s, the right foot up at 15.7 s,
-  // the box on the table at 19.3 s, the left hand off it at 20.3 s, the right hand's contact
-  // removed at 20.3 s; the fall at 20.4 s.
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_TRUE(r.goals[0].met) << r.goals[0].text << " " << r.goals[0].value;
+  EXPECT_GT(r.demoTime, 16.9);
+  // Measured: grasps done at 6.4 and 8.3 s, lift-off at 9.6 s, the right foot up at 15.7 s,
+  // the box on the table at 19.2 s, the foot down at 23.1 s, the hands off the box at 23.2
+  // and 23.9 s, the end at 27.9 s.
   for (const char* e : {"make robot-object LeftHand/box:Left at 4.5 s: done",
                         "make robot-object RightHand/box:Right at 4.5 s: done",
                         "break object-environment box:Bottom/ground:Ground at 5 s: done",
+                        "break robot-environment RightFoot/ground at 9.5 s: pause, move the "
+                        "multi-robot CoM over {LeftFoot}",
                         "break robot-environment RightFoot/ground:Ground at 9.5 s: done",
                         "make object-environment box:Bottom/table:Top at 12 s: done",
-                        "break robot-object LeftHand/box:Left at 12.5 s: done",
-                        "break robot-object RightHand/box:Right at 12.5 s: contact removed"})
+                        "make robot-environment RightFoot/ground:Ground at 14.5 s: done",
+                        "break robot-object LeftHand/box:Left at 14.6 s: pause, move the robot's "
+                        "CoM over {LeftFoot, RightFoot}",
+                        "break robot-object LeftHand/box:Left at 14.6 s: done",
+                        "break robot-object RightHand/box:Right at 14.6 s: done"})
     EXPECT_TRUE(testing::hasEvent(r, e)) << "missing transition: " << e;
-  // The simulated robot stayed over its foot while it carried the box (the fall comes after).
-  EXPECT_GT(r.minSupportMargin, 0.0);
+  // The simulated robot stayed over its feet throughout (measured: at least 23 mm inside)
+  // and on its planned base (at most 18 mm off).
+  EXPECT_GT(r.minSupportMargin, 0.01);
+  EXPECT_LT(r.maxBaseError, 0.05);
+  // While on one leg the free foot went back behind where it left the floor (measured:
+  // 0.76 m).
+  ASSERT_TRUE(r.freeExcursionX.count("RightFoot"));
+  EXPECT_LT(r.freeExcursionX.at("RightFoot").first, -0.25);
   // With torsional friction in the palms the grip held: at most 11 mm and 6 deg of slip
   // (with point contacts, 104 mm and 36 deg, the box turning in the hands).
   for (const char* hand : {"LeftHand/box", "RightHand/box"}) {
@@ -84,13 +96,12 @@ TEST(BoxLiftJvrc1, LiftsTheBoxCarriesItOnOneLegAndSetsItDownOnTheTable) {
     EXPECT_LT(r.graspSlip.at(hand).translation, 0.02) << hand;
     EXPECT_LT(r.graspSlip.at(hand).rotation, 0.15) << hand;
   }
-  // The box ends on the top, whatever the robot does after letting go.
-  ASSERT_EQ(r.goals.size(), 1u);
-  EXPECT_LT(r.goals[0].value, 0.03) << r.goals[0].text;
-  EXPECT_LT(std::abs(r.goals[0].position.x()), 0.15);
-  if (r.success) {
-    EXPECT_TRUE(r.goals[0].met) << r.goals[0].text << " " << r.goals[0].value;
-  }
+  // Set down by its centre near the top's front edge (0.15 m from the top's centre, which
+  // JVRC-1 does not reach on one leg): measured 7.7 cm inside it.
+  EXPECT_LT(r.goals[0].position.x(), -0.03);
+  EXPECT_GT(r.goals[0].position.x(), -0.15 + 0.02);
+  EXPECT_LT(std::abs(r.goals[0].position.y()), 0.05);
+  EXPECT_GE(r.phases.size(), 8u);
 }
 
 }  // namespace
