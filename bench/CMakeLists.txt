@@ -22,4 +22,11 @@ foreach(src ${bench_sources})
   else()
     mrqp_add_bench(${name} ${src})
   endif()
+  # With the tests, every benchmark also runs a few iterations under ctest (bench_support.hpp:
+  # smoke mode), so one that crashes or throws fails the test run rather than going unseen.
+  # It times nothing: the numbers come from the release build.
+  if(MRQP_BUILD_TESTS)
+    add_test(NAME BenchSmoke.${name} COMMAND ${name} --benchmark_min_time=0.001)
+    set_tests_properties(BenchSmoke.${name} PROPERTIES ENVIRONMENT MRQP_BENCH_SMOKE=1 TIMEOUT 300)
+  endif()
 endforeach()

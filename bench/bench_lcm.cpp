@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <lcm/lcm-cpp.hpp>
 
+#include "bench_support.hpp"
 #include "mrqp/lcm/lcm_sinks.hpp"
 #include "scenes.hpp"
 
@@ -63,7 +64,10 @@ void BM_TelemetryMemq(benchmark::State& state) {
     }
   });
 }
-BENCHMARK(BM_TelemetryMemq)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_TelemetryMemq)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(bench::minTime(2.0));
 
 void BM_TelemetryUdpm(benchmark::State& state) {
   const std::string url =
@@ -77,7 +81,10 @@ void BM_TelemetryUdpm(benchmark::State& state) {
   LcmLiveSink sink(url);
   publishPerTick(state, sink, [] {});
 }
-BENCHMARK(BM_TelemetryUdpm)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_TelemetryUdpm)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(bench::minTime(2.0));
 
 void BM_TelemetryLogFile(benchmark::State& state) {
   const auto file = std::filesystem::temp_directory_path() /
@@ -88,7 +95,10 @@ void BM_TelemetryLogFile(benchmark::State& state) {
   }
   std::filesystem::remove(file);
 }
-BENCHMARK(BM_TelemetryLogFile)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_TelemetryLogFile)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(bench::minTime(2.0));
 
 // Capture alone, for reference.
 void BM_CaptureOnly(benchmark::State& state) {

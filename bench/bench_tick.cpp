@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "mrqp/error.hpp"
 #include "scenes.hpp"
 
@@ -66,10 +67,10 @@ void BM_Tick(benchmark::State& state, const std::string& solver) {
 
 BENCHMARK_CAPTURE(BM_Tick, dense, std::string("dense-active-set"))
     ->Unit(benchmark::kMicrosecond)
-    ->Iterations(3000);
+    ->Iterations(bench::iterations(3000));
 BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))
     ->Unit(benchmark::kMicrosecond)
-    ->Iterations(3000);
+    ->Iterations(bench::iterations(3000));
 
 // The scene of a {robots, boxes} benchmark argument pair, or null (the run skipped, saying
 // why) when it cannot be built.
@@ -140,7 +141,9 @@ void multiArgs(benchmark::internal::Benchmark* b) {
   for (auto [r, bx] : {std::pair{2, 0}, std::pair{2, 1}, std::pair{3, 0}, std::pair{2, 2},
                        std::pair{3, 1}, std::pair{4, 0}})
     b->Args({r, bx});
-  b->ArgNames({"robots", "boxes"})->Unit(benchmark::kMicrosecond)->Iterations(1000);
+  b->ArgNames({"robots", "boxes"})
+      ->Unit(benchmark::kMicrosecond)
+      ->Iterations(bench::iterations(1000));
 }
 
 // The same QPs at a contact event every tick: the last robot's right foot leaves the ground
@@ -169,7 +172,7 @@ void BM_MultiRobotContactChange(benchmark::State& state, const std::string& solv
 
 void changeArgs(benchmark::internal::Benchmark* b) {
   multiArgs(b);
-  b->Iterations(200);
+  b->Iterations(bench::iterations(200));
 }
 
 BENCHMARK_CAPTURE(BM_MultiRobotSolve, dense, std::string("dense-active-set"))->Apply(multiArgs);
