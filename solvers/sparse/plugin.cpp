@@ -22,7 +22,9 @@ MRQP_PLUGIN("sparse") {
                         "ADMM iteration limit"},
               ParamInfo{"eps_abs", "number", num(d.epsAbs), "absolute residual tolerance"},
               ParamInfo{"eps_rel", "number", num(d.epsRel), "relative residual tolerance"},
-              ParamInfo{"rho", "number", num(d.rho), "initial ADMM penalty"},
+              ParamInfo{"rho", "number", num(d.rho),
+                        "ADMM penalty of cold starts (a converged run's, when more than 10x away, "
+                        "replaces it)"},
               ParamInfo{"sigma", "number", num(d.sigma), "proximal regularization of x"},
               ParamInfo{"alpha", "number", num(d.alpha), "over-relaxation in (0, 2)"},
               ParamInfo{"polish", "bool", "true", "refine to an exact active-set solution"},

@@ -295,7 +295,7 @@ void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
   else
     data.equilibrate(std::max(0, opt.scalingIterations));
 
-  if (!warm) rhoBar = opt.rho;
+  if (!warm) rhoBar = rhoStart;
   setupRho();
   if (warm) {
     x = wsX.cwiseQuotient(data.D);
@@ -328,6 +328,11 @@ void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
     stats.rho = rhoBar;
     stats.solves = admmKkt.solves() + polishKkt.solves() - solvesBefore;
     if (status == QpStatus::Optimal) {
+      // Learned only when far from the configured ρ (kRhoLearnRatio): near it, the configured
+      // one was tuned for such problems, and a cold start from it polishes better.
+      if (sol.iterations > 0)
+        rhoStart = rhoBar > kRhoLearnRatio * opt.rho || rhoBar * kRhoLearnRatio < opt.rho ? rhoBar
+                                                                                          : opt.rho;
       haveWarm = true;
       wsX = sol.x;
       wsYEq = sol.yEq;
@@ -335,7 +340,7 @@ void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
       wsYBound = sol.yBound;
     } else {
       haveWarm = false;
-      rhoBar = opt.rho;
+      rhoBar = rhoStart = opt.rho;
     }
   };
 
@@ -455,8 +460,9 @@ void SparseQpSolver::solve(const QpProblem& qp, QpSolution& solution) {
 }
 
 void SparseQpSolver::reset() {
+  // The learned first ρ survives: a contact change alters the problem little (see rhoStart).
   impl_->haveWarm = false;
-  impl_->rhoBar = impl_->opt.rho;
+  impl_->rhoBar = impl_->rhoStart;
 }
 
 const SparseQpSolver::Options& SparseQpSolver::options() const {
@@ -465,7 +471,7 @@ const SparseQpSolver::Options& SparseQpSolver::options() const {
 
 void SparseQpSolver::setOptions(const Options& options) {
   impl_->opt = options;
-  impl_->rhoBar = options.rho;
+  impl_->rhoBar = impl_->rhoStart = options.rho;
 }
 
 const SparseQpSolver::Stats& SparseQpSolver::stats() const {

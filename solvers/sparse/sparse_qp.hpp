@@ -29,7 +29,7 @@ class SparseQpSolver final : public QpSolver {
     int maxIterations = 4000;  ///< ADMM iteration limit.
     double epsAbs = 1e-5;      ///< Absolute tolerance on the primal and dual residuals.
     double epsRel = 1e-5;      ///< Relative tolerance on the primal and dual residuals.
-    double rho = 0.01;         ///< Initial ADMM penalty (equality rows use 1e3·ρ).
+    double rho = 0.01;         ///< Cold-start ADMM penalty (equality rows 1e3·ρ).
     double sigma = 1e-6;       ///< Proximal term on x; keeps the KKT matrix quasi-definite.
     double alpha = 1.6;        ///< Over-relaxation, in (0, 2).
     bool polish = true;        ///< Refine to an exact active-set solution.

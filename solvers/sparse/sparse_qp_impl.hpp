@@ -25,6 +25,9 @@ inline constexpr int kCheckInterval = 5;
 inline constexpr int kAdaptInterval = 25;
 // Adapt ρ only when the estimate is off by this factor: each change costs a factorization.
 inline constexpr double kAdaptTolerance = 5.0;
+// A converged run's ρ becomes the next cold start's when it is this far from the configured
+// one: twice the adaptation's own tolerance.
+inline constexpr double kRhoLearnRatio = 2 * kAdaptTolerance;
 inline constexpr double kDivisionTol = 1e-10;
 // First residual level (relative to the data, like eps_rel) at which polishing is tried;
 // each failure tightens it tenfold.
@@ -94,6 +97,12 @@ struct SparseQpSolver::Impl {
 
   // ADMM iterates (scaled).
   double rhoBar = 0.1;
+  /// Where a cold ADMM run starts: the ρ the last converged run ended with when that is
+  /// far from opt.rho (kRhoLearnRatio), else opt.rho. A controller's QPs change little from
+  /// tick to tick, and a new pattern after a contact change is still close to the last:
+  /// from opt.rho = 0.01, ADMM crawled there (2180 iterations, 58 ms, on a 200-variable QP
+  /// whose runs end at ρ ≈ 2), and it crawled as well from any first ρ below 1.
+  double rhoStart = 0.1;
   Eigen::VectorXd x, z, y, xPrev, yPrev, zt, rhs, rho, rhoInv;
   Eigen::VectorXd kx, px, kty, dx, dy, work;
 
@@ -130,7 +139,7 @@ struct SparseQpSolver::Impl {
   Eigen::VectorXd wsX, wsYEq, wsYIneq, wsYBound;
   std::vector<Act> wsActIneq, wsActBound;
 
-  explicit Impl(const Options& o) : opt(o), rhoBar(o.rho) {}
+  explicit Impl(const Options& o) : opt(o), rhoBar(o.rho), rhoStart(o.rho) {}
 
   bool buildStructure();
   void setupRho();

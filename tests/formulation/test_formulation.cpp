@@ -392,5 +392,25 @@ TEST(MultiRobotQp, DenseAndSparseSolversAgreeOnTheControllersOwnQps) {
   EXPECT_LT(worstGap, 1e-5);
 }
 
+// A contact change in the controller's own QPs: one palm of robot1 lets go of its box in the
+// two-robot, two-box scene. The new layout is a cold start for the sparse solver; from its
+// default first rho (0.01) ADMM crawled until rho adapted (2180 iterations, 58 ms, before it
+// polished). It now starts from the rho its last converged run ended with (1.85 here).
+TEST(MultiRobotQp, TheSparseSolverMeetsAContactChangeWithTheRhoItLearned) {
+  auto s = testing::multiRobotScene(2, 2, false, "sparse");
+  for (int k = 0; k < 30; ++k) {
+    const TickReport& r = s->qp->tick();
+    ASSERT_EQ(r.status, QpStatus::Optimal) << r.failure;
+    s->qp->integrate(0.005);
+  }
+  s->world.removeContact("robot1.RightHand");
+  const TickReport& r = s->qp->tick();
+  ASSERT_EQ(r.status, QpStatus::Optimal) << r.failure;
+  EXPECT_TRUE(r.layoutRebuilt);
+  // Measured: 10 ADMM iterations.
+  EXPECT_LT(r.iterations, 100);
+  EXPECT_LT(kktResiduals(s->qp->assembler().problem(), s->qp->solution()).max(), 1e-6);
+}
+
 }  // namespace
 }  // namespace mrqp
