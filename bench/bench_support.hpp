@@ -16,9 +16,13 @@ inline bool smoke() {
 }
 
 /// A benchmark's fixed iteration count: `n`, or at most 3 in smoke mode.
-inline std::int64_t iterations(std::int64_t n) { return smoke() ? std::min<std::int64_t>(n, 3) : n; }
+inline std::int64_t iterations(std::int64_t n) {
+  return smoke() ? std::min<std::int64_t>(n, 3) : n;
+}
 
 /// A benchmark's minimum time (s): `seconds`, or 1 ms in smoke mode.
-inline double minTime(double seconds) { return smoke() ? 1e-3 : seconds; }
+inline double minTime(double seconds) {
+  return smoke() ? 1e-3 : seconds;
+}
 
 }  // namespace mrqp::bench
