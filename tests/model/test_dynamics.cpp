@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/urdf.hpp"
@@ -255,6 +256,50 @@ TEST_P(Dynamics, IntegrateAndDifferenceAreInverse) {
     difference(model_, q, q1, d);
     ASSERT_LE((d - 0.3 * v).norm(), 1e-9 * (1 + v.norm()));
   }
+}
+
+// Static torques by virtual work: along any motion the supports allow (J dq = 0), the torques
+// do the work gravity does, tau . dq = dV/de (V the potential energy, by central differences).
+// On one frame or two (a floating base), or none (a fixed base needs no support).
+TEST_P(Dynamics, StaticTorquesDoGravitysWorkAlongTheMotionsTheSupportsAllow) {
+  Data data(model_), fd(model_);
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(model_.frames().size()) - 1);
+  Eigen::VectorXd q, v, a;
+  const double h = 1e-6;
+  double worst = 0, scale = 0;
+  int checked = 0;
+  for (int s = 0; s < 10; ++s) {
+    randomState(rng, q, v, a);
+    std::vector<int> frames;
+    if (model_.hasFloatingBase())
+      for (int k = 0; k < 1 + s % 2; ++k) frames.push_back(pick(rng));
+    const Eigen::VectorXd tau = staticTorques(model_, data, q, frames);
+    ASSERT_EQ(tau.size(), model_.nv());
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6 * static_cast<int>(frames.size()), model_.nv());
+    computeJointJacobians(model_, data, q);
+    updateFramePlacements(model_, data);
+    Matrix6Xd Jf(6, model_.nv());
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      frameJacobian(model_, data, frames[k], ReferenceFrame::LocalWorldAligned, Jf);
+      J.middleRows<6>(6 * static_cast<int>(k)) = Jf;
+    }
+    const Eigen::MatrixXd free =
+        frames.empty() ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(model_.nv(), model_.nv()))
+                       : Eigen::MatrixXd(Eigen::FullPivLU<Eigen::MatrixXd>(J).kernel());
+    for (int c = 0; c < free.cols(); ++c) {
+      const Eigen::VectorXd dq = free.col(c).normalized();
+      const double dV = (potentialEnergy(model_, fd, integrate(model_, q, h * dq)) -
+                         potentialEnergy(model_, fd, integrate(model_, q, -h * dq))) /
+                        (2 * h);
+      worst = std::max(worst, std::abs(tau.dot(dq) - dV));
+      scale = std::max(scale, std::abs(dV));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
+  EXPECT_GT(scale, 1e-3);  // gravity did work along some of them
+  EXPECT_LE(worst, 1e-5 * (1 + scale)) << "largest dV/de " << scale;
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Dynamics,

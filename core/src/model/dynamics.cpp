@@ -1,3 +1,4 @@
+#include <Eigen/Cholesky>
 #include <cassert>
 
 #include "data_access.hpp"
@@ -156,6 +157,30 @@ const Eigen::VectorXd& computeGeneralizedGravity(const Model& model, Data& data,
   const Eigen::VectorXd& z = DataAccess::zeroV(data);
   rneaPass<false>(model, data, q, z, z, DataAccess::g(data));
   return data.gravityTorques();
+}
+
+Eigen::VectorXd staticTorques(const Model& model, Data& data, const Eigen::VectorXd& q,
+                              const std::vector<int>& frames) {
+  Eigen::VectorXd tau = computeGeneralizedGravity(model, data, q);
+  if (!model.hasFloatingBase() || frames.empty()) {
+    if (model.hasFloatingBase()) tau.head<6>().setZero();
+    return tau;
+  }
+  computeJointJacobians(model, data, q);
+  const int k = static_cast<int>(frames.size());
+  Eigen::MatrixXd J(6 * k, model.nv());
+  for (int i = 0; i < k; ++i) {
+    updateFramePlacement(model, data, frames[static_cast<std::size_t>(i)]);
+    frameJacobian(model, data, frames[static_cast<std::size_t>(i)],
+                  ReferenceFrame::LocalWorldAligned, J.middleRows<6>(6 * i));
+  }
+  // The base rows G_b = J_bᵀ f: least-norm f = J_b (J_bᵀ J_b)⁻¹ G_b (one support suffices to
+  // make J_bᵀ J_b invertible).
+  const Eigen::MatrixXd Jb = J.leftCols<6>();
+  const Eigen::VectorXd f = Jb * (Jb.transpose() * Jb).ldlt().solve(tau.head<6>());
+  tau.noalias() -= J.transpose() * f;
+  tau.head<6>().setZero();
+  return tau;
 }
 
 const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::VectorXd& q) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <random>
+#include <vector>
 
 #include "mrqp/model/data.hpp"
 #include "mrqp/model/model.hpp"
@@ -77,6 +78,12 @@ const Eigen::VectorXd& nonLinearEffects(const Model& model, Data& data, const Ei
 /// Gravity torques G(q).
 const Eigen::VectorXd& computeGeneralizedGravity(const Model& model, Data& data,
                                                  const Eigen::VectorXd& q);
+/// Joint torques (size nv, zero on a floating base) that hold `q` at rest with 6-D wrenches
+/// on the frames `frames`: τ = G − Jᵀf, where f is the least-norm set of wrenches that
+/// carries the floating base's share of G (a fixed base needs none: τ = G). Allocates; a
+/// check for contact events, not for the control tick.
+Eigen::VectorXd staticTorques(const Model& model, Data& data, const Eigen::VectorXd& q,
+                              const std::vector<int>& frames);
 /// Forward dynamics a = M⁻¹ (τ − N) (Cholesky of the CRBA matrix).
 const Eigen::VectorXd& forwardDynamics(const Model& model, Data& data, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& v, const Eigen::VectorXd& tau);
