@@ -14,9 +14,12 @@
 # The events' order: with the human's (let go on one leg, then put the foot down) JVRC-1
 # set the box down and let go with both hands but fell 0.07 s after the second: leaning
 # over the table on its left leg, its stance hip pitch and its waist pitch were at their
-# 85 N m QP limits, and only the hands resting on the box kept the trunk up. In this order,
-# before a removal waited for the CoM to stop (docs/retargeting.md, break), the second hand
-# propped the robot while its CoM drifted inwards, slid off the box, and the robot fell.
+# 85 N m QP limits, and only the hands resting on the box kept the trunk up: held at rest on
+# the left foot alone, the postures it let go in needed 120 and 137 N m at L_HIP_P (the FSM's
+# static check; 87 N m at WAIST_P on both feet, in this order). In this order, while a
+# removal still waited for the CoM to stop (before the capture-point check: docs/
+# retargeting.md, break), the second hand propped the robot while its CoM drifted inwards,
+# slid off the box, and the robot fell.
 # How far it holds (one run each): it also completes with a 0.3 or 0.4 kg box, placement
 # margins of 15 or 25 mm, grip forces of 35 or 45 N, a table 0.51, 0.52 or 0.55 m high, and
 # hold_weight 300 or 3000; it falls with a 0.5 kg box, a 30 mm margin, the table 1 cm

@@ -81,6 +81,12 @@ TEST(BoxLiftJvrc1, BoxEndsOnTheTableAndTheRobotNeverFalls) {
                         "break robot-object LeftHand/box:Left at 14.6 s: done",
                         "break robot-object RightHand/box:Right at 14.6 s: done"})
     EXPECT_TRUE(testing::hasEvent(r, e)) << "missing transition: " << e;
+  // On both feet the posture it lets go in needs 87 N m at the waist pitch at rest (the
+  // FSM's static check; on the left foot alone, in the human's order, 120 and 137 N m at the
+  // hip pitch, past its 100 N m).
+  EXPECT_TRUE(testing::hasEvent(r,
+                                "break robot-object RightHand/box:Right at 14.6 s: on "
+                                "{LeftFoot, RightFoot} alone, this posture needs"));
   // The simulated robot stayed over its feet throughout (measured: at least 23 mm inside)
   // and on its planned base (at most 18 mm off).
   EXPECT_GT(r.minSupportMargin, 0.01);

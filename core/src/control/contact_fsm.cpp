@@ -15,6 +15,9 @@ namespace {
 // An object placed by its centre is drawn this far past the placement margin (m), so that
 // it settles inside the margin instead of tending to it.
 constexpr double kPlacementInset = 0.01;
+// A removal is reported when the posture it leaves needs more than this share of a joint's
+// effort limit at rest: the rest of the limit is all the motion that follows has.
+constexpr double kStaticsWarnRatio = 0.8;
 // A touch sensed with the object not yet in place is judged again this often (s): each
 // check re-estimates the object from the simulator.
 constexpr double kTouchRecheckPeriod = 0.1;
@@ -494,6 +497,9 @@ void RetargetingFsm::stepEvent() {
   const bool unloaded = held < 0 || !qp_.findTask("unload_" + e.object) ||
                         springTorque(held) <= opt_.removalUnloadTorque;
   if (ready && unloaded) {
+    // Lifting an object off the environment leaves the robot its supports, and the check
+    // knows the robot alone: only a support or a grasp let go of is checked.
+    if (e.pair != ContactPair::ObjectEnvironment) checkStatics(e, remaining);
     qp_.removeTask("unload_" + e.object);
     finishEvent();
   } else if (elapsed > opt_.removalTimeout) {
@@ -504,6 +510,29 @@ void RetargetingFsm::stepEvent() {
       failure_ += fmt::format(", or {} was not eased back (spring torque {:.1f} N m)", e.object,
                               springTorque(held));
   }
+}
+
+void RetargetingFsm::checkStatics(const ContactEvent& e, const std::vector<std::string>& supports) {
+  const Entity& r = world_.entity(robot_);
+  const Model& m = r.model();
+  if (!staticsData_) staticsData_.emplace(m);
+  std::vector<int> frames;
+  for (const std::string& s : supports) frames.push_back(m.surface(m.surfaceId(s)).frame);
+  const Eigen::VectorXd tau = staticTorques(m, *staticsData_, r.q(), frames);
+  int worst = -1;
+  double ratio = 0;
+  for (int k = m.firstActuatedDof(); k < m.nv(); ++k) {
+    const double limit = m.effortLimit()[k];
+    if (!(limit > 0) || !std::isfinite(limit) || std::abs(tau[k]) / limit <= ratio) continue;
+    ratio = std::abs(tau[k]) / limit;
+    worst = k;
+  }
+  if (worst >= 0 && ratio > kStaticsWarnRatio)
+    log(
+        fmt::format("{}: on {{{}}} alone, this posture needs {:.0f} N m at {} at rest ({:.0f} % of "
+                    "its {:.0f} N m limit)",
+                    e.describe(), fmt::join(supports, ", "), std::abs(tau[worst]), m.dofName(worst),
+                    100 * ratio, m.effortLimit()[worst]));
 }
 
 bool RetargetingFsm::placedByCentre(const ContactEvent& e) const {

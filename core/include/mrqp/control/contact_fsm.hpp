@@ -178,6 +178,9 @@ class RetargetingFsm {
   SE3 robotSurfacePose(const std::string& surface) const;
   Eigen::Vector3d robotFramePosition(const std::string& frame) const;
   std::string jointsAtLimits() const;
+  /// Says so when holding the current posture at rest on `supports` alone would take a
+  /// joint near or past its effort limit (staticTorques): a removal the robot may not bear.
+  void checkStatics(const ContactEvent& e, const std::vector<std::string>& supports);
   Eigen::Vector3d comNow(const std::vector<int>& entities, Eigen::Vector3d* vel) const;
   void supportPolygonOf(const std::vector<std::string>& supports,
                         std::vector<Eigen::Vector2d>& hull) const;
@@ -220,6 +223,7 @@ class RetargetingFsm {
   std::vector<FsmPhase> phases_;
   mutable std::vector<Eigen::Vector2d> pts_, hull_;
   mutable double supportHeight_ = 0;  ///< Mean height of the last support polygon's points.
+  std::optional<Data> staticsData_;   // checkStatics' workspace (the controller's is in use)
   std::function<double(int, int)> touch_;
   double nextTouchCheck_ = 0;      // a touch short of its place is judged again from then (s)
   bool touchShortLogged_ = false;  // said once per event
