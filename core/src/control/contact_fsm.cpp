@@ -141,8 +141,8 @@ Eigen::Vector3d RetargetingFsm::comNow(const std::vector<int>& ids, Eigen::Vecto
   return c;
 }
 
-void RetargetingFsm::supportPolygonOf(const std::vector<std::string>& supports,
-                                      std::vector<Eigen::Vector2d>& hull) const {
+double RetargetingFsm::supportPolygonOf(const std::vector<std::string>& supports,
+                                        std::vector<Eigen::Vector2d>& hull) const {
   const Entity& r = world_.entity(robot_);
   const Model& m = r.model();
   pts_.clear();
@@ -156,8 +156,9 @@ void RetargetingFsm::supportPolygonOf(const std::vector<std::string>& supports,
       z += w.z();
     }
   }
-  supportHeight_ = pts_.empty() ? 0.0 : z / static_cast<double>(pts_.size());
+  const double height = pts_.empty() ? 0.0 : z / static_cast<double>(pts_.size());
   convexHull(pts_, hull);
+  return height;
 }
 
 void RetargetingFsm::rebuildComTask() {
@@ -445,7 +446,7 @@ void RetargetingFsm::stepEvent() {
       // the hands may be on the surface's edge. Judge where the simulator has it (its
       // offset only: a box tilted in the hands settles flat once let go).
       reestimateObject(world_.entityId(e.object), !touchShortLogged_);
-      const Placement now = placementNow(e);
+      const SurfaceOffset now = placementNow(e);
       const double real = placementExcess(e, now.offset);
       if (real < slideTolerance) {
         log(fmt::format("{}: touch sensed ({:.0f} N) {:.1f} mm before the planned contact",
@@ -482,7 +483,7 @@ void RetargetingFsm::stepEvent() {
   }
   std::vector<std::string> remaining = e1_;
   if (e.pair == ContactPair::RobotEnvironment) erase(remaining, e.link);
-  supportPolygonOf(remaining, hull_);
+  const double supportHeight = supportPolygonOf(remaining, hull_);
   Eigen::Vector3d vel;
   const Eigen::Vector3d c = comNow(comEntities(removalRobotOnly_), &vel);
   const double margin = polygonMargin(hull_, c.head<2>());
@@ -491,7 +492,7 @@ void RetargetingFsm::stepEvent() {
   // Not waiting for a CoM drifting inwards to stop: the contact being removed may be what
   // props the robot up meanwhile (a hand on a box on a table), longer than it can.
   const bool ready =
-      comReadyForRemoval(hull_, c, vel, c.z() - supportHeight_,
+      comReadyForRemoval(hull_, c, vel, c.z() - supportHeight,
                          world_.entity(robot_).model().gravity().norm(), needed, opt_.removalSpeed);
   const int held = e.pair == ContactPair::RobotObject ? world_.entityId(e.object) : -1;
   const bool unloaded = held < 0 || !qp_.findTask("unload_" + e.object) ||
@@ -540,7 +541,7 @@ bool RetargetingFsm::placedByCentre(const ContactEvent& e) const {
          opt_.placement == FsmOptions::Placement::Centre;
 }
 
-RetargetingFsm::Placement RetargetingFsm::placementNow(const ContactEvent& e) const {
+RetargetingFsm::SurfaceOffset RetargetingFsm::placementNow(const ContactEvent& e) const {
   const Entity& me = world_.entity(world_.entityId(entityOf(e, false)));
   const Entity& se = world_.entity(world_.entityId(entityOf(e, true)));
   const int fa = me.model().surface(me.model().surfaceId(e.firstSurface())).frame;

@@ -182,8 +182,10 @@ class RetargetingFsm {
   /// joint near or past its effort limit (staticTorques): a removal the robot may not bear.
   void checkStatics(const ContactEvent& e, const std::vector<std::string>& supports);
   Eigen::Vector3d comNow(const std::vector<int>& entities, Eigen::Vector3d* vel) const;
-  void supportPolygonOf(const std::vector<std::string>& supports,
-                        std::vector<Eigen::Vector2d>& hull) const;
+  /// Convex hull of the ground projections of `supports`' points into `hull`; returns the
+  /// points' mean height.
+  double supportPolygonOf(const std::vector<std::string>& supports,
+                          std::vector<Eigen::Vector2d>& hull) const;
   Eigen::Vector2d humanComOffsetReference() const;
   Task& addTask(const std::string& yaml);
   void erase(std::vector<std::string>& v, const std::string& s);
@@ -222,8 +224,7 @@ class RetargetingFsm {
   std::map<std::string, std::pair<double, double>> excursion_;
   std::vector<FsmPhase> phases_;
   mutable std::vector<Eigen::Vector2d> pts_, hull_;
-  mutable double supportHeight_ = 0;  ///< Mean height of the last support polygon's points.
-  std::optional<Data> staticsData_;   // checkStatics' workspace (the controller's is in use)
+  std::optional<Data> staticsData_;  // checkStatics' workspace (the controller's is in use)
   std::function<double(int, int)> touch_;
   double nextTouchCheck_ = 0;      // a touch short of its place is judged again from then (s)
   bool touchShortLogged_ = false;  // said once per event
@@ -238,11 +239,11 @@ class RetargetingFsm {
   bool placedByCentre(const ContactEvent& e) const;
   // Where an object's surface is on the environment surface it is set down on, from the
   // world's current state: in-plane offset (in the latter's frame) and gap.
-  struct Placement {
+  struct SurfaceOffset {
     Eigen::Vector2d offset;
     double gap;
   };
-  Placement placementNow(const ContactEvent& e) const;
+  SurfaceOffset placementNow(const ContactEvent& e) const;
   // How far (m) an in-plane offset is from placing the moving surface on the target's
   // rectangle (the rule of FsmOptions::placement); 0 when in place.
   double placementExcess(const ContactEvent& e, const Eigen::Vector2d& offset) const;
