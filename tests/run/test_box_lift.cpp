@@ -45,13 +45,9 @@ TEST_P(BoxLift, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   EXPECT_GT(r.simulatedTime, r.demoTime);
   // Algorithm 1 went through every phase: both grasps, the lift, the single stance, the
   // placement, the releases and the foot put down again.
-  for (const char* e : {"make robot-object LeftHand/box:Left at 4.5 s: done",
-                        "make robot-object RightHand/box:Right at 4.5 s: done",
-                        "break object-environment box:Bottom/ground:Ground at 5 s: done",
-                        "break robot-environment RightFoot/ground at 9.5 s: pause, move the "
-                        "multi-robot CoM over {LeftFoot}",
-                        "break robot-environment RightFoot/ground:Ground at 9.5 s: done",
-                        "make object-environment box:Bottom/table:Top at 12 s",
+  for (const std::string& e : testing::boxLiftTransitionsToOneLeg())
+    EXPECT_TRUE(hasEvent(r, e)) << "missing transition: " << e;
+  for (const char* e : {"make object-environment box:Bottom/table:Top at 12 s",
                         "break robot-object LeftHand/box:Left at 12.5 s: done",
                         "break robot-object RightHand/box:Right at 12.5 s: done",
                         "make robot-environment RightFoot/ground:Ground at 14.5 s: done"})

@@ -68,13 +68,9 @@ TEST(BoxLiftJvrc1, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   // Measured: grasps done at 6.4 and 8.3 s, lift-off at 9.6 s, the right foot up at 15.7 s,
   // the box on the table at 19.2 s, the foot down at 23.1 s, the hands off the box at 23.2
   // and 23.9 s, the end at 27.9 s.
-  for (const char* e : {"make robot-object LeftHand/box:Left at 4.5 s: done",
-                        "make robot-object RightHand/box:Right at 4.5 s: done",
-                        "break object-environment box:Bottom/ground:Ground at 5 s: done",
-                        "break robot-environment RightFoot/ground at 9.5 s: pause, move the "
-                        "multi-robot CoM over {LeftFoot}",
-                        "break robot-environment RightFoot/ground:Ground at 9.5 s: done",
-                        "make object-environment box:Bottom/table:Top at 12 s: done",
+  for (const std::string& e : testing::boxLiftTransitionsToOneLeg())
+    EXPECT_TRUE(testing::hasEvent(r, e)) << "missing transition: " << e;
+  for (const char* e : {"make object-environment box:Bottom/table:Top at 12 s: done",
                         "make robot-environment RightFoot/ground:Ground at 14.5 s: done",
                         "break robot-object LeftHand/box:Left at 14.6 s: pause, move the robot's "
                         "CoM over {LeftFoot, RightFoot}",
