@@ -5,6 +5,7 @@ file(GLOB MRQP_MOCAP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/m
 set(MRQP_CORE_SOURCES
   src/error.cpp
   src/config/config.cpp
+  src/config/schema.cpp
   src/qp/qp_problem.cpp
   src/qp/variable_layout.cpp
   src/qp/task.cpp

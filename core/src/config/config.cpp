@@ -64,10 +64,21 @@ bool ConfigNode::isNull() const {
   return node_.IsDefined() && node_.IsNull();
 }
 
+bool ConfigNode::hides(const std::string& key) const {
+  return hidden_ && std::find(hidden_->begin(), hidden_->end(), key) != hidden_->end();
+}
+
+ConfigNode ConfigNode::without(std::vector<std::string> keys) const {
+  ConfigNode c = *this;
+  if (hidden_) keys.insert(keys.end(), hidden_->begin(), hidden_->end());
+  c.hidden_ = std::make_shared<const std::vector<std::string>>(std::move(keys));
+  return c;
+}
+
 bool ConfigNode::has(std::string_view key) const {
   if (!isMap()) return false;
   for (const auto& kv : node_)
-    if (kv.first.Scalar() == key) return true;
+    if (kv.first.Scalar() == key) return !hides(kv.first.Scalar());
   return false;
 }
 
@@ -81,7 +92,8 @@ ConfigNode ConfigNode::operator[](std::string_view key) const {
   std::string p = path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key);
   if (!isMap()) return child(YAML::Node(YAML::NodeType::Undefined), std::move(p));
   for (const auto& kv : node_)
-    if (kv.first.Scalar() == key) return child(kv.second, std::move(p));
+    if (kv.first.Scalar() == key && !hides(kv.first.Scalar()))
+      return child(kv.second, std::move(p));
   return child(YAML::Node(YAML::NodeType::Undefined), std::move(p));
 }
 
@@ -103,13 +115,15 @@ ConfigNode ConfigNode::required(std::string_view key) const {
 }
 
 std::size_t ConfigNode::size() const {
-  return node_.IsDefined() && (node_.IsSequence() || node_.IsMap()) ? node_.size() : 0;
+  if (isMap()) return keys().size();
+  return isSequence() ? node_.size() : 0;
 }
 
 std::vector<std::string> ConfigNode::keys() const {
   std::vector<std::string> out;
   if (isMap())
-    for (const auto& kv : node_) out.push_back(kv.first.Scalar());
+    for (const auto& kv : node_)
+      if (!hides(kv.first.Scalar())) out.push_back(kv.first.Scalar());
   return out;
 }
 
@@ -226,7 +240,7 @@ void ConfigNode::checkKeys(const std::vector<std::string>& allowed) const {
   if (!isMap()) fail(fmt::format("expected a map, got {}", describe(node_)));
   for (const auto& kv : node_) {
     const std::string& k = kv.first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+    if (hides(k) || std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
     ConfigNode bad = child(kv.second, path_.empty() ? k : path_ + "." + k);

@@ -111,6 +111,10 @@ class ConfigNode {
   /// The underlying YAML node (for writers and dumps).
   const YAML::Node& yaml() const { return node_; }
 
+  /// The same map with `keys` hidden: has(), operator[], keys() and checkKeys() no longer
+  /// see them (the registry hands a plugin its node without the `type` that chose it).
+  ConfigNode without(std::vector<std::string> keys) const;
+
  private:
   ConfigNode child(YAML::Node node, std::string childPath) const;
 
@@ -119,6 +123,9 @@ class ConfigNode {
   std::string path_;
   // Where the parent is, for messages about a missing key.
   std::string parentLocation_;
+  // Keys of this map that are hidden (without()).
+  std::shared_ptr<const std::vector<std::string>> hidden_;
+  bool hides(const std::string& key) const;
 };
 
 }  // namespace mrqp

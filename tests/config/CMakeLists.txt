@@ -1,0 +1,1 @@
+mrqp_add_test(test_schema test_schema.cpp)
