@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <map>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/convex_distance.hpp"
@@ -41,16 +42,76 @@ SE3 readOrigin(const ConfigNode& node) {
                          o.get<Eigen::Vector3d>("xyz", Eigen::Vector3d::Zero()));
 }
 
+// The scalar settings; shapes and pairs are read from the YAML by the constraint itself.
+struct CollisionConfig {
+  std::string name = "collision";
+  std::optional<double> dt;  // the controller's period when absent
+  double interactionDistance = 0.05, safetyDistance = 0.01, damping = 0.5;
+  double maxAcceleration = 20.0;
+};
+
+SchemaField listField(const char* key, const char* doc) {
+  SchemaField f;
+  f.key = key;
+  f.kind = ValueKind::Any;
+  f.spec = {.doc = doc, .required = true};
+  return f;
+}
+
+const Binding<CollisionConfig>& binding() {
+  using C = CollisionConfig;
+  auto positive = [](const char* doc, const char* unit) {
+    return FieldSpec{.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
+  };
+  static const Binding<C> b = std::move(
+      Binding<C>("collision",
+                 "Collision avoidance between convex shapes on entities' bodies (velocity damper "
+                 "per pair)")
+          .field("name", &C::name, {.doc = "unique name in the controller"})
+          .field("dt", &C::dt,
+                 {.doc = "period over which the distance velocity changes",
+                  .unit = "s",
+                  .min = 0.0,
+                  .exclusiveMin = true,
+                  .defaultText = "the controller's dt"})
+          .field("interaction_distance", &C::interactionDistance,
+                 positive("distance di where a pair's damper starts", "m"))
+          .field("safety_distance", &C::safetyDistance,
+                 {.doc = "distance ds the shapes never come closer than (< di)",
+                  .unit = "m",
+                  .min = 0.0})
+          .field("damping", &C::damping,
+                 positive("damper gain xi: approach speed allowed at di", "m/s"))
+          .field("max_acceleration", &C::maxAcceleration,
+                 positive("largest separating acceleration a row demands; beyond it a pair may "
+                          "overshoot into ds instead of the QP failing",
+                          "m/s^2"))
+          .custom(listField("shapes",
+                            "each {name, entity, link (link or surface), type: "
+                            "sphere|capsule|box, radius (sphere, capsule), length (capsule "
+                            "segment along z), size (box [x y z]), origin {xyz, rpy} in the link "
+                            "frame}, or {from_model: true, entity, links (default: all), "
+                            "cylinders: capsule|box} naming shapes <entity>/<link>[/<k>]"),
+                  [](const ConfigNode&, C&) {})
+          .custom(listField("pairs",
+                            "each [shapeA, shapeB], or {shape, entity}: the shape against every "
+                            "shape of the entity"),
+                  [](const ConfigNode&, C&) {}));
+  return b;
+}
+
 class CollisionConstraint final : public Constraint {
  public:
   CollisionConstraint(const ConfigNode& cfg, const ControlContext& ctx)
-      : Constraint(configName(cfg, "collision")), world_(*ctx.world) {
-    dt_ = cfg.getPositive("dt", ctx.options.dt);
-    di_ = cfg.getPositive("interaction_distance", 0.05);
-    ds_ = cfg.getNonNegative("safety_distance", 0.01);
+      : CollisionConstraint(binding().load(cfg), cfg, ctx) {}
+  CollisionConstraint(const CollisionConfig& c, const ConfigNode& cfg, const ControlContext& ctx)
+      : Constraint(c.name), world_(*ctx.world) {
+    dt_ = c.dt.value_or(ctx.options.dt);
+    di_ = c.interactionDistance;
+    ds_ = c.safetyDistance;
     if (!(ds_ < di_)) cfg["safety_distance"].fail("must be smaller than interaction_distance");
-    xi_ = cfg.getPositive("damping", 0.5);
-    maxSeparation_ = cfg.getPositive("max_acceleration", 20.0);
+    xi_ = c.damping;
+    maxSeparation_ = c.maxAcceleration;
 
     const ConfigNode shapes = cfg.required("shapes");
     if (!shapes.isSequence() || shapes.size() == 0)
@@ -382,31 +443,8 @@ class CollisionConstraint final : public Constraint {
 }  // namespace mrqp
 
 MRQP_PLUGIN("constraint_collision") {
-  registrar.addConstraint(
-      {"collision",
-       "Collision avoidance between convex shapes on entities' bodies (velocity damper per pair)",
-       {{"name", "string", "collision", "unique name in the controller"},
-        {"dt", "number", "controller dt", "period over which the distance velocity changes (s)"},
-        {"interaction_distance", "number", "0.05", "distance di where a pair's damper starts (m)"},
-        {"safety_distance", "number", "0.01",
-         "distance ds the shapes never come closer than (m, < di)"},
-        {"damping", "number", "0.5", "damper gain xi: approach speed allowed at di (m/s)"},
-        {"max_acceleration", "number", "20",
-         "largest separating acceleration a row demands (m/s^2); beyond it a pair may overshoot "
-         "into ds instead of the QP failing"},
-        {"shapes", "list", "",
-         "each {name, entity, link (link or surface), type: sphere|capsule|box, radius (sphere, "
-         "capsule), "
-         "length (capsule segment along z), size (box [x y z]), origin {xyz, rpy} in the link "
-         "frame}, "
-         "or {from_model: true, entity, links (default: all), cylinders: capsule|box} naming "
-         "shapes "
-         "<entity>/<link>[/<k>]",
-         true},
-        {"pairs", "list", "",
-         "each [shapeA, shapeB], or {shape, entity}: the shape against every shape of the entity",
-         true}}},
-      [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::CollisionConstraint>(c, ctx);
-      });
+  registrar.addConstraint({"collision", mrqp::binding().schema()->doc(), mrqp::binding().schema()},
+                          [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
+                            return std::make_unique<mrqp::CollisionConstraint>(c, ctx);
+                          });
 }

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/qp/constraint.hpp"
@@ -11,12 +12,34 @@
 namespace mrqp {
 namespace {
 
+struct ContactConfig {
+  std::string name = "contact";
+  double damping = 20, stiffness = 100;
+};
+
+const Binding<ContactConfig>& binding() {
+  using C = ContactConfig;
+  static const Binding<C> b = std::move(
+      Binding<C>("contact",
+                 "No-slip contact between the surfaces of every contact (robot, objects, "
+                 "environment)")
+          .field("name", &C::name, {.doc = "unique name in the controller"})
+          .field(
+              "damping", &C::damping,
+              {.doc = "gain on the relative velocity of the surfaces", .unit = "1/s", .min = 0.0})
+          .field("stiffness", &C::stiffness,
+                 {.doc = "gain on the drift from the pose latched at contact",
+                  .unit = "1/s^2",
+                  .min = 0.0}));
+  return b;
+}
+
 class ContactConstraint final : public Constraint {
  public:
-  ContactConstraint(const ConfigNode& cfg, const ControlContext& ctx)
-      : Constraint(configName(cfg, "contact")), world_(*ctx.world) {
-    stiffness_ = cfg.getNonNegative("stiffness", 100.0);
-    damping_ = cfg.getNonNegative("damping", 20.0);
+  ContactConstraint(const ContactConfig& cfg, const ControlContext& ctx)
+      : Constraint(cfg.name), world_(*ctx.world) {
+    stiffness_ = cfg.stiffness;
+    damping_ = cfg.damping;
   }
 
   std::string typeName() const override { return "contact"; }
@@ -68,14 +91,9 @@ class ContactConstraint final : public Constraint {
 }  // namespace mrqp
 
 MRQP_PLUGIN("constraint_contact") {
-  registrar.addConstraint(
-      {"contact",
-       "No-slip contact between the surfaces of every contact (robot, objects, environment)",
-       {{"name", "string", "contact", "unique name in the controller"},
-        {"damping", "number", "20", "gain on the relative velocity of the surfaces (1/s)"},
-        {"stiffness", "number", "100",
-         "gain on the drift from the pose latched at contact (1/s^2)"}}},
-      [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::ContactConstraint>(c, ctx);
-      });
+  registrar.addConstraint({"contact", mrqp::binding().schema()->doc(), mrqp::binding().schema()},
+                          [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
+                            return std::make_unique<mrqp::ContactConstraint>(
+                                mrqp::binding().load(c), ctx);
+                          });
 }

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/qp/constraint.hpp"
@@ -12,10 +13,24 @@
 namespace mrqp {
 namespace {
 
+struct DynamicsConfig {
+  std::string name = "dynamics";
+};
+
+const Binding<DynamicsConfig>& binding() {
+  static const Binding<DynamicsConfig> b = std::move(
+      Binding<DynamicsConfig>(
+          "dynamics",
+          "Equations of motion of every entity on its unactuated rows (base, passive joints, "
+          "objects)")
+          .field("name", &DynamicsConfig::name, {.doc = "unique name in the controller"}));
+  return b;
+}
+
 class DynamicsConstraint final : public Constraint {
  public:
-  DynamicsConstraint(const ConfigNode& cfg, const ControlContext& ctx)
-      : Constraint(configName(cfg, "dynamics")), world_(*ctx.world) {}
+  DynamicsConstraint(const DynamicsConfig& cfg, const ControlContext& ctx)
+      : Constraint(cfg.name), world_(*ctx.world) {}
 
   std::string typeName() const override { return "dynamics"; }
 
@@ -94,11 +109,9 @@ class DynamicsConstraint final : public Constraint {
 }  // namespace mrqp
 
 MRQP_PLUGIN("constraint_dynamics") {
-  registrar.addConstraint(
-      {"dynamics",
-       "Equations of motion of every entity on its unactuated rows (base, passive joints, objects)",
-       {{"name", "string", "dynamics", "unique name in the controller"}}},
-      [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::DynamicsConstraint>(c, ctx);
-      });
+  registrar.addConstraint({"dynamics", mrqp::binding().schema()->doc(), mrqp::binding().schema()},
+                          [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
+                            return std::make_unique<mrqp::DynamicsConstraint>(
+                                mrqp::binding().load(c), ctx);
+                          });
 }

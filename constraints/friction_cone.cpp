@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/qp/constraint.hpp"
@@ -12,11 +13,30 @@
 namespace mrqp {
 namespace {
 
+struct FrictionConeConfig {
+  std::string name = "friction_cone";
+  double minNormalForce = 0;
+};
+
+const Binding<FrictionConeConfig>& binding() {
+  using C = FrictionConeConfig;
+  static const Binding<C> b = std::move(
+      Binding<C>("friction_cone",
+                 "Linearized friction cones (4 generators per point, non-negative weights)")
+          .field("name", &C::name, {.doc = "unique name in the controller"})
+          .field("min_normal_force", &C::minNormalForce,
+                 {.doc = "least total normal force of every contact; a contact's own value wins "
+                         "when larger",
+                  .unit = "N",
+                  .min = 0.0}));
+  return b;
+}
+
 class FrictionConeConstraint final : public Constraint {
  public:
-  FrictionConeConstraint(const ConfigNode& cfg, const ControlContext& ctx)
-      : Constraint(configName(cfg, "friction_cone")), world_(*ctx.world) {
-    minNormal_ = cfg.getNonNegative("min_normal_force", 0.0);
+  FrictionConeConstraint(const FrictionConeConfig& cfg, const ControlContext& ctx)
+      : Constraint(cfg.name), world_(*ctx.world) {
+    minNormal_ = cfg.minNormalForce;
   }
 
   std::string typeName() const override { return "friction_cone"; }
@@ -70,12 +90,8 @@ class FrictionConeConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_friction_cone") {
   registrar.addConstraint(
-      {"friction_cone",
-       "Linearized friction cones (4 generators per point, non-negative weights)",
-       {{"name", "string", "friction_cone", "unique name in the controller"},
-        {"min_normal_force", "number", "0",
-         "least total normal force of every contact (N); a contact's own value wins when larger"}}},
+      {"friction_cone", mrqp::binding().schema()->doc(), mrqp::binding().schema()},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::FrictionConeConstraint>(c, ctx);
+        return std::make_unique<mrqp::FrictionConeConstraint>(mrqp::binding().load(c), ctx);
       });
 }

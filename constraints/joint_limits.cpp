@@ -5,24 +5,73 @@
 
 #include <fmt/format.h>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
+#include "mrqp/error.hpp"
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/qp/constraint.hpp"
 
 namespace mrqp {
 namespace {
 
+struct JointLimitsConfig {
+  std::string name = "joint_limits";
+  std::optional<double> dt;  // the controller's period when absent
+  double interactionDistance = 0.1, safetyDistance = 0.01, damping = 0.5;
+  double velocityScale = 1.0, maxDeceleration = 200.0;
+};
+
+FieldSpec positive(const char* doc, const char* unit) {
+  return {.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
+}
+
+const Binding<JointLimitsConfig>& binding() {
+  using C = JointLimitsConfig;
+  static const Binding<C> b = std::move(
+      Binding<C>("joint_limits",
+                 "Joint position limits (velocity damper) and velocity limits on every entity's "
+                 "joints")
+          .field("name", &C::name, {.doc = "unique name in the controller"})
+          .field("dt", &C::dt,
+                 {.doc = "period over which velocities change",
+                  .unit = "s",
+                  .min = 0.0,
+                  .exclusiveMin = true,
+                  .defaultText = "the controller's dt"})
+          .field("interaction_distance", &C::interactionDistance,
+                 positive("distance to a limit where the damper starts", "rad or m"))
+          .field("safety_distance", &C::safetyDistance,
+                 {.doc = "distance to a limit where the velocity must be zero (< "
+                         "interaction_distance)",
+                  .unit = "rad or m",
+                  .min = 0.0})
+          .field(
+              "damping", &C::damping,
+              positive("damper gain xi (velocity at the interaction distance per distance)", "1/s"))
+          .field("velocity_scale", &C::velocityScale,
+                 positive("fraction of the model's velocity limits", ""))
+          .field("max_deceleration", &C::maxDeceleration,
+                 positive("largest deceleration the damper demands: beyond it the joint "
+                          "overshoots into its safety distance rather than the QP failing",
+                          "rad/s^2")));
+  return b;
+}
+
 class JointLimitsConstraint final : public Constraint {
  public:
-  JointLimitsConstraint(const ConfigNode& cfg, const ControlContext& ctx)
-      : Constraint(configName(cfg, "joint_limits")), world_(*ctx.world) {
-    dt_ = cfg.getPositive("dt", ctx.options.dt);
-    di_ = cfg.getPositive("interaction_distance", 0.1);
-    ds_ = cfg.getNonNegative("safety_distance", 0.01);
-    if (!(ds_ < di_)) cfg["safety_distance"].fail("must be smaller than interaction_distance");
-    xi_ = cfg.getPositive("damping", 0.5);
-    velocityScale_ = cfg.getPositive("velocity_scale", 1.0);
-    maxBrake_ = cfg.getPositive("max_deceleration", 200.0);
+  JointLimitsConstraint(const JointLimitsConfig& cfg, const ControlContext& ctx)
+      : Constraint(cfg.name), world_(*ctx.world) {
+    dt_ = cfg.dt.value_or(ctx.options.dt);
+    di_ = cfg.interactionDistance;
+    ds_ = cfg.safetyDistance;
+    if (!(ds_ < di_))
+      throw Error(
+          fmt::format("constraint '{}': safety_distance ({}) must be smaller than "
+                      "interaction_distance ({})",
+                      cfg.name, ds_, di_));
+    xi_ = cfg.damping;
+    velocityScale_ = cfg.velocityScale;
+    maxBrake_ = cfg.maxDeceleration;
   }
 
   std::string typeName() const override { return "joint_limits"; }
@@ -101,21 +150,11 @@ class JointLimitsConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_joint_limits") {
   registrar.addConstraint(
-      {"joint_limits",
-       "Joint position limits (velocity damper) and velocity limits on every entity's joints",
-       {{"name", "string", "joint_limits", "unique name in the controller"},
-        {"dt", "number", "controller dt", "period over which velocities change (s)"},
-        {"interaction_distance", "number", "0.1",
-         "distance to a limit where the damper starts (rad or m)"},
-        {"safety_distance", "number", "0.01",
-         "distance to a limit where the velocity must be zero"},
-        {"damping", "number", "0.5",
-         "damper gain xi (velocity at the interaction distance, rad/s per rad)"},
-        {"velocity_scale", "number", "1", "fraction of the model's velocity limits"},
-        {"max_deceleration", "number", "200",
-         "largest deceleration the damper demands (rad/s^2): beyond it the joint overshoots into "
-         "its safety distance rather than the QP failing"}}},
+      {"joint_limits", mrqp::binding().schema()->doc(), mrqp::binding().schema()},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::JointLimitsConstraint>(c, ctx);
+        const mrqp::JointLimitsConfig config = mrqp::binding().load(c);
+        if (!(config.safetyDistance < config.interactionDistance))
+          c["safety_distance"].fail("must be smaller than interaction_distance");
+        return std::make_unique<mrqp::JointLimitsConstraint>(config, ctx);
       });
 }

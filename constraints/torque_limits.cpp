@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <map>
+
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/qp/constraint.hpp"
@@ -10,19 +13,35 @@
 namespace mrqp {
 namespace {
 
+struct TorqueLimitsConfig {
+  std::string name = "torque_limits";
+  double scale = 1.0;
+  std::map<std::string, double> limits;  // joint -> limit, overriding the model's
+};
+
+const Binding<TorqueLimitsConfig>& binding() {
+  using C = TorqueLimitsConfig;
+  static const Binding<C> b = std::move(
+      Binding<C>("torque_limits",
+                 "Joint torques implied by the accelerations and forces within the effort limits")
+          .field("name", &C::name, {.doc = "unique name in the controller"})
+          .field("scale", &C::scale,
+                 {.doc = "fraction of the model's effort limits", .min = 0.0, .exclusiveMin = true})
+          .field("limits", &C::limits,
+                 {.doc = "joint name -> limit, overriding the model",
+                  .unit = "N m",
+                  .min = 0.0,
+                  .exclusiveMin = true,
+                  .expected = "a positive torque limit (N m)"}));
+  return b;
+}
+
 class TorqueLimitsConstraint final : public Constraint {
  public:
-  TorqueLimitsConstraint(const ConfigNode& cfg, const ControlContext& ctx)
-      : Constraint(configName(cfg, "torque_limits")), world_(*ctx.world) {
-    scale_ = cfg.getPositive("scale", 1.0);
-    if (cfg.has("limits")) {
-      const ConfigNode l = cfg["limits"];
-      for (const std::string& joint : l.keys()) {
-        const double v = l[joint].as<double>();
-        if (!(v > 0)) l[joint].fail("expected a positive torque limit (N m)");
-        overrides_[joint] = v;
-      }
-    }
+  TorqueLimitsConstraint(const TorqueLimitsConfig& cfg, const ControlContext& ctx)
+      : Constraint(cfg.name), world_(*ctx.world) {
+    scale_ = cfg.scale;
+    for (const auto& [joint, v] : cfg.limits) overrides_[joint] = v;
   }
 
   std::string typeName() const override { return "torque_limits"; }
@@ -117,12 +136,8 @@ class TorqueLimitsConstraint final : public Constraint {
 
 MRQP_PLUGIN("constraint_torque_limits") {
   registrar.addConstraint(
-      {"torque_limits",
-       "Joint torques implied by the accelerations and forces within the effort limits",
-       {{"name", "string", "torque_limits", "unique name in the controller"},
-        {"scale", "number", "1", "fraction of the model's effort limits (> 0)"},
-        {"limits", "map", "", "joint name -> limit (N m), overriding the model"}}},
+      {"torque_limits", mrqp::binding().schema()->doc(), mrqp::binding().schema()},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::TorqueLimitsConstraint>(c, ctx);
+        return std::make_unique<mrqp::TorqueLimitsConstraint>(mrqp::binding().load(c), ctx);
       });
 }

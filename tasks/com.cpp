@@ -1,56 +1,42 @@
 // com: the centre of mass of one entity, or the multi-entity CoM of several (robot + the
 // box it carries, the paper's c_multi-robot), with horizontal and vertical weights and a
-// reference that is a point or the centre of the current support polygon h(E1).
+// reference that is a point or the centre of the current support polygon h(E1). The typed
+// handle is mrqp/tasks/com_task.hpp.
 
 #include <fmt/format.h>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/control/support_polygon.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/plugin/plugin.hpp"
+#include "mrqp/tasks/com_task.hpp"
 
 namespace mrqp {
 namespace {
 
-class ComTask final : public Task {
+class ComTaskImpl final : public ComTask {
  public:
-  ComTask(const ConfigNode& cfg, const ControlContext& ctx)
-      : Task(configName(cfg, "com")), world_(*ctx.world) {
-    configureTask(cfg, *this, 1000.0, 20.0);
-    if (cfg.has("entities")) {
-      for (const ConfigNode& n : cfg["entities"].elements()) {
-        const std::string name = n.as<std::string>();
-        auto id = world_.findEntity(name);
-        if (!id) n.fail(fmt::format("unknown entity '{}'", name));
-        if (!world_.entity(*id).model().hasFloatingBase())
-          n.fail(fmt::format("entity '{}' has a fixed base: its CoM cannot be moved by a CoM task",
-                             name));
-        entities_.push_back(*id);
-      }
-      if (entities_.empty()) cfg["entities"].fail("expected at least one entity");
-    } else {
-      entities_.push_back(configEntity(cfg, world_));
+  ComTaskImpl(const ComTaskConfig& cfg, const ControlContext& ctx)
+      : ComTask(cfg.name, cfg.weight), world_(*ctx.world) {
+    setStiffness(cfg.stiffness);
+    for (const std::string& name : cfg.entities) {
+      const int id = world_.entityId(name);
+      if (!world_.entity(id).model().hasFloatingBase())
+        throw Error(
+            fmt::format("task '{}': entity '{}' has a fixed base: its CoM cannot be moved "
+                        "by a CoM task",
+                        cfg.name, name));
+      entities_.push_back(id);
     }
-    support_ =
-        cfg.has("support_entity") ? configEntity(cfg, world_, "support_entity") : entities_.front();
-    const double h = cfg.getNonNegative("horizontal_weight", 1.0),
-                 v = cfg.getNonNegative("vertical_weight", 1.0);
-    dimWeights_ << h, h, v;
-    const ConfigNode ref = cfg["reference"];
-    if (!ref.isDefined() || (ref.isScalar() && ref.as<std::string>() == "current")) {
-      mode_ = Mode::Current;
-    } else if (ref.isScalar()) {
-      const std::string s = ref.as<std::string>();
-      if (s != "support_polygon")
-        ref.fail(
-            fmt::format("expected 'current', 'support_polygon' or a point [x, y, z], got '{}'", s));
-      mode_ = Mode::SupportPolygon;
-    } else {
-      mode_ = Mode::Point;
-      target_ = ref.as<Eigen::Vector3d>();
-    }
-    height_ = cfg.find<double>("height");
+    if (entities_.empty())
+      throw Error(fmt::format("task '{}': expected at least one entity", cfg.name));
+    support_ = cfg.supportEntity.empty() ? entities_.front() : world_.entityId(cfg.supportEntity);
+    dimWeights_ << cfg.horizontalWeight, cfg.horizontalWeight, cfg.verticalWeight;
+    mode_ = cfg.reference;
+    target_ = cfg.point;
+    height_ = cfg.height;
     error_.setZero(3);
     errorSpeed_.setZero(3);
     refVel_.setZero();
@@ -59,7 +45,7 @@ class ComTask final : public Task {
     hull_.reserve(257);
   }
 
-  std::string typeName() const override { return "com"; }
+  std::string typeName() const override { return kType; }
 
   void start() override {
     if (mode_ == Mode::Point) return;
@@ -69,7 +55,7 @@ class ComTask final : public Task {
     for (int id : entities_) {
       Entity& e = world_.entity(id);
       m += e.mass();
-      c += e.mass() * centerOfMassOf(e);
+      c += e.mass() * centerOfMass(e.model(), e.data(), e.q());
     }
     target_ = c / m;
     if (height_) target_.z() = *height_;
@@ -109,22 +95,24 @@ class ComTask final : public Task {
     setDesiredFromErrors(refAcc_);
   }
 
+  void setReference(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                    const Eigen::Vector3d& a) override {
+    target_ = p;
+    refVel_ = v;
+    refAcc_ = a;
+    mode_ = Mode::Point;
+  }
+
   void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd& v,
                  const Eigen::VectorXd& a) override {
     if (p.size() != 3)
       throw Error(fmt::format("task '{}': a CoM target has 3 values, got {}", name(), p.size()));
-    target_ = p;
-    refVel_ = v.size() == 3 ? Eigen::Vector3d(v) : Eigen::Vector3d::Zero();
-    refAcc_ = a.size() == 3 ? Eigen::Vector3d(a) : Eigen::Vector3d::Zero();
-    if (mode_ == Mode::SupportPolygon || mode_ == Mode::Current) mode_ = Mode::Point;
+    setReference(p, v.size() == 3 ? Eigen::Vector3d(v) : Eigen::Vector3d::Zero(),
+                 a.size() == 3 ? Eigen::Vector3d(a) : Eigen::Vector3d::Zero());
   }
 
  private:
-  enum class Mode { Current, Point, SupportPolygon };
-
-  static Eigen::Vector3d centerOfMassOf(Entity& e) {
-    return centerOfMass(e.model(), e.data(), e.q());
-  }
+  using Mode = ComTaskConfig::Reference;
 
   World& world_;
   std::vector<int> entities_, inQp_;
@@ -135,24 +123,93 @@ class ComTask final : public Task {
   std::vector<Eigen::Vector2d> points_, hull_;
 };
 
+// `reference`: 'current', 'support_polygon' or a point [x, y, z].
+void readReference(const ConfigNode& ref, ComTaskConfig& c) {
+  if (ref.isScalar()) {
+    const std::string s = ref.as<std::string>();
+    if (s != "current" && s != "support_polygon")
+      ref.fail(
+          fmt::format("expected 'current', 'support_polygon' or a point [x, y, z], got '{}'", s));
+    c.reference = s == "current" ? ComTaskConfig::Reference::Current
+                                 : ComTaskConfig::Reference::SupportPolygon;
+    return;
+  }
+  c.reference = ComTaskConfig::Reference::Point;
+  c.point = ref.as<Eigen::Vector3d>();
+}
+
+SchemaField anyField(std::string key, FieldSpec spec, ValueKind kind = ValueKind::Any) {
+  SchemaField f;
+  f.key = std::move(key);
+  f.kind = kind;
+  f.spec = std::move(spec);
+  return f;
+}
+
+const Binding<ComTaskConfig>& binding() {
+  using C = ComTaskConfig;
+  static const Binding<C> b = [] {
+    Binding<C> s("com", "Centre of mass of one entity or of several (multi-robot CoM)");
+    taskFields(s)
+        .custom(
+            anyField("entity",
+                     {.doc = "entity whose CoM is driven (or use `entities`)", .format = "entity"},
+                     ValueKind::String),
+            [](const ConfigNode& n, C& c) { c.entities = {n.as<std::string>()}; })
+        .field("entities", &C::entities,
+               {.doc = "entities whose combined CoM is driven (robot + carried object)",
+                .format = "entity"})
+        .field("support_entity", &C::supportEntity,
+               {.doc = "entity whose support polygon is the reference",
+                .format = "entity",
+                .defaultText = "the first entity"})
+        .custom(anyField("reference",
+                         {.doc = "`current` (latched at start), `support_polygon` (centre of "
+                                 "h(E1)), or a point [x, y, z]",
+                          .unit = "m",
+                          .defaultText = "`current`"}),
+                readReference)
+        .field("height", &C::height,
+               {.doc = "CoM height for `current` and `support_polygon`", .unit = "m"})
+        .field("horizontal_weight", &C::horizontalWeight,
+               {.doc = "weight of the x and y components", .min = 0.0})
+        .field("vertical_weight", &C::verticalWeight,
+               {.doc = "weight of the z component", .min = 0.0});
+    return s;
+  }();
+  return b;
+}
+
+// The YAML's entity names, checked where they are written.
+void checkEntities(const ConfigNode& cfg, const World& world) {
+  if (!cfg.has("entities")) {
+    configEntity(cfg, world);
+  } else {
+    for (const ConfigNode& n : cfg["entities"].elements()) {
+      const std::string name = n.as<std::string>();
+      auto id = world.findEntity(name);
+      if (!id) n.fail(fmt::format("unknown entity '{}'", name));
+      if (!world.entity(*id).model().hasFloatingBase())
+        n.fail(fmt::format("entity '{}' has a fixed base: its CoM cannot be moved by a CoM task",
+                           name));
+    }
+    if (cfg["entities"].size() == 0) cfg["entities"].fail("expected at least one entity");
+  }
+  if (cfg.has("support_entity")) configEntity(cfg, world, "support_entity");
+}
+
 }  // namespace
 }  // namespace mrqp
 
 MRQP_PLUGIN("task_com") {
-  auto params = mrqp::commonTaskParams(1000.0, 20.0);
-  params.push_back({"entity", "string", "", "entity whose CoM is driven (or use 'entities')"});
-  params.push_back(
-      {"entities", "list", "", "entities whose combined CoM is driven (robot + carried object)"});
-  params.push_back({"support_entity", "string", "the first entity",
-                    "entity whose support polygon is the reference"});
-  params.push_back(
-      {"reference", "string or vector", "current",
-       "'current' (latched at start), 'support_polygon' (centre of h(E1)), or a point [x, y, z]"});
-  params.push_back({"height", "number", "", "CoM height for 'current' and 'support_polygon' (m)"});
-  params.push_back({"horizontal_weight", "number", "1", "weight of the x and y components"});
-  params.push_back({"vertical_weight", "number", "1", "weight of the z component"});
-  registrar.addTask({"com", "Centre of mass of one entity or of several (multi-robot CoM)", params},
+  registrar.addTask({"com", "Centre of mass of one entity or of several (multi-robot CoM)",
+                     mrqp::binding().schema()},
                     [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-                      return std::make_unique<mrqp::ComTask>(c, ctx);
+                      mrqp::checkEntities(c, *ctx.world);
+                      return std::make_unique<mrqp::ComTaskImpl>(mrqp::binding().load(c), ctx);
                     });
+  mrqp::registerTypedTask<mrqp::ComTask>(
+      registrar, [](const mrqp::ComTaskConfig& c, const mrqp::ControlContext& ctx) {
+        return std::make_unique<mrqp::ComTaskImpl>(c, ctx);
+      });
 }

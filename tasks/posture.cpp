@@ -1,67 +1,54 @@
 // posture: joint-space target with per-joint weights (the low-weight rest posture task of
-// the paper's eq. (2), and any joint target, e.g. a door's hinge angle).
+// the paper's eq. (2), and any joint target, e.g. a door's hinge angle). The typed handle is
+// mrqp/tasks/posture_task.hpp.
 
 #include <fmt/format.h>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/plugin/plugin.hpp"
+#include "mrqp/tasks/posture_task.hpp"
 
 namespace mrqp {
 namespace {
 
-class PostureTask final : public Task {
+class PostureTaskImpl final : public PostureTask {
  public:
-  PostureTask(const ConfigNode& cfg, const ControlContext& ctx)
-      : Task(configName(cfg, "posture")), world_(*ctx.world) {
-    configureTask(cfg, *this, 1.0, 10.0);
-    entity_ = configEntity(cfg, world_);
+  PostureTaskImpl(const PostureTaskConfig& cfg, const ControlContext& ctx)
+      : PostureTask(cfg.name, cfg.weight), world_(*ctx.world) {
+    setStiffness(cfg.stiffness);
+    entity_ = world_.entityId(cfg.entity);
     const Entity& e = world_.entity(entity_);
     const Model& m = e.model();
     first_ = m.firstActuatedDof();
     const int n = m.nv() - first_;
     if (n == 0)
-      cfg["entity"].fail(fmt::format("entity '{}' has no joints for a posture task", e.name()));
+      throw Error(fmt::format("task '{}': entity '{}' has no joints for a posture task", cfg.name,
+                              e.name()));
     target_.resize(n);
     for (int k = 0; k < n; ++k) target_[k] = e.q()[m.body(m.dofBody(first_ + k)).idxQ];
-    latchOnStart_ = true;
-    if (cfg.has("posture")) {
-      const std::string p = cfg.get<std::string>("posture");
-      if (p != "current") {
-        if (!m.postures().count(p))
-          cfg["posture"].fail(fmt::format("entity '{}' has no posture '{}'", e.name(), p));
-        const Eigen::VectorXd q = m.postureConfiguration(p);
-        for (int k = 0; k < n; ++k) target_[k] = q[m.body(m.dofBody(first_ + k)).idxQ];
-        latchOnStart_ = false;
-      }
-    }
-    weights_.setOnes(n);
-    if (cfg.has("joints")) {
-      const ConfigNode j = cfg["joints"];
-      for (const std::string& name : j.keys()) {
-        auto b = m.findJoint(name);
-        if (!b) j[name].fail(fmt::format("entity '{}' has no joint '{}'", e.name(), name));
-        target_[m.body(*b).idxV - first_] = j[name].as<double>();
-      }
+    if (cfg.posture != "current") {
+      if (!m.postures().count(cfg.posture))
+        throw Error(fmt::format("task '{}': entity '{}' has no posture '{}'", cfg.name, e.name(),
+                                cfg.posture));
+      const Eigen::VectorXd q = m.postureConfiguration(cfg.posture);
+      for (int k = 0; k < n; ++k) target_[k] = q[m.body(m.dofBody(first_ + k)).idxQ];
       latchOnStart_ = false;
     }
-    if (cfg.has("joint_weights")) {
-      const ConfigNode j = cfg["joint_weights"];
-      for (const std::string& name : j.keys()) {
-        auto b = m.findJoint(name);
-        if (!b) j[name].fail(fmt::format("entity '{}' has no joint '{}'", e.name(), name));
-        const double w = j[name].as<double>();
-        if (w < 0) j[name].fail("expected a non-negative weight");
-        weights_[m.body(*b).idxV - first_] = w;
-      }
+    for (const auto& [joint, value] : cfg.joints) {
+      target_[jointIndex(cfg, joint)] = value;
+      latchOnStart_ = false;
     }
+    weights_.setOnes(n);
+    for (const auto& [joint, w] : cfg.jointWeights) weights_[jointIndex(cfg, joint)] = w;
     error_.setZero(n);
     errorSpeed_.setZero(n);
     refVel_.setZero(n);
     refAcc_.setZero(n);
   }
 
-  std::string typeName() const override { return "posture"; }
+  std::string typeName() const override { return kType; }
 
   void start() override {
     if (!latchOnStart_) return;
@@ -104,6 +91,16 @@ class PostureTask final : public Task {
   }
 
  private:
+  // Index of joint `name` among the actuated ones.
+  int jointIndex(const PostureTaskConfig& cfg, const std::string& joint) const {
+    const Model& m = world_.entity(entity_).model();
+    auto b = m.findJoint(joint);
+    if (!b)
+      throw Error(
+          fmt::format("task '{}': entity '{}' has no joint '{}'", cfg.name, cfg.entity, joint));
+    return m.body(*b).idxV - first_;
+  }
+
   const World& world_;
   int entity_ = -1;
   int first_ = 0;
@@ -111,19 +108,58 @@ class PostureTask final : public Task {
   Eigen::VectorXd target_, weights_, refVel_, refAcc_;
 };
 
+const Binding<PostureTaskConfig>& binding() {
+  using C = PostureTaskConfig;
+  static const Binding<C> b = [] {
+    Binding<C> s("posture", "Joint-space target (rest posture) with per-joint weights");
+    taskFields(s)
+        .field("entity", &C::entity,
+               {.doc = "entity whose joints are driven", .required = true, .format = "entity"})
+        .field("posture", &C::posture,
+               {.doc = "named posture of the entity's model (e.g. half_sitting), or `current`"})
+        .field("joints", &C::joints,
+               {.doc = "joint name -> target, overriding the posture", .unit = "rad or m"})
+        .field("joint_weights", &C::jointWeights,
+               {.doc = "joint name -> per-joint weight (others 1)",
+                .min = 0.0,
+                .expected = "a non-negative weight"});
+    return s;
+  }();
+  return b;
+}
+
+// The YAML's entity, posture and joint names, checked where they are written.
+void checkNames(const ConfigNode& cfg, const World& world) {
+  const int id = configEntity(cfg, world);
+  const Entity& e = world.entity(id);
+  const Model& m = e.model();
+  if (m.nv() == m.firstActuatedDof())
+    cfg["entity"].fail(fmt::format("entity '{}' has no joints for a posture task", e.name()));
+  if (cfg.has("posture")) {
+    const std::string p = cfg.get<std::string>("posture");
+    if (p != "current" && !m.postures().count(p))
+      cfg["posture"].fail(fmt::format("entity '{}' has no posture '{}'", e.name(), p));
+  }
+  for (const char* key : {"joints", "joint_weights"}) {
+    const ConfigNode j = cfg[key];
+    for (const std::string& name : j.keys())
+      if (!m.findJoint(name))
+        j[name].fail(fmt::format("entity '{}' has no joint '{}'", e.name(), name));
+  }
+}
+
 }  // namespace
 }  // namespace mrqp
 
 MRQP_PLUGIN("task_posture") {
-  auto params = mrqp::commonTaskParams(1.0, 10.0);
-  params.push_back({"entity", "string", "", "entity whose joints are driven", true});
-  params.push_back({"posture", "string", "current",
-                    "named posture of the entity's model (e.g. half_sitting), or 'current'"});
-  params.push_back(
-      {"joints", "map", "", "joint name -> target (rad or m), overriding the posture"});
-  params.push_back({"joint_weights", "map", "1", "joint name -> per-joint weight"});
-  registrar.addTask({"posture", "Joint-space target (rest posture) with per-joint weights", params},
+  registrar.addTask({"posture", "Joint-space target (rest posture) with per-joint weights",
+                     mrqp::binding().schema()},
                     [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-                      return std::make_unique<mrqp::PostureTask>(c, ctx);
+                      mrqp::checkNames(c, *ctx.world);
+                      return std::make_unique<mrqp::PostureTaskImpl>(mrqp::binding().load(c), ctx);
                     });
+  mrqp::registerTypedTask<mrqp::PostureTask>(
+      registrar, [](const mrqp::PostureTaskConfig& c, const mrqp::ControlContext& ctx) {
+        return std::make_unique<mrqp::PostureTaskImpl>(c, ctx);
+      });
 }

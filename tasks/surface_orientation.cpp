@@ -1,30 +1,29 @@
 // surface_orientation: make a surface's normal parallel (opposed) to a target surface's
 // normal, leaving position and the rotation about the normal free — the surface-vector
-// stabilization task of the paper before a contact is added.
+// stabilization task of the paper before a contact is added. The typed handle is
+// mrqp/tasks/surface_orientation_task.hpp.
 
 #include "mrqp/control/context.hpp"
 #include "mrqp/control/surface_relation.hpp"
 #include "mrqp/plugin/plugin.hpp"
+#include "mrqp/tasks/surface_orientation_task.hpp"
 
 namespace mrqp {
 namespace {
 
-class SurfaceOrientationTask final : public Task {
+class SurfaceOrientationTaskImpl final : public SurfaceOrientationTask {
  public:
-  SurfaceOrientationTask(const ConfigNode& cfg, const ControlContext& ctx)
-      : Task(configName(cfg, "surface_orientation")),
-        relation_(*ctx.world, configEntity(cfg, *ctx.world),
-                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world)),
-                  configEntity(cfg, *ctx.world, "target_entity"),
-                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world, "target_entity"),
-                                "target_surface")) {
-    configureTask(cfg, *this, 100.0, 30.0);
+  SurfaceOrientationTaskImpl(const SurfaceOrientationTaskConfig& cfg, const ControlContext& ctx)
+      : SurfaceOrientationTask(cfg.name, cfg.weight),
+        relation_(*ctx.world, cfg.name, cfg.entity, cfg.surface, cfg.targetEntity,
+                  cfg.targetSurface) {
+    setStiffness(cfg.stiffness);
     error_.setZero(6);
     errorSpeed_.setZero(6);
     zero_.setZero();
   }
 
-  std::string typeName() const override { return "surface_orientation"; }
+  std::string typeName() const override { return kType; }
 
   void layoutChanged(const VariableLayout& layout) override {
     rows_.reset(6);
@@ -43,18 +42,30 @@ class SurfaceOrientationTask final : public Task {
   Vector6d zero_;
 };
 
+const Binding<SurfaceOrientationTaskConfig>& binding() {
+  using C = SurfaceOrientationTaskConfig;
+  static const Binding<C> b = [] {
+    Binding<C> s("surface_orientation", "Align a surface's normal against a target surface's");
+    taskFields(s);
+    surfacePairFields(s);
+    return s;
+  }();
+  return b;
+}
+
 }  // namespace
 }  // namespace mrqp
 
 MRQP_PLUGIN("task_surface_orientation") {
-  auto params = mrqp::commonTaskParams(100.0, 30.0);
-  params.push_back({"entity", "string", "", "entity owning the moving surface (the robot)", true});
-  params.push_back({"surface", "string", "", "its surface (e.g. RightHand)", true});
-  params.push_back({"target_entity", "string", "", "entity owning the target surface", true});
-  params.push_back({"target_surface", "string", "", "the target surface", true});
-  registrar.addTask(
-      {"surface_orientation", "Align a surface's normal against a target surface's", params},
-      [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::SurfaceOrientationTask>(c, ctx);
+  registrar.addTask({"surface_orientation", "Align a surface's normal against a target surface's",
+                     mrqp::binding().schema()},
+                    [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
+                      mrqp::checkSurfacePair(c, *ctx.world);
+                      return std::make_unique<mrqp::SurfaceOrientationTaskImpl>(
+                          mrqp::binding().load(c), ctx);
+                    });
+  mrqp::registerTypedTask<mrqp::SurfaceOrientationTask>(
+      registrar, [](const mrqp::SurfaceOrientationTaskConfig& c, const mrqp::ControlContext& ctx) {
+        return std::make_unique<mrqp::SurfaceOrientationTaskImpl>(c, ctx);
       });
 }

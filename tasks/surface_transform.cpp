@@ -2,7 +2,8 @@
 // (normals opposed, distance to zero, or to an offset along the target's normal) — the
 // contact-approach task of the paper. An optional in-plane `region` leaves x and y free
 // within a rectangle around the target's centre: an object set down need only land with its
-// centre inside the top, and every centimetre it is carried further costs balance.
+// centre inside the top, and every centimetre it is carried further costs balance. The
+// typed handle is mrqp/tasks/surface_transform_task.hpp.
 
 #include <algorithm>
 #include <cmath>
@@ -11,32 +12,27 @@
 #include "mrqp/control/surface_relation.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/plugin/plugin.hpp"
+#include "mrqp/tasks/surface_transform_task.hpp"
 
 namespace mrqp {
 namespace {
 
-class SurfaceTransformTask final : public Task {
+class SurfaceTransformTaskImpl final : public SurfaceTransformTask {
  public:
-  SurfaceTransformTask(const ConfigNode& cfg, const ControlContext& ctx)
-      : Task(configName(cfg, "surface_transform")),
-        relation_(*ctx.world, configEntity(cfg, *ctx.world),
-                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world)),
-                  configEntity(cfg, *ctx.world, "target_entity"),
-                  configSurface(cfg, *ctx.world, configEntity(cfg, *ctx.world, "target_entity"),
-                                "target_surface")) {
-    configureTask(cfg, *this, 100.0, 30.0);
-    relation_.setOffset(cfg.get<double>("offset", 0.0));
-    dims_ = configNonNegativeVector(cfg, "dimensions", Vector6d::Ones(),
-                                    "6 non-negative weights [x, y, z, rx, ry, rz] in the target "
-                                    "frame");
-    region_ = configNonNegativeVector(cfg, "region", Eigen::Vector2d::Zero(),
-                                      "2 non-negative half-extents [x, y] in the target frame (m)");
+  SurfaceTransformTaskImpl(const SurfaceTransformTaskConfig& cfg, const ControlContext& ctx)
+      : SurfaceTransformTask(cfg.name, cfg.weight),
+        relation_(*ctx.world, cfg.name, cfg.entity, cfg.surface, cfg.targetEntity,
+                  cfg.targetSurface),
+        dims_(cfg.dimensions),
+        region_(cfg.region) {
+    setStiffness(cfg.stiffness);
+    relation_.setOffset(cfg.offset);
     error_.setZero(6);
     errorSpeed_.setZero(6);
     zero_.setZero();
   }
 
-  std::string typeName() const override { return "surface_transform"; }
+  std::string typeName() const override { return kType; }
 
   void layoutChanged(const VariableLayout& layout) override {
     rows_.reset(6);
@@ -56,12 +52,14 @@ class SurfaceTransformTask final : public Task {
     }
   }
 
+  void setOffset(double offset) override { relation_.setOffset(offset); }
+
   /// A vector target of one value sets the approach offset (m).
   void setTarget(const Eigen::VectorXd& p, const Eigen::VectorXd&,
                  const Eigen::VectorXd&) override {
     if (p.size() != 1)
       throw Error("surface_transform: the target is one value, the offset along the normal");
-    relation_.setOffset(p[0]);
+    setOffset(p[0]);
   }
 
  private:
@@ -70,24 +68,41 @@ class SurfaceTransformTask final : public Task {
   Eigen::Vector2d region_;
 };
 
+const Binding<SurfaceTransformTaskConfig>& binding() {
+  using C = SurfaceTransformTaskConfig;
+  static const Binding<C> b = [] {
+    Binding<C> s("surface_transform", "Bring a surface onto a target surface (contact approach)");
+    taskFields(s);
+    surfacePairFields(s)
+        .field("offset", &C::offset,
+               {.doc = "stop this far along the target's normal", .unit = "m"})
+        .field("dimensions", &C::dimensions,
+               {.doc = "weights [x y z rx ry rz] in the target frame (z: approach direction)",
+                .min = 0.0,
+                .expected = "6 non-negative weights [x, y, z, rx, ry, rz] in the target frame"})
+        .field("region", &C::region,
+               {.doc = "half-extents [x y] around the target's centre where x y are not driven",
+                .unit = "m",
+                .min = 0.0,
+                .expected = "2 non-negative half-extents [x, y] in the target frame (m)"});
+    return s;
+  }();
+  return b;
+}
+
 }  // namespace
 }  // namespace mrqp
 
 MRQP_PLUGIN("task_surface_transform") {
-  auto params = mrqp::commonTaskParams(100.0, 30.0);
-  params.push_back({"entity", "string", "", "entity owning the moving surface (the robot)", true});
-  params.push_back({"surface", "string", "", "its surface (e.g. LeftHand)", true});
-  params.push_back({"target_entity", "string", "", "entity owning the target surface", true});
-  params.push_back(
-      {"target_surface", "string", "", "the target surface (e.g. Left of a box)", true});
-  params.push_back({"offset", "number", "0", "stop this far along the target's normal (m)"});
-  params.push_back({"dimensions", "vector", "[1,1,1,1,1,1]",
-                    "weights [x y z rx ry rz] in the target frame (z: approach direction)"});
-  params.push_back({"region", "vector", "[0,0]",
-                    "half-extents [x y] around the target's centre where x y are not driven (m)"});
   registrar.addTask(
-      {"surface_transform", "Bring a surface onto a target surface (contact approach)", params},
+      {"surface_transform", "Bring a surface onto a target surface (contact approach)",
+       mrqp::binding().schema()},
       [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-        return std::make_unique<mrqp::SurfaceTransformTask>(c, ctx);
+        mrqp::checkSurfacePair(c, *ctx.world);
+        return std::make_unique<mrqp::SurfaceTransformTaskImpl>(mrqp::binding().load(c), ctx);
+      });
+  mrqp::registerTypedTask<mrqp::SurfaceTransformTask>(
+      registrar, [](const mrqp::SurfaceTransformTaskConfig& c, const mrqp::ControlContext& ctx) {
+        return std::make_unique<mrqp::SurfaceTransformTaskImpl>(c, ctx);
       });
 }

@@ -1,33 +1,36 @@
 // transform: position and/or orientation of a link frame or a surface of any entity, with
-// per-axis weights, tracking a reference pose, twist and acceleration set every tick.
+// per-axis weights, tracking a reference pose, twist and acceleration set every tick. The
+// typed handle is mrqp/tasks/transform_task.hpp.
 
 #include <fmt/format.h>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/context.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/plugin/plugin.hpp"
+#include "mrqp/tasks/transform_task.hpp"
 
 namespace mrqp {
 namespace {
 
-class TransformTask final : public Task {
+class TransformTaskImpl final : public TransformTask {
  public:
-  TransformTask(const ConfigNode& cfg, const ControlContext& ctx)
-      : Task(configName(cfg, "transform")), world_(*ctx.world) {
-    configureTask(cfg, *this, 100.0, 50.0);
-    entity_ = configEntity(cfg, world_);
-    frame_ = configFrame(cfg, world_, entity_);
-    dims_ = configNonNegativeVector(cfg, "dimensions", Vector6d::Ones(),
-                                    "6 non-negative weights [x, y, z, rx, ry, rz]");
-    const std::string comp = cfg.getChoice("components", {"all", "position", "orientation"}, "all");
-    if (comp == "position") dims_.tail<3>().setZero();
-    if (comp == "orientation") dims_.head<3>().setZero();
-    if (cfg.has("target")) {
-      const ConfigNode t = cfg["target"];
-      t.checkKeys({"xyz", "rpy"});
-      target_ = SE3::fromRpyXyz(t.get<Eigen::Vector3d>("rpy", Eigen::Vector3d::Zero()),
-                                t.get<Eigen::Vector3d>("xyz", Eigen::Vector3d::Zero()));
+  TransformTaskImpl(const TransformTaskConfig& cfg, const ControlContext& ctx)
+      : TransformTask(cfg.name, cfg.weight), world_(*ctx.world) {
+    setStiffness(cfg.stiffness);
+    entity_ = world_.entityId(cfg.entity);
+    const Model& m = world_.entity(entity_).model();
+    const auto frame = m.findFrame(cfg.frame);
+    if (!frame)
+      throw Error(fmt::format("task '{}': entity '{}' has no link or surface '{}'", cfg.name,
+                              cfg.entity, cfg.frame));
+    frame_ = *frame;
+    dims_ = cfg.dimensions;
+    if (cfg.components == TransformTaskConfig::Components::Position) dims_.tail<3>().setZero();
+    if (cfg.components == TransformTaskConfig::Components::Orientation) dims_.head<3>().setZero();
+    if (cfg.target) {
+      target_ = *cfg.target;
       latch_ = false;
     }
     error_.setZero(6);
@@ -36,7 +39,7 @@ class TransformTask final : public Task {
     refAcc_.setZero();
   }
 
-  std::string typeName() const override { return "transform"; }
+  std::string typeName() const override { return kType; }
 
   void start() override {
     if (!latch_) return;
@@ -82,19 +85,54 @@ class TransformTask final : public Task {
   Vector6d dims_, refVel_, refAcc_;
 };
 
+// `target: {xyz: [m], rpy: [rad]}` in the world.
+void readTarget(const ConfigNode& t, TransformTaskConfig& c) {
+  t.checkKeys({"xyz", "rpy"});
+  c.target = SE3::fromRpyXyz(t.get<Eigen::Vector3d>("rpy", Eigen::Vector3d::Zero()),
+                             t.get<Eigen::Vector3d>("xyz", Eigen::Vector3d::Zero()));
+}
+
+const Binding<TransformTaskConfig>& binding() {
+  using C = TransformTaskConfig;
+  using Comp = C::Components;
+  SchemaField target;
+  target.key = "target";
+  target.kind = ValueKind::Any;
+  target.spec = {.doc = "{xyz: [m], rpy: [rad]} in the world", .defaultText = "the current pose"};
+  static const Binding<C> b = [&] {
+    Binding<C> s("transform", "Pose of a link frame or surface (end-effector task)");
+    taskFields(s)
+        .field("entity", &C::entity,
+               {.doc = "entity owning the frame", .required = true, .format = "entity"})
+        .field("frame", &C::frame,
+               {.doc = "link or surface name", .required = true, .format = "frame"})
+        .custom(std::move(target), readTarget)
+        .choice(
+            "components", &C::components,
+            {{"all", Comp::All}, {"position", Comp::Position}, {"orientation", Comp::Orientation}},
+            {.doc = "which part of the pose is driven"})
+        .field("dimensions", &C::dimensions,
+               {.doc = "per-axis weights [x y z rx ry rz] (world axes)",
+                .min = 0.0,
+                .expected = "6 non-negative weights [x, y, z, rx, ry, rz]"});
+    return s;
+  }();
+  return b;
+}
+
 }  // namespace
 }  // namespace mrqp
 
 MRQP_PLUGIN("task_transform") {
-  auto params = mrqp::commonTaskParams(100.0, 50.0);
-  params.push_back({"entity", "string", "", "entity owning the frame", true});
-  params.push_back({"frame", "string", "", "link or surface name", true});
-  params.push_back({"target", "map", "current pose", "{xyz: [m], rpy: [rad]} in the world"});
-  params.push_back({"components", "string", "all", "all, position or orientation"});
-  params.push_back(
-      {"dimensions", "vector", "[1,1,1,1,1,1]", "per-axis weights [x y z rx ry rz] (world axes)"});
-  registrar.addTask({"transform", "Pose of a link frame or surface (end-effector task)", params},
+  registrar.addTask({"transform", "Pose of a link frame or surface (end-effector task)",
+                     mrqp::binding().schema()},
                     [](const mrqp::ConfigNode& c, const mrqp::ControlContext& ctx) {
-                      return std::make_unique<mrqp::TransformTask>(c, ctx);
+                      mrqp::configFrame(c, *ctx.world, mrqp::configEntity(c, *ctx.world));
+                      return std::make_unique<mrqp::TransformTaskImpl>(mrqp::binding().load(c),
+                                                                       ctx);
                     });
+  mrqp::registerTypedTask<mrqp::TransformTask>(
+      registrar, [](const mrqp::TransformTaskConfig& c, const mrqp::ControlContext& ctx) {
+        return std::make_unique<mrqp::TransformTaskImpl>(c, ctx);
+      });
 }

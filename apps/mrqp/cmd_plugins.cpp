@@ -16,6 +16,18 @@ struct PluginsOptions {
   bool json = false;
 };
 
+// One key of a type: name, type, unit, then its doc with default and bounds.
+void printField(const SchemaField& f) {
+  const std::string dflt = f.spec.required               ? " (required)"
+                           : !f.spec.defaultText.empty() ? " (default " + f.spec.defaultText + ")"
+                           : f.defaultValue.empty()      ? ""
+                                                         : " (default " + f.defaultValue + ")";
+  const std::string bounds = boundsText(f);
+  std::cout << fmt::format("  {:<20}   {:<24} {:<7} {}{}{}{}\n", "", f.key, toString(f.kind),
+                           f.spec.doc, f.spec.unit.empty() ? "" : " [" + f.spec.unit + "]",
+                           bounds.empty() ? "" : " (" + bounds + ")", dflt);
+}
+
 int run(const PluginsOptions& o) {
   PluginRegistry registry;
   for (const auto& p : o.paths) registry.addSearchPath(p);
@@ -25,12 +37,16 @@ int run(const PluginsOptions& o) {
     nlohmann::json j = nlohmann::json::array();
     for (const auto& t : types) {
       nlohmann::json params = nlohmann::json::array();
-      for (const auto& p : t.info.params)
-        params.push_back({{"name", p.name},
-                          {"type", p.type},
-                          {"default", p.defaultValue},
-                          {"required", p.required},
-                          {"doc", p.doc}});
+      if (t.info.schema)
+        for (const SchemaField& f : t.info.schema->fields())
+          params.push_back(
+              {{"name", f.key},
+               {"type", toString(f.kind)},
+               {"unit", f.spec.unit},
+               {"default", f.spec.defaultText.empty() ? f.defaultValue : f.spec.defaultText},
+               {"bounds", boundsText(f)},
+               {"required", f.spec.required},
+               {"doc", f.spec.doc}});
       j.push_back({{"kind", toString(t.kind)},
                    {"name", t.info.name},
                    {"doc", t.info.doc},
@@ -59,12 +75,8 @@ int run(const PluginsOptions& o) {
     last = t.kind;
     std::cout << fmt::format("  {:<20} {}\n  {:<20} from {}\n", t.info.name, t.info.doc, "",
                              t.library);
-    for (const auto& p : t.info.params)
-      std::cout << fmt::format("  {:<20}   {:<24} {:<7} {}{}\n", "", p.name, p.type, p.doc,
-                               p.required ? " (required)"
-                               : p.defaultValue.empty()
-                                   ? ""
-                                   : fmt::format(" (default {})", p.defaultValue));
+    if (t.info.schema)
+      for (const SchemaField& f : t.info.schema->fields()) printField(f);
   }
   if (types.empty()) std::cout << "\nno plugin types found\n";
   return kExitSuccess;

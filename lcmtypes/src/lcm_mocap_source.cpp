@@ -105,37 +105,59 @@ long LcmMocapSource::overflowed() const {
   return buffer_.overflowed();
 }
 
-std::vector<ParamInfo> lcmMocapSourceParams() {
-  return {
-      ParamInfo{"url", "string", "",
-                "LCM URL; default: LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0 (add "
-                "&recv_buf_size=4194304 for fast players)"},
-      ParamInfo{"channel", "string", kDefaultMocapChannel, "channel of the mocap_frame_t messages"},
-      ParamInfo{"name", "string", "lcm:<channel>", "stream name for messages and the summary"},
-      ParamInfo{"frame_rate", "number", "0", "nominal frame rate (Hz), 0 when unknown"},
-      ParamInfo{"window", "number", "8",
-                "frames that may wait behind a missing one before it is given up"},
-      ParamInfo{"gap_timeout", "number", "0.1", "seconds a missing frame is waited for (s)"},
-      ParamInfo{"buffer", "number", "20000", "frames buffered while the consumer pauses"},
-  };
+namespace {
+
+struct LcmSourceConfig {
+  std::string url;
+  std::string channel = kDefaultMocapChannel;
+  std::string name;
+  double frameRate = 0;
+  int window = 8;
+  double gapTimeout = 0.1;
+  int buffer = 20000;
+};
+
+const Binding<LcmSourceConfig>& lcmSourceBinding() {
+  using C = LcmSourceConfig;
+  static const Binding<C> b = std::move(
+      Binding<C>("lcm",
+                 "Live mocap frames over LCM (mrqp mocap-play, or a live system), in frame order")
+          .field("url", &C::url,
+                 {.doc = "LCM URL (add &recv_buf_size=4194304 for fast players)",
+                  .defaultText = "LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0"})
+          .field("channel", &C::channel, {.doc = "channel of the mocap_frame_t messages"})
+          .field(
+              "name", &C::name,
+              {.doc = "stream name for messages and the summary", .defaultText = "lcm:<channel>"})
+          .field("frame_rate", &C::frameRate,
+                 {.doc = "nominal frame rate, 0 when unknown", .unit = "Hz", .min = 0.0})
+          .field("window", &C::window,
+                 {.doc = "frames that may wait behind a missing one before it is given up",
+                  .min = 0.0})
+          .field("gap_timeout", &C::gapTimeout,
+                 {.doc = "how long a missing frame is waited for", .unit = "s", .min = 0.0})
+          .field("buffer", &C::buffer,
+                 {.doc = "frames buffered while the consumer pauses", .min = 1.0}));
+  return b;
+}
+
+}  // namespace
+
+std::shared_ptr<const Schema> lcmMocapSourceSchema() {
+  return lcmSourceBinding().schema();
 }
 
 std::unique_ptr<MocapSource> makeLcmMocapSource(const ConfigNode& c) {
+  const LcmSourceConfig cfg = lcmSourceBinding().load(c);
   LcmMocapOptions o;
-  o.url = c.get<std::string>("url", "");
-  o.channel = c.get<std::string>("channel", kDefaultMocapChannel);
+  o.url = cfg.url;
+  o.channel = cfg.channel;
   if (o.channel.empty()) c["channel"].fail("expected a channel name");
-  o.name = c.get<std::string>("name", "");
-  o.frameRate = c.getNonNegative("frame_rate", 0.0);
-  const double window = c.getNonNegative("window", 8.0);
-  if (window != std::floor(window))
-    c["window"].fail(fmt::format("expected a whole number of frames, got {}", window));
-  o.buffer.window = static_cast<int>(window);
-  o.buffer.gapTimeout = c.getNonNegative("gap_timeout", 0.1);
-  const double capacity = c.getPositive("buffer", 20000.0);
-  if (capacity != std::floor(capacity))
-    c["buffer"].fail(fmt::format("expected a whole number of frames, got {}", capacity));
-  o.buffer.capacity = static_cast<std::size_t>(capacity);
+  o.name = cfg.name;
+  o.frameRate = cfg.frameRate;
+  o.buffer.window = cfg.window;
+  o.buffer.gapTimeout = cfg.gapTimeout;
+  o.buffer.capacity = static_cast<std::size_t>(cfg.buffer);
   try {
     return std::make_unique<LcmMocapSource>(std::move(o));
   } catch (const ConfigError&) {

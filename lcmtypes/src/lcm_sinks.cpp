@@ -145,37 +145,72 @@ std::string LcmLogSink::describe() const {
                      encoder_.channels().prefix, encoder_.total());
 }
 
-std::vector<ParamInfo> lcmLiveSinkParams() {
-  return {
-      ParamInfo{"url", "string", "",
-                "LCM URL (udpm://GROUP:PORT?ttl=0, memq://); default: LCM_DEFAULT_URL, else "
-                "udpm://239.255.76.67:7667?ttl=0"},
-      ParamInfo{"prefix", "string", kDefaultTelemetryPrefix, "prefix of every channel name"},
-      ParamInfo{"info_period", "number", "1", "period of the run_info message (s)"},
-      ParamInfo{
-          "background", "bool", "true",
-          "send from a background thread (the tick only encodes; messages leave up to 2 ms later)"},
-  };
+namespace {
+
+struct LcmLiveSinkConfig {
+  std::string url;
+  std::string prefix = kDefaultTelemetryPrefix;
+  double infoPeriod = 1.0;
+  bool background = true;
+};
+
+struct LcmLogSinkConfig {
+  std::string file = "run.lcmlog";
+  std::string prefix = kDefaultTelemetryPrefix;
+  double infoPeriod = 1.0;
+  bool background = true;
+};
+
+// prefix, info_period and background, shared by both sinks.
+template <class C>
+Binding<C>& commonSinkFields(Binding<C>& b, const char* periodDoc, const char* backgroundDoc) {
+  return b.field("prefix", &C::prefix, {.doc = "prefix of every channel name"})
+      .field("info_period", &C::infoPeriod,
+             {.doc = periodDoc, .unit = "s", .min = 0.0, .exclusiveMin = true})
+      .field("background", &C::background, {.doc = backgroundDoc});
 }
 
-std::vector<ParamInfo> lcmLogSinkParams() {
-  return {
-      ParamInfo{"file", "string", "run.lcmlog", "log file, relative to the run's output folder"},
-      ParamInfo{"prefix", "string", kDefaultTelemetryPrefix, "prefix of every channel name"},
-      ParamInfo{"info_period", "number", "1",
-                "period of the run_info message (s of controller time)"},
-      ParamInfo{"background", "bool", "true",
-                "write from a background thread (the tick only encodes)"},
-  };
+}  // namespace
+
+const Binding<LcmLiveSinkConfig>& lcmLiveSinkBinding() {
+  static const Binding<LcmLiveSinkConfig> b = [] {
+    Binding<LcmLiveSinkConfig> s("lcm",
+                                 "Every tick on LCM channels <prefix>STATE_<entity>, COMMAND, "
+                                 "CONTACTS, COM, TASKS, FSM, TRANSITION, SOLVER (docs/lcm.md)");
+    s.field("url", &LcmLiveSinkConfig::url,
+            {.doc = "LCM URL (udpm://GROUP:PORT?ttl=0, memq://)",
+             .defaultText = "LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0"});
+    return commonSinkFields(s, "period of the run_info message",
+                            "send from a background thread (the tick only encodes; messages "
+                            "leave up to 2 ms later)");
+  }();
+  return b;
+}
+
+const Binding<LcmLogSinkConfig>& lcmLogSinkBinding() {
+  static const Binding<LcmLogSinkConfig> b = [] {
+    Binding<LcmLogSinkConfig> s(
+        "lcm-log", "Every tick into an .lcmlog file (lcm-logplayer, lcm-spy, mrqp inspect)");
+    s.field("file", &LcmLogSinkConfig::file,
+            {.doc = "log file, relative to the run's output folder", .format = "path"});
+    return commonSinkFields(s, "period of the run_info message (controller time)",
+                            "write from a background thread (the tick only encodes)");
+  }();
+  return b;
+}
+
+std::shared_ptr<const Schema> lcmLiveSinkSchema() {
+  return lcmLiveSinkBinding().schema();
+}
+
+std::shared_ptr<const Schema> lcmLogSinkSchema() {
+  return lcmLogSinkBinding().schema();
 }
 
 std::unique_ptr<TelemetrySink> makeLcmLiveSink(const ConfigNode& c, const TelemetryContext&) {
-  const std::string url = c.get<std::string>("url", "");
-  const std::string prefix = c.get<std::string>("prefix", kDefaultTelemetryPrefix);
-  const double period = c.getPositive("info_period", 1.0);
-  const bool background = c.get<bool>("background", true);
+  const LcmLiveSinkConfig o = lcmLiveSinkBinding().load(c);
   try {
-    return std::make_unique<LcmLiveSink>(url, prefix, period, background);
+    return std::make_unique<LcmLiveSink>(o.url, o.prefix, o.infoPeriod, o.background);
   } catch (const ConfigError&) {
     throw;
   } catch (const Error& e) {
@@ -185,15 +220,12 @@ std::unique_ptr<TelemetrySink> makeLcmLiveSink(const ConfigNode& c, const Teleme
 
 std::unique_ptr<TelemetrySink> makeLcmLogSink(const ConfigNode& c,
                                               const TelemetryContext& context) {
-  const std::string name = c.get<std::string>("file", "run.lcmlog");
-  if (name.empty()) c["file"].fail("expected a file name");
-  const std::string prefix = c.get<std::string>("prefix", kDefaultTelemetryPrefix);
-  const double period = c.getPositive("info_period", 1.0);
-  const bool background = c.get<bool>("background", true);
-  std::filesystem::path file(name);
+  const LcmLogSinkConfig o = lcmLogSinkBinding().load(c);
+  if (o.file.empty()) c["file"].fail("expected a file name");
+  std::filesystem::path file(o.file);
   if (file.is_relative()) file = context.outputDirectory / file;
   try {
-    return std::make_unique<LcmLogSink>(file, prefix, period, background);
+    return std::make_unique<LcmLogSink>(file, o.prefix, o.infoPeriod, o.background);
   } catch (const ConfigError&) {
     throw;
   } catch (const Error& e) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/mocap/event_detector.hpp"
 #include "mrqp/mocap/human_model.hpp"
@@ -554,45 +555,54 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
 
 }  // namespace
 
+namespace {
+
+const mrqp::Binding<Params>& binding() {
+  using mrqp::FieldSpec;
+  auto positive = [](const char* doc, const char* unit) {
+    return FieldSpec{.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
+  };
+  auto nonNegative = [](const char* doc, const char* unit) {
+    return FieldSpec{.doc = doc, .unit = unit, .min = 0.0};
+  };
+  static const mrqp::Binding<Params> b = std::move(
+      mrqp::Binding<Params>("kinematic",
+                            "Contact events from the height and speed of soles, palms and grips "
+                            "over the scene's surfaces, objects tracked through the hands "
+                            "holding them")
+          .field("height", &Params::height,
+                 positive("a contact makes within this distance of a surface", "m"))
+          .field("speed", &Params::speed, positive("... while the link is slower than this", "m/s"))
+          .field("min_duration", &Params::minDuration,
+                 nonNegative("a make or break must hold this long to count", "s"))
+          .field("hysteresis", &Params::hysteresis,
+                 {.doc = "a contact breaks beyond hysteresis * height or hysteresis * speed",
+                  .min = 1.0,
+                  .expected = "a factor >= 1 (a contact must not break before it makes)"})
+          .field("onset_speed", &Params::onsetSpeed,
+                 nonNegative("makes are dated when the link comes to rest (slower than this), "
+                             "breaks when it last was",
+                             "m/s"))
+          .field("max_tilt", &Params::maxTilt,
+                 {.doc = "largest angle between a sole or palm and the surface it lies on",
+                  .unit = "rad",
+                  .min = 0.0,
+                  .max = std::numbers::pi / 2,
+                  .exclusiveMin = true,
+                  .exclusiveMax = true})
+          .field("grip_width", &Params::gripWidth,
+                 nonNegative("surfaces narrower than this are grasped by grippers, others by "
+                             "palms",
+                             "m")));
+  return b;
+}
+
+}  // namespace
+
 MRQP_PLUGIN("event_detector") {
-  using mrqp::ParamInfo;
-  mrqp::TypeInfo info{
-      "kinematic",
-      "Contact events from the height and speed of soles, palms and grips over the scene's "
-      "surfaces, objects tracked through the hands holding them",
-      {
-          ParamInfo{"height", "number", "0.02",
-                    "a contact makes within this distance of a surface (m)"},
-          ParamInfo{"speed", "number", "0.1", "... while the link is slower than this (m/s)"},
-          ParamInfo{"min_duration", "number", "0.1",
-                    "a make or break must hold this long to count (s)"},
-          ParamInfo{"hysteresis", "number", "1.5",
-                    "a contact breaks beyond hysteresis * height or hysteresis * speed (>= 1)"},
-          ParamInfo{"onset_speed", "number", "0.02",
-                    "makes are dated when the link comes to rest (slower than this, m/s), "
-                    "breaks when it last was"},
-          ParamInfo{"max_tilt", "number", "0.5",
-                    "largest angle between a sole or palm and the surface it lies on (rad)"},
-          ParamInfo{"grip_width", "number", "0.06",
-                    "surfaces narrower than this are grasped by grippers, others by palms (m)"},
-      }};
   registrar.addEventDetector(
-      std::move(info),
+      {"kinematic", binding().schema()->doc(), binding().schema()},
       [](const mrqp::ConfigNode& c) -> std::unique_ptr<mrqp::ContactEventDetector> {
-        Params p;
-        p.height = c.getPositive("height", p.height);
-        p.speed = c.getPositive("speed", p.speed);
-        p.minDuration = c.getNonNegative("min_duration", p.minDuration);
-        p.hysteresis = c.getPositive("hysteresis", p.hysteresis);
-        if (p.hysteresis < 1)
-          c["hysteresis"].fail(fmt::format(
-              "expected a factor >= 1 (a contact must not break before it makes), got {}",
-              p.hysteresis));
-        p.onsetSpeed = c.getNonNegative("onset_speed", p.onsetSpeed);
-        p.maxTilt = c.getPositive("max_tilt", p.maxTilt);
-        if (p.maxTilt >= std::numbers::pi / 2)
-          c["max_tilt"].fail(fmt::format("expected an angle below pi/2 rad, got {}", p.maxTilt));
-        p.gripWidth = c.getNonNegative("grip_width", p.gripWidth);
-        return std::make_unique<KinematicDetector>(p);
+        return std::make_unique<KinematicDetector>(binding().load(c));
       });
 }

@@ -1,35 +1,36 @@
 #pragma once
 /// @file
-/// The `start`, `end` and `speed` parameters shared by the file sources.
+/// The `start`, `end` and `speed` keys shared by the file sources.
 
 #include <fmt/format.h>
 
 #include <memory>
+#include <optional>
 #include <string>
-#include <vector>
 
 #include "mrqp/config/config.hpp"
+#include "mrqp/config/schema.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
-#include "mrqp/plugin/plugin.hpp"
 
 namespace mrqp::mocap_plugin {
 
-/// ParamInfo of start, end and speed.
-inline std::vector<ParamInfo> playbackParams() {
-  return {
-      ParamInfo{"start", "number", "0", "source time of the first frame played (s)"},
-      ParamInfo{"end", "number", "", "source time of the last frame played (s); default: the end"},
-      ParamInfo{"speed", "number", "1", "playback speed factor (0.5 plays at half speed)"},
-  };
+/// Declares start, end and speed (members of C) in a file source's binding.
+template <class C>
+Binding<C>& playbackFields(Binding<C>& b) {
+  return b
+      .field("start", &C::start,
+             {.doc = "source time of the first frame played", .unit = "s", .min = 0.0})
+      .field("end", &C::end,
+             {.doc = "source time of the last frame played", .unit = "s", .defaultText = "the end"})
+      .field("speed", &C::speed,
+             {.doc = "playback speed factor (0.5 plays at half speed)",
+              .min = 0.0,
+              .exclusiveMin = true});
 }
 
-/// Plays `motion` with the window of `c`, failing at the offending key.
+/// Plays `motion` within `window`, failing at the offending key of `c`.
 inline std::unique_ptr<MocapSource> playback(HumanMotion motion, const std::string& origin,
-                                             const ConfigNode& c) {
-  PlaybackWindow w;
-  w.start = c.getNonNegative("start", 0.0);
-  w.end = c.find<double>("end");
-  w.speed = c.getPositive("speed", 1.0);
+                                             const ConfigNode& c, const PlaybackWindow& w) {
   const double duration = motion.duration();
   if (motion.frames().empty()) c["file"].fail(fmt::format("{} holds no frames", origin));
   if (w.start > duration)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/mocap/demonstrations.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
 #include "mrqp/plugin/plugin.hpp"
@@ -45,30 +46,43 @@ class SyntheticSource final : public mrqp::MocapSource {
   long next_ = 0;
 };
 
+struct SyntheticConfig {
+  std::string demo = "stand";
+  std::optional<double> duration;
+  double rate = 60;
+};
+
+const mrqp::Binding<SyntheticConfig>& binding() {
+  using C = SyntheticConfig;
+  static const mrqp::Binding<C> b = std::move(
+      mrqp::Binding<C>("synthetic", "Procedural human motion generated on the fly (no file)")
+          .field("demo", &C::demo,
+                 {.doc = "stand, wave, squat, box_lift, door_open or bag_retrieval"})
+          .field("duration", &C::duration,
+                 {.doc = "length of the stream",
+                  .unit = "s",
+                  .min = 0.0,
+                  .exclusiveMin = true,
+                  .defaultText = "the demo's own"})
+          .field("rate", &C::rate,
+                 {.doc = "frames per second", .unit = "Hz", .min = 0.0, .exclusiveMin = true}));
+  return b;
+}
+
 }  // namespace
 
 MRQP_PLUGIN("mocap_synthetic") {
-  using mrqp::ParamInfo;
-  mrqp::TypeInfo info{
-      "synthetic",
-      "Procedural human motion generated on the fly (no file)",
-      {
-          ParamInfo{"demo", "string", "stand",
-                    "stand, wave, squat, box_lift, door_open or bag_retrieval"},
-          ParamInfo{"duration", "number", "", "length of the stream (s); default: the demo's own"},
-          ParamInfo{"rate", "number", "60", "frames per second"},
-      }};
-  registrar.addMocapSource(
-      std::move(info), [](const mrqp::ConfigNode& c) -> std::unique_ptr<mrqp::MocapSource> {
-        const std::string demo = c.get<std::string>("demo", "stand");
-        std::unique_ptr<mrqp::DemoScript> script;
-        try {
-          script = mrqp::makeDemoScript(demo);
-        } catch (const mrqp::Error& e) {
-          c["demo"].fail(e.what());
-        }
-        const double duration = c.getPositive("duration", script->duration());
-        const double rate = c.getPositive("rate", 60.0);
-        return std::make_unique<SyntheticSource>(std::move(script), duration, rate);
-      });
+  registrar.addMocapSource({"synthetic", binding().schema()->doc(), binding().schema()},
+                           [](const mrqp::ConfigNode& c) -> std::unique_ptr<mrqp::MocapSource> {
+                             const SyntheticConfig o = binding().load(c);
+                             std::unique_ptr<mrqp::DemoScript> script;
+                             try {
+                               script = mrqp::makeDemoScript(o.demo);
+                             } catch (const mrqp::Error& e) {
+                               c["demo"].fail(e.what());
+                             }
+                             return std::make_unique<SyntheticSource>(
+                                 std::move(script), o.duration.value_or(script->duration()),
+                                 o.rate);
+                           });
 }

@@ -6,8 +6,6 @@
 #include "mrqp/plugin/plugin.hpp"
 
 MRQP_PLUGIN("mocap_lcm") {
-  registrar.addMocapSource(
-      {"lcm", "Live mocap frames over LCM (mrqp mocap-play, or a live system), in frame order",
-       mrqp::lcmMocapSourceParams()},
-      &mrqp::makeLcmMocapSource);
+  const auto schema = mrqp::lcmMocapSourceSchema();
+  registrar.addMocapSource({"lcm", schema->doc(), schema}, &mrqp::makeLcmMocapSource);
 }

@@ -8,10 +8,10 @@ MRQP_PLUGIN("telemetry_lcm") {
   registrar.addTelemetrySink({"lcm",
                               "Every tick on LCM channels <prefix>STATE_<entity>, COMMAND, "
                               "CONTACTS, COM, TASKS, FSM, SOLVER (docs/lcm.md)",
-                              mrqp::lcmLiveSinkParams()},
+                              mrqp::lcmLiveSinkSchema()},
                              &mrqp::makeLcmLiveSink);
   registrar.addTelemetrySink(
       {"lcm-log", "Every tick into an .lcmlog file (lcm-logplayer, lcm-spy, mrqp inspect)",
-       mrqp::lcmLogSinkParams()},
+       mrqp::lcmLogSinkSchema()},
       &mrqp::makeLcmLogSink);
 }

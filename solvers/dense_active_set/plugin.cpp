@@ -4,30 +4,34 @@
 #include <memory>
 
 #include "dense_active_set.hpp"
+#include "mrqp/config/schema.hpp"
 #include "mrqp/plugin/plugin.hpp"
 
+namespace {
+
+using Options = mrqp::DenseActiveSetSolver::Options;
+
+const mrqp::Binding<Options>& binding() {
+  static const mrqp::Binding<Options> b = std::move(
+      mrqp::Binding<Options>(
+          "dense-active-set",
+          "Dense dual active-set QP solver (Goldfarb-Idnani); needs H positive definite")
+          .field("max_iterations", &Options::maxIterations,
+                 {.doc = "cap on active-set changes per solve; 0 = 10*(n + me + mi)", .min = 0.0})
+          .field("warm_start", &Options::warmStart,
+                 {.doc = "start from the previous active set when the QP sizes are unchanged"})
+          .field("feasibility_tolerance", &Options::feasibilityTolerance,
+                 {.doc = "accepted constraint violation, relative to 1 + |row value|",
+                  .min = 0.0,
+                  .exclusiveMin = true}));
+  return b;
+}
+
+}  // namespace
+
 MRQP_PLUGIN("dense_active_set") {
-  using mrqp::ParamInfo;
-  mrqp::TypeInfo info{
-      "dense-active-set",
-      "Dense dual active-set QP solver (Goldfarb-Idnani); needs H positive definite",
-      {
-          ParamInfo{"max_iterations", "number", "0",
-                    "cap on active-set changes per solve; 0 = 10*(n + me + mi)"},
-          ParamInfo{"warm_start", "bool", "true",
-                    "start from the previous active set when the QP sizes are unchanged"},
-          ParamInfo{"feasibility_tolerance", "number", "1e-9",
-                    "accepted constraint violation, relative to 1 + |row value|"},
-      }};
-  registrar.addSolver(std::move(info),
+  registrar.addSolver({"dense-active-set", binding().schema()->doc(), binding().schema()},
                       [](const mrqp::ConfigNode& c) -> std::unique_ptr<mrqp::QpSolver> {
-                        mrqp::DenseActiveSetSolver::Options options;
-                        options.maxIterations = c.get<int>("max_iterations", options.maxIterations);
-                        if (options.maxIterations < 0)
-                          c["max_iterations"].fail("expected a number >= 0");
-                        options.warmStart = c.get<bool>("warm_start", options.warmStart);
-                        options.feasibilityTolerance =
-                            c.getPositive("feasibility_tolerance", options.feasibilityTolerance);
-                        return std::make_unique<mrqp::DenseActiveSetSolver>(options);
+                        return std::make_unique<mrqp::DenseActiveSetSolver>(binding().load(c));
                       });
 }

@@ -478,24 +478,40 @@ const SparseQpSolver::Stats& SparseQpSolver::stats() const {
   return impl_->stats;
 }
 
+const Binding<SparseQpSolver::Options>& SparseQpSolver::Options::binding() {
+  using O = Options;
+  auto positive = [](const char* doc) {
+    return FieldSpec{.doc = doc, .min = 0.0, .exclusiveMin = true};
+  };
+  static const Binding<O> b = std::move(
+      Binding<O>("sparse",
+                 "ADMM (OSQP-style) on a sparse LDLT with polishing, for large block-sparse QPs")
+          .field("max_iterations", &O::maxIterations, {.doc = "ADMM iteration limit", .min = 1.0})
+          .field("eps_abs", &O::epsAbs, {.doc = "absolute residual tolerance", .min = 0.0})
+          .field("eps_rel", &O::epsRel, {.doc = "relative residual tolerance", .min = 0.0})
+          .field("rho", &O::rho,
+                 positive("ADMM penalty of cold starts (a converged run's, when more than 10x "
+                          "away, replaces it)"))
+          .field("sigma", &O::sigma, positive("proximal regularization of x"))
+          .field("alpha", &O::alpha,
+                 {.doc = "over-relaxation",
+                  .min = 0.0,
+                  .max = 2.0,
+                  .exclusiveMin = true,
+                  .exclusiveMax = true})
+          .field("polish", &O::polish, {.doc = "refine to an exact active-set solution"})
+          .field("warm_start", &O::warmStart, {.doc = "start from the previous solution"})
+          .field("adaptive_rho", &O::adaptiveRho, {.doc = "adapt rho from the residual ratio"})
+          .field("reuse_factorization", &O::reuseFactorization,
+                 {.doc = "warm starts first try the previous polishing factorization"})
+          .field("scaling_iterations", &O::scalingIterations,
+                 {.doc = "Ruiz equilibration passes (0: none)", .min = 0.0}));
+  return b;
+}
+
 SparseQpSolver::Options SparseQpSolver::Options::fromConfig(const ConfigNode& config) {
-  Options o;
-  if (!config.isDefined() || config.isNull()) return o;
-  o.maxIterations = config.get<int>("max_iterations", o.maxIterations);
-  if (o.maxIterations < 1) config["max_iterations"].fail("must be at least 1");
-  o.epsAbs = config.getNonNegative("eps_abs", o.epsAbs);
-  o.epsRel = config.getNonNegative("eps_rel", o.epsRel);
+  Options o = binding().load(config);
   if (o.epsAbs == 0.0 && o.epsRel == 0.0) config.fail("eps_abs and eps_rel cannot both be 0");
-  o.rho = config.getPositive("rho", o.rho);
-  o.sigma = config.getPositive("sigma", o.sigma);
-  o.alpha = config.getPositive("alpha", o.alpha);
-  if (o.alpha >= 2.0) config["alpha"].fail("must be in (0, 2)");
-  o.polish = config.get<bool>("polish", o.polish);
-  o.warmStart = config.get<bool>("warm_start", o.warmStart);
-  o.adaptiveRho = config.get<bool>("adaptive_rho", o.adaptiveRho);
-  o.reuseFactorization = config.get<bool>("reuse_factorization", o.reuseFactorization);
-  o.scalingIterations = config.get<int>("scaling_iterations", o.scalingIterations);
-  if (o.scalingIterations < 0) config["scaling_iterations"].fail("must be non-negative");
   return o;
 }
 

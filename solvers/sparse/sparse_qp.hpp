@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mrqp/config/config.hpp"
+#include "mrqp/config/schema.hpp"
 #include "mrqp/qp/qp_solver.hpp"
 
 namespace mrqp {
@@ -42,9 +43,11 @@ class SparseQpSolver final : public QpSolver {
     double epsPrimalInfeasible = 1e-4;  ///< Tolerance of the infeasibility certificate.
     double epsDualInfeasible = 1e-4;    ///< Tolerance of the unboundedness certificate.
 
-    /// Reads the keys listed in the plugin's TypeInfo; absent keys keep their defaults.
-    /// Throws ConfigError on out-of-range values.
+    /// Reads the keys of binding(); absent keys keep their defaults. Throws ConfigError on
+    /// unknown keys and out-of-range values.
     static Options fromConfig(const ConfigNode& config);
+    /// The keys of the `sparse` solver type, with their docs.
+    static const Binding<Options>& binding();
   };
 
   /// What the last solve did, for tests and benchmarks.

@@ -847,9 +847,10 @@ TEST(CollisionConfig, EveryParameterIsDocumented) {
     if (t.kind == PluginKind::Constraint && t.info.name == "collision") info = &t.info;
   ASSERT_NE(info, nullptr);
   std::vector<std::string> names;
-  for (const ParamInfo& p : info->params) {
-    names.push_back(p.name);
-    EXPECT_FALSE(p.doc.empty()) << p.name;
+  ASSERT_NE(info->schema, nullptr);
+  for (const SchemaField& p : info->schema->fields()) {
+    names.push_back(p.key);
+    EXPECT_FALSE(p.spec.doc.empty()) << p.key;
   }
   EXPECT_EQ(names,
             (std::vector<std::string>{"name", "dt", "interaction_distance", "safety_distance",

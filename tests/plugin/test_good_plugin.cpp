@@ -20,12 +20,22 @@ class EchoSolver final : public mrqp::QpSolver {
   double scale_;
 };
 
+struct EchoConfig {
+  double scale = 1;
+};
+
+const mrqp::Binding<EchoConfig>& binding() {
+  static const mrqp::Binding<EchoConfig> b =
+      std::move(mrqp::Binding<EchoConfig>("test-echo", "Unconstrained solver for tests")
+                    .field("scale", &EchoConfig::scale, {.doc = "factor on x"}));
+  return b;
+}
+
 }  // namespace
 
 MRQP_PLUGIN("test_good") {
-  registrar.addSolver(
-      {"test-echo", "Unconstrained solver for tests", {{"scale", "number", "1", "factor on x"}}},
-      [](const mrqp::ConfigNode& c) {
-        return std::make_unique<EchoSolver>(c.get<double>("scale", 1.0));
-      });
+  registrar.addSolver({"test-echo", "Unconstrained solver for tests", binding().schema()},
+                      [](const mrqp::ConfigNode& c) {
+                        return std::make_unique<EchoSolver>(binding().load(c).scale);
+                      });
 }

@@ -45,32 +45,4 @@ int configSurface(const ConfigNode& node, const World& world, int entity, std::s
                      name, list(names)));
 }
 
-std::string configName(const ConfigNode& node, const std::string& typeName) {
-  return node.get<std::string>("name", typeName);
-}
-
-Eigen::VectorXd configNonNegativeVector(const ConfigNode& node, std::string_view key,
-                                        const Eigen::VectorXd& fallback,
-                                        std::string_view expected) {
-  if (!node.has(key)) return fallback;
-  const Eigen::VectorXd v = node.get<Eigen::VectorXd>(key);
-  if (v.size() != fallback.size() || (v.array() < 0).any())
-    node[key].fail(fmt::format("expected {}", expected));
-  return v;
-}
-
-void configureTask(const ConfigNode& node, Task& task, double defaultWeight,
-                   double defaultStiffness) {
-  task.setWeight(node.getNonNegative("weight", defaultWeight));
-  task.setStiffness(node.getNonNegative("stiffness", defaultStiffness));
-}
-
-std::vector<ParamInfo> commonTaskParams(double defaultWeight, double defaultStiffness) {
-  return {{"name", "string", "the type name", "unique name of this task in the controller"},
-          {"weight", "number", fmt::format("{}", defaultWeight),
-           "weight of the task in the cost (>= 0)"},
-          {"stiffness", "number", fmt::format("{}", defaultStiffness),
-           "kappa of eq. (7), 1/s^2; damping is 2 sqrt(kappa) (>= 0)"}};
-}
-
 }  // namespace mrqp

@@ -62,6 +62,17 @@ bool MultiRobotQp::removeTask(std::string_view name) {
   return false;
 }
 
+bool MultiRobotQp::removeTask(const Task& task) {
+  for (auto it = tasks_.begin(); it != tasks_.end(); ++it)
+    if (it->get() == &task) {
+      (*it)->teardown();
+      tasks_.erase(it);
+      listsChanged_ = true;
+      return true;
+    }
+  return false;
+}
+
 Task* MultiRobotQp::findTask(std::string_view name) {
   for (auto& t : tasks_)
     if (t->name() == name) return t.get();

@@ -2,10 +2,32 @@
 
 #include <fmt/format.h>
 
+#include "mrqp/control/context.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 
 namespace mrqp {
+namespace {
+
+int surfaceOf(const World& world, const std::string& task, int entity, const std::string& name) {
+  if (auto s = world.entity(entity).model().findSurface(name)) return *s;
+  throw Error(fmt::format("task '{}': entity '{}' has no surface '{}'", task,
+                          world.entity(entity).name(), name));
+}
+
+}  // namespace
+
+SurfaceRelation::SurfaceRelation(const World& world, const std::string& task,
+                                 const std::string& entityA, const std::string& surfaceA,
+                                 const std::string& entityB, const std::string& surfaceB)
+    : SurfaceRelation(
+          world, world.entityId(entityA), surfaceOf(world, task, world.entityId(entityA), surfaceA),
+          world.entityId(entityB), surfaceOf(world, task, world.entityId(entityB), surfaceB)) {}
+
+void checkSurfacePair(const ConfigNode& node, const World& world) {
+  configSurface(node, world, configEntity(node, world));
+  configSurface(node, world, configEntity(node, world, "target_entity"), "target_surface");
+}
 
 SurfaceRelation::SurfaceRelation(const World& world, int entityA, int surfaceA, int entityB,
                                  int surfaceB)

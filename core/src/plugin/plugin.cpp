@@ -20,13 +20,14 @@ const char* toString(PluginKind kind) {
       return "telemetry sink";
     case PluginKind::EventDetector:
       return "event detector";
+    case PluginKind::ObjectKind:
+      return "object kind";
   }
   return "plugin";
 }
 
-void PluginRegistrar::addEventDetector(TypeInfo info, EventDetectorFactory /*factory*/) {
-  throw PluginError(fmt::format(
-      "event detector type '{}': this registrar does not accept event detectors", info.name));
+const char* discriminatorOf(PluginKind kind) {
+  return kind == PluginKind::ObjectKind ? "kind" : "type";
 }
 
 }  // namespace mrqp

@@ -175,9 +175,10 @@ void PluginRegistry::add(std::map<std::string, Entry<Factory>>& table, PluginKin
 
 template <class Factory>
 const PluginRegistry::Entry<Factory>& PluginRegistry::lookup(
-    const std::map<std::string, Entry<Factory>>& table, PluginKind kind,
-    const ConfigNode& node) const {
-  const ConfigNode typeNode = node.required("type");
+    const std::map<std::string, Entry<Factory>>& table, PluginKind kind, const ConfigNode& node,
+    const std::vector<std::string>& extraKeys) const {
+  const char* key = discriminatorOf(kind);
+  const ConfigNode typeNode = node.required(key);
   const std::string type = typeNode.as<std::string>();
   auto it = table.find(type);
   if (it == table.end()) {
@@ -186,24 +187,31 @@ const PluginRegistry::Entry<Factory>& PluginRegistry::lookup(
     typeNode.fail(fmt::format("unknown {} type '{}' (known {} types: {})", toString(kind), type,
                               toString(kind), joinNames(names)));
   }
-  std::vector<std::string> keys{"type"};
-  for (const ParamInfo& p : it->second.info.params) keys.push_back(p.name);
+  // The discriminator and the caller's keys first, then the type's own, as the error lists them.
+  std::vector<std::string> keys{key};
+  keys.insert(keys.end(), extraKeys.begin(), extraKeys.end());
+  const Schema* schema = it->second.info.schema.get();
+  if (schema)
+    for (const SchemaField& f : schema->fields()) keys.push_back(f.key);
   node.checkKeys(keys);
-  for (const ParamInfo& p : it->second.info.params)
-    if (p.required && !node.has(p.name)) node[p.name].fail("missing required key");
+  if (schema) {
+    std::vector<std::string> hidden{key};
+    hidden.insert(hidden.end(), extraKeys.begin(), extraKeys.end());
+    schema->validate(node.without(hidden));
+  }
   return it->second;
 }
 
 std::unique_ptr<QpSolver> PluginRegistry::createSolver(const ConfigNode& node) const {
   const auto& e = lookup(solvers_, PluginKind::Solver, node);
-  auto solver = e.factory(node);
+  auto solver = e.factory(node.without({"type"}));
   if (!solver) node.fail(fmt::format("solver type '{}' failed to build", e.info.name));
   return solver;
 }
 
 std::unique_ptr<MocapSource> PluginRegistry::createMocapSource(const ConfigNode& node) const {
   const auto& e = lookup(mocapSources_, PluginKind::MocapSource, node);
-  auto source = e.factory(node);
+  auto source = e.factory(node.without({"type"}));
   if (!source) node.fail(fmt::format("mocap source type '{}' failed to build", e.info.name));
   return source;
 }
@@ -211,15 +219,35 @@ std::unique_ptr<MocapSource> PluginRegistry::createMocapSource(const ConfigNode&
 std::unique_ptr<Task> PluginRegistry::createTask(const ConfigNode& node,
                                                  const ControlContext& context) const {
   const auto& e = lookup(tasks_, PluginKind::Task, node);
-  auto task = e.factory(node, context);
+  auto task = e.factory(node.without({"type"}), context);
   if (!task) node.fail(fmt::format("task type '{}' failed to build", e.info.name));
+  return task;
+}
+
+std::unique_ptr<Task> PluginRegistry::createTask(const std::string& type,
+                                                 const std::string& configType, const void* config,
+                                                 const ControlContext& context) const {
+  auto it = typedTasks_.find(type);
+  if (it == typedTasks_.end())
+    throw PluginError(fmt::format(
+        "no loaded plugin provides task type '{}' with a typed factory ({}; search path: {}; "
+        "add folders with MRQP_PLUGIN_PATH or plugin_paths:)",
+        type, tasks_.count(type) ? "it is registered for YAML only" : "it is not registered",
+        joinPaths(searchPath_)));
+  if (it->second.configType != configType)
+    throw PluginError(
+        fmt::format("task type '{}' of {} takes a config of another C++ type ({}, "
+                    "not {}): rebuild the plugin against this mrqp",
+                    type, it->second.library, it->second.configType, configType));
+  auto task = it->second.factory(config, context);
+  if (!task) throw PluginError(fmt::format("task type '{}' failed to build", type));
   return task;
 }
 
 std::unique_ptr<Constraint> PluginRegistry::createConstraint(const ConfigNode& node,
                                                              const ControlContext& context) const {
   const auto& e = lookup(constraints_, PluginKind::Constraint, node);
-  auto c = e.factory(node, context);
+  auto c = e.factory(node.without({"type"}), context);
   if (!c) node.fail(fmt::format("constraint type '{}' failed to build", e.info.name));
   return c;
 }
@@ -227,7 +255,7 @@ std::unique_ptr<Constraint> PluginRegistry::createConstraint(const ConfigNode& n
 std::unique_ptr<TelemetrySink> PluginRegistry::createTelemetrySink(
     const ConfigNode& node, const TelemetryContext& context) const {
   const auto& e = lookup(sinks_, PluginKind::TelemetrySink, node);
-  auto sink = e.factory(node, context);
+  auto sink = e.factory(node.without({"type"}), context);
   if (!sink) node.fail(fmt::format("telemetry sink type '{}' failed to build", e.info.name));
   return sink;
 }
@@ -235,9 +263,19 @@ std::unique_ptr<TelemetrySink> PluginRegistry::createTelemetrySink(
 std::unique_ptr<ContactEventDetector> PluginRegistry::createEventDetector(
     const ConfigNode& node) const {
   const auto& e = lookup(eventDetectors_, PluginKind::EventDetector, node);
-  auto detector = e.factory(node);
+  auto detector = e.factory(node.without({"type"}));
   if (!detector) node.fail(fmt::format("event detector type '{}' failed to build", e.info.name));
   return detector;
+}
+
+ObjectDefinition PluginRegistry::createObject(const ConfigNode& node,
+                                              const ObjectContext& context) const {
+  std::vector<std::string> common = commonObjectKeys();
+  common.erase(common.begin());  // `kind`, the discriminator
+  const auto& e = lookup(objectKinds_, PluginKind::ObjectKind, node, common);
+  ObjectDefinition made = e.factory(node.without(commonObjectKeys()), context);
+  if (!made.model) node.fail(fmt::format("object kind '{}' built no model", e.info.name));
+  return made;
 }
 
 void PluginRegistry::addEventDetector(TypeInfo info, EventDetectorFactory factory) {
@@ -250,6 +288,29 @@ void PluginRegistry::addTelemetrySink(TypeInfo info, TelemetrySinkFactory factor
 
 void PluginRegistry::addTask(TypeInfo info, TaskFactory factory) {
   add(tasks_, PluginKind::Task, std::move(info), std::move(factory));
+}
+
+void PluginRegistry::addTypedTask(std::string type, std::string configType,
+                                  TypedTaskFactory factory) {
+  const std::string library = registeringLibrary_.empty() ? "(built in)" : registeringLibrary_;
+  if (auto it = typedTasks_.find(type); it != typedTasks_.end())
+    throw PluginError(
+        fmt::format("the typed factory of task type '{}' is registered twice: by {} "
+                    "and by {}",
+                    type, it->second.library, library));
+  typedTasks_.emplace(std::move(type),
+                      TypedTask{std::move(configType), std::move(factory), library});
+}
+
+void PluginRegistry::addObjectKind(TypeInfo info, ObjectKindFactory factory) {
+  add(objectKinds_, PluginKind::ObjectKind, std::move(info), std::move(factory));
+}
+
+std::shared_ptr<const Schema> PluginRegistry::schemaOf(PluginKind kind,
+                                                       const std::string& name) const {
+  for (const RegisteredType& t : types())
+    if (t.kind == kind && t.info.name == name) return t.info.schema;
+  return nullptr;
 }
 
 void PluginRegistry::addConstraint(TypeInfo info, ConstraintFactory factory) {
@@ -275,6 +336,8 @@ std::vector<RegisteredType> PluginRegistry::types() const {
   for (const auto& [n, e] : sinks_) out.push_back({PluginKind::TelemetrySink, e.info, e.library});
   for (const auto& [n, e] : eventDetectors_)
     out.push_back({PluginKind::EventDetector, e.info, e.library});
+  for (const auto& [n, e] : objectKinds_)
+    out.push_back({PluginKind::ObjectKind, e.info, e.library});
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mrqp/config/config.hpp"
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/controller.hpp"
 #include "mrqp/control/world.hpp"
 #include "mrqp/plugin/plugin.hpp"
@@ -28,16 +29,14 @@ int configFrame(const ConfigNode& node, const World& world, int entity,
 /// Reads a surface name of `entity` at `key`; ConfigError listing the surfaces when unknown.
 int configSurface(const ConfigNode& node, const World& world, int entity,
                   std::string_view key = "surface");
-/// Reads `name` (default: the type name) of a task or constraint.
-std::string configName(const ConfigNode& node, const std::string& typeName);
-/// Reads an optional list of `fallback.size()` non-negative numbers at `key` (per-axis
-/// weights, half-extents); a ConfigError at that key says "expected <expected>" otherwise.
-Eigen::VectorXd configNonNegativeVector(const ConfigNode& node, std::string_view key,
-                                        const Eigen::VectorXd& fallback, std::string_view expected);
-/// Reads the parameters every task has (`weight`, `stiffness`, both non-negative) into it.
-void configureTask(const ConfigNode& node, Task& task, double defaultWeight,
-                   double defaultStiffness);
-/// ParamInfo of the parameters every task has, for TypeInfo lists.
-std::vector<ParamInfo> commonTaskParams(double defaultWeight, double defaultStiffness);
+/// Declares the keys every task has (`name`, `weight`, `stiffness`; members of the same
+/// names in C) first in a task's binding; their defaults are C's.
+template <class C>
+Binding<C>& taskFields(Binding<C>& b) {
+  return b.field("name", &C::name, {.doc = "unique name of this task in the controller"})
+      .field("weight", &C::weight, {.doc = "weight of the task in the cost", .min = 0.0})
+      .field("stiffness", &C::stiffness,
+             {.doc = "kappa of eq. (7); damping is 2 sqrt(kappa)", .unit = "1/s^2", .min = 0.0});
+}
 
 }  // namespace mrqp

@@ -53,6 +53,8 @@ class MultiRobotQp {
   Task& addTask(std::unique_ptr<Task> task);
   /// Removes a task by name (teardown() is called); false when absent.
   bool removeTask(std::string_view name);
+  /// Removes `task` (teardown() is called); false when it is not in this controller.
+  bool removeTask(const Task& task);
   Task* findTask(std::string_view name);
   Constraint& addConstraint(std::unique_ptr<Constraint> constraint);
   bool removeConstraint(std::string_view name);

@@ -5,7 +5,9 @@
 /// surface_transform) of the paper are made of.
 
 #include <Eigen/Core>
+#include <string>
 
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/world.hpp"
 #include "mrqp/qp/task.hpp"
 
@@ -18,6 +20,10 @@ namespace mrqp {
 class SurfaceRelation {
  public:
   SurfaceRelation(const World& world, int entityA, int surfaceA, int entityB, int surfaceB);
+  /// The same by names; throws Error naming what is unknown (`task` names the task).
+  SurfaceRelation(const World& world, const std::string& task, const std::string& entityA,
+                  const std::string& surfaceA, const std::string& entityB,
+                  const std::string& surfaceB);
 
   /// Distance along B's normal at which A should stop (0: touching).
   void setOffset(double offset) { offset_ = offset; }
@@ -39,5 +45,28 @@ class SurfaceRelation {
   SE3 target_;
   Matrix6Xd JA_, JB_;
 };
+
+/// Checks the YAML keys naming the two surfaces of a surface task (entity, surface,
+/// target_entity, target_surface) against the world, naming the file and line of a bad one.
+void checkSurfacePair(const ConfigNode& node, const World& world);
+
+/// Declares the two surfaces of a surface task's config C (members entity, surface,
+/// targetEntity, targetSurface) in its binding.
+template <class C>
+Binding<C>& surfacePairFields(Binding<C>& b) {
+  return b
+      .field("entity", &C::entity,
+             {.doc = "entity owning the moving surface (the robot)",
+              .required = true,
+              .format = "entity"})
+      .field("surface", &C::surface,
+             {.doc = "its surface (e.g. LeftHand)", .required = true, .format = "surface"})
+      .field("target_entity", &C::targetEntity,
+             {.doc = "entity owning the target surface", .required = true, .format = "entity"})
+      .field("target_surface", &C::targetSurface,
+             {.doc = "the target surface (e.g. Left of a box)",
+              .required = true,
+              .format = "surface"});
+}
 
 }  // namespace mrqp

@@ -3,47 +3,55 @@
 /// What a plugin library includes: the registrar it fills and the MRQP_PLUGIN entry macro.
 ///
 /// A plugin is a shared library exporting one C function, `mrqp_plugin_entry`, that returns
-/// its ABI version and a function registering named factories:
+/// its ABI version and a function registering named factories. Each type comes with its
+/// schema (mrqp/config/schema.hpp): the registry checks a YAML node against it before the
+/// factory runs, and `mrqp plugins`, the docs and `mrqp schema` print it.
 /// @code
+///   struct MyTaskConfig { std::string name = "my_task"; double weight = 1; };
+///   static const mrqp::Binding<MyTaskConfig> binding = ...;  // the keys, with their docs
 ///   MRQP_PLUGIN("my_tasks") {
-///     registrar.addTask({"my_task", "What it does", {{"weight", "number", "1", "task weight"}}},
-///                       [](const mrqp::ConfigNode& cfg, const mrqp::ControlContext& ctx) {...});
+///     registrar.addTask({"my_task", "What it does", binding.schema()},
+///                       [](const mrqp::ConfigNode& cfg, const mrqp::ControlContext& ctx) {
+///                         return std::make_unique<MyTask>(binding.load(cfg), ctx);
+///                       });
 ///   }
 /// @endcode
 
 #include <functional>
 #include <memory>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 #include "mrqp/config/config.hpp"
+#include "mrqp/config/schema.hpp"
 
 namespace mrqp {
 
 /// Bumped whenever an interface a plugin implements, or the registrar, changes layout.
-inline constexpr int kPluginAbiVersion = 1;
+inline constexpr int kPluginAbiVersion = 2;
 
 /// The kinds of plugin types the registry knows.
-enum class PluginKind { Solver, Task, Constraint, MocapSource, TelemetrySink, EventDetector };
+enum class PluginKind {
+  Solver,
+  Task,
+  Constraint,
+  MocapSource,
+  TelemetrySink,
+  EventDetector,
+  ObjectKind
+};
 /// "solver", "task", ...
 const char* toString(PluginKind kind);
-
-/// One parameter a plugin type accepts in YAML, for `mrqp plugins` and key checking.
-struct ParamInfo {
-  std::string name;  ///< YAML key.
-  /// "number", "string", "bool", "vector", "list", "map", or alternatives ("string or
-  /// vector"): shown by `mrqp plugins`; the factory checks the value itself.
-  std::string type;
-  std::string defaultValue;  ///< Empty when required.
-  std::string doc;           ///< One line: meaning and unit.
-  bool required = false;
-};
+/// The key of a YAML node that names the type: `type`, or `kind` for scenario objects.
+const char* discriminatorOf(PluginKind kind);
 
 /// Description of a registered type.
 struct TypeInfo {
-  std::string name;               ///< Name used in YAML `type:` (e.g. "dense-active-set").
-  std::string doc;                ///< One-line description.
-  std::vector<ParamInfo> params;  ///< Accepted keys besides `type`.
+  std::string name;  ///< Name used in YAML `type:` (e.g. "dense-active-set").
+  std::string doc;   ///< One-line description.
+  /// The keys it accepts besides `type` (checked by the registry before the factory runs).
+  std::shared_ptr<const Schema> schema;
 };
 
 class QpSolver;
@@ -54,23 +62,29 @@ struct ControlContext;
 class TelemetrySink;
 struct TelemetryContext;
 class ContactEventDetector;
+struct ObjectDefinition;
+struct ObjectContext;
 
-/// Builds a solver from its YAML node (already checked against TypeInfo::params).
+/// Builds a solver from its YAML node (already checked against TypeInfo::schema).
 using SolverFactory = std::function<std::unique_ptr<QpSolver>(const ConfigNode&)>;
 /// Builds a task from its YAML node and the world it acts on.
 using TaskFactory = std::function<std::unique_ptr<Task>(const ConfigNode&, const ControlContext&)>;
+/// Builds a task from a typed config (`config` points to the type's Config struct).
+using TypedTaskFactory =
+    std::function<std::unique_ptr<Task>(const void* config, const ControlContext&)>;
 /// Builds a constraint from its YAML node and the world it acts on.
 using ConstraintFactory =
     std::function<std::unique_ptr<Constraint>(const ConfigNode&, const ControlContext&)>;
 /// Builds a telemetry sink from its YAML node and the run's output folder.
 using TelemetrySinkFactory =
     std::function<std::unique_ptr<TelemetrySink>(const ConfigNode&, const TelemetryContext&)>;
-/// Builds a mocap source from its YAML node (already checked against TypeInfo::params).
+/// Builds a mocap source from its YAML node.
 using MocapSourceFactory = std::function<std::unique_ptr<MocapSource>(const ConfigNode&)>;
-/// Builds a contact-event detector from its YAML node (already checked against
-/// TypeInfo::params).
+/// Builds a contact-event detector from its YAML node.
 using EventDetectorFactory =
     std::function<std::unique_ptr<ContactEventDetector>(const ConfigNode&)>;
+/// Builds a scenario object (its model, kind and springs) from its YAML section.
+using ObjectKindFactory = std::function<ObjectDefinition(const ConfigNode&, const ObjectContext&)>;
 
 /// Handed to a plugin's entry point to register its types. Registration only records
 /// factories; nothing is constructed until a configuration asks for the type by name.
@@ -81,17 +95,34 @@ class PluginRegistrar {
   virtual void addSolver(TypeInfo info, SolverFactory factory) = 0;
   /// Registers a task type.
   virtual void addTask(TypeInfo info, TaskFactory factory) = 0;
+  /// Registers the typed factory of task type `type` (registered with addTask), whose config
+  /// is the C++ type named `configType` (typeid(...).name()). Use registerTypedTask.
+  virtual void addTypedTask(std::string type, std::string configType, TypedTaskFactory factory) = 0;
   /// Registers a constraint type.
   virtual void addConstraint(TypeInfo info, ConstraintFactory factory) = 0;
   /// Registers a mocap source type.
   virtual void addMocapSource(TypeInfo info, MocapSourceFactory factory) = 0;
   /// Registers a telemetry sink type.
   virtual void addTelemetrySink(TypeInfo info, TelemetrySinkFactory factory) = 0;
-  /// Registers a contact-event detector type. Declared last and not pure, so that plugins
-  /// built before it existed keep their vtable slots and other registrars need not define
-  /// it (the default throws PluginError naming the type).
-  virtual void addEventDetector(TypeInfo info, EventDetectorFactory factory);
+  /// Registers a contact-event detector type.
+  virtual void addEventDetector(TypeInfo info, EventDetectorFactory factory) = 0;
+  /// Registers a kind of scenario object (`objects: {name: {kind: ...}}`).
+  virtual void addObjectKind(TypeInfo info, ObjectKindFactory factory) = 0;
 };
+
+/// Registers `factory` (const Handle::Config&, const ControlContext&) -> unique_ptr<Impl>,
+/// Impl derived from Handle, as the typed factory of task type Handle::kType: core then
+/// creates it with PluginRegistry::create<Handle>.
+template <class Handle, class Factory>
+void registerTypedTask(PluginRegistrar& registrar, Factory factory) {
+  using Config = typename Handle::Config;
+  registrar.addTypedTask(
+      Handle::kType, typeid(Config).name(),
+      [factory](const void* config, const ControlContext& ctx) -> std::unique_ptr<Task> {
+        std::unique_ptr<Handle> made = factory(*static_cast<const Config*>(config), ctx);
+        return made;
+      });
+}
 
 /// What `mrqp_plugin_entry` returns.
 struct PluginEntry {

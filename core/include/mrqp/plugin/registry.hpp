@@ -7,9 +7,11 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 #include "mrqp/control/context.hpp"
+#include "mrqp/control/object_kind.hpp"
 #include "mrqp/control/telemetry.hpp"
 #include "mrqp/plugin/plugin.hpp"
 // ContactEventDetector: mrqp/mocap/event_detector.hpp (not included here: its scene types
@@ -72,6 +74,21 @@ class PluginRegistry final : public PluginRegistrar {
   /// Creates the task described by `node` for the world in `context`; errors as for
   /// createSolver, plus the task's own (unknown entity, missing link, bad stiffness...).
   std::unique_ptr<Task> createTask(const ConfigNode& node, const ControlContext& context) const;
+  /// Creates a task of type `type` from a typed config (`config` points to an object of the
+  /// C++ type named `configType`). Throws PluginError when no loaded plugin provides the type
+  /// or its typed factory, or the config type differs; Error for a config the task refuses.
+  std::unique_ptr<Task> createTask(const std::string& type, const std::string& configType,
+                                   const void* config, const ControlContext& context) const;
+  /// Creates a task through its typed handle H (ComTask, TransformTask, ...) from H::Config.
+  template <class H>
+  std::unique_ptr<H> create(const typename H::Config& config, const ControlContext& context) const {
+    std::unique_ptr<Task> t =
+        createTask(H::kType, typeid(typename H::Config).name(), &config, context);
+    return std::unique_ptr<H>(static_cast<H*>(t.release()));
+  }
+  /// Builds the object described by `node` (its `kind:` and the kind's keys; the keys every
+  /// object has are left to the caller); errors as for createSolver.
+  ObjectDefinition createObject(const ConfigNode& node, const ObjectContext& context) const;
   /// Creates the constraint described by `node`; errors as for createTask.
   std::unique_ptr<Constraint> createConstraint(const ConfigNode& node,
                                                const ControlContext& context) const;
@@ -90,7 +107,11 @@ class PluginRegistry final : public PluginRegistrar {
   std::unique_ptr<TelemetrySink> createTelemetrySink(const ConfigNode& node,
                                                      const TelemetryContext& context) const;
   void addTask(TypeInfo info, TaskFactory factory) override;
+  void addTypedTask(std::string type, std::string configType, TypedTaskFactory factory) override;
   void addConstraint(TypeInfo info, ConstraintFactory factory) override;
+  void addObjectKind(TypeInfo info, ObjectKindFactory factory) override;
+  /// The schema of registered type `name` of `kind`, or null.
+  std::shared_ptr<const Schema> schemaOf(PluginKind kind, const std::string& name) const;
 
  private:
   template <class Factory>
@@ -99,10 +120,12 @@ class PluginRegistry final : public PluginRegistrar {
     Factory factory;
     std::string library;
   };
-  // Looks a type up for `node`, checking its parameter keys; fails naming the known types.
+  // Looks a type up for `node` by its discriminator, checks the node against the type's
+  // schema (`extraKeys` are the caller's); fails naming the known types.
   template <class Factory>
   const Entry<Factory>& lookup(const std::map<std::string, Entry<Factory>>& table, PluginKind kind,
-                               const ConfigNode& node) const;
+                               const ConfigNode& node,
+                               const std::vector<std::string>& extraKeys = {}) const;
   template <class Factory>
   void add(std::map<std::string, Entry<Factory>>& table, PluginKind kind, TypeInfo info,
            Factory factory);
@@ -117,6 +140,13 @@ class PluginRegistry final : public PluginRegistrar {
   std::map<std::string, Entry<ConstraintFactory>> constraints_;
   std::map<std::string, Entry<TelemetrySinkFactory>> sinks_;
   std::map<std::string, Entry<EventDetectorFactory>> eventDetectors_;
+  std::map<std::string, Entry<ObjectKindFactory>> objectKinds_;
+  struct TypedTask {
+    std::string configType;
+    TypedTaskFactory factory;
+    std::string library;
+  };
+  std::map<std::string, TypedTask> typedTasks_;
 };
 
 }  // namespace mrqp

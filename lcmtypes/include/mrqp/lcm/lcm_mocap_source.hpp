@@ -79,8 +79,8 @@ class LcmMocapSource final : public MocapSource {
   friend struct LcmMocapSourceHandler;
 };
 
-/// YAML parameters of the `lcm` mocap source type.
-std::vector<ParamInfo> lcmMocapSourceParams();
+/// The keys of the `lcm` mocap source type.
+std::shared_ptr<const Schema> lcmMocapSourceSchema();
 /// The `lcm` mocap source of a YAML node (errors located at the offending key).
 std::unique_ptr<MocapSource> makeLcmMocapSource(const ConfigNode& node);
 

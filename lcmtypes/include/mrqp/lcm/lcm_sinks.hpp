@@ -86,10 +86,10 @@ class LcmLogSink final : public TelemetrySink {
   bool closed_ = false;
 };
 
-/// YAML parameters of the `lcm` sink type.
-std::vector<ParamInfo> lcmLiveSinkParams();
-/// YAML parameters of the `lcm-log` sink type.
-std::vector<ParamInfo> lcmLogSinkParams();
+/// The keys of the `lcm` sink type.
+std::shared_ptr<const Schema> lcmLiveSinkSchema();
+/// The keys of the `lcm-log` sink type.
+std::shared_ptr<const Schema> lcmLogSinkSchema();
 /// The `lcm` sink of a YAML node (errors located at the offending key).
 std::unique_ptr<TelemetrySink> makeLcmLiveSink(const ConfigNode& node,
                                                const TelemetryContext& context);
