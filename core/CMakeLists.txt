@@ -1,5 +1,6 @@
-# libmrqp_core: model & dynamics, QP core, control (world, contacts, FSM), mocap, plugins, config.
-# Layers (each uses only those before it): model -> qp -> control; beside them config, plugin, mocap.
+# libmrqp_core: model & dynamics, QP core, control (world, contacts), the retargeting FSM, mocap,
+# plugins, config. Layers (each uses only those before it): model -> qp -> control -> fsm; beside
+# them config (with the schemas), plugin, mocap; tasks/ holds the typed task handles.
 # The mocap layer's sources are globbed so its files can grow without touching this list.
 file(GLOB MRQP_MOCAP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/mocap/*.cpp)
 set(MRQP_CORE_SOURCES
@@ -31,8 +32,20 @@ set(MRQP_CORE_SOURCES
   src/control/support_polygon.cpp
   src/control/surface_relation.cpp
   src/control/retargeting.cpp
-  src/control/contact_fsm.cpp
+  src/control/object_kind.cpp
   src/control/telemetry.cpp
+  # fsm/: the retargeting state machine (Algorithm 1); one file per transition kind.
+  src/fsm/fsm_options.cpp
+  src/fsm/fsm_context.cpp
+  src/fsm/balance.cpp
+  src/fsm/link_tracking.cpp
+  src/fsm/event_scheduler.cpp
+  src/fsm/transition.cpp
+  src/fsm/transitions/approach.cpp
+  src/fsm/transitions/make_contact.cpp
+  src/fsm/transitions/set_down.cpp
+  src/fsm/transitions/break_contact.cpp
+  src/fsm/retargeting_fsm.cpp
 )
 find_path(TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
 find_library(TINYXML_LIBRARY tinyxml REQUIRED)

@@ -12,10 +12,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "mrqp/control/contact_fsm.hpp"
 #include "mrqp/control/support_polygon.hpp"
 #include "mrqp/control/telemetry.hpp"
 #include "mrqp/error.hpp"
+#include "mrqp/fsm/retargeting_fsm.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/qp/qp_file.hpp"
 #include "mrqp/sim/renderer.hpp"
@@ -364,6 +364,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     for (auto& sink : sinks) sink->begin(info);
   }
   std::vector<std::string> tickTransitions;
+  std::size_t shownLines = 0;
   std::vector<std::unique_ptr<Data>> objectData(static_cast<std::size_t>(w.numEntities()));
   std::map<std::string, SE3> graspStart;  // a grasp's surface on the object at lift-off
   for (int k = 0; k < steps && !failed; ++k) {
@@ -392,7 +393,9 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       const Eigen::Vector3d ctrlCom = centerOfMass(rm, ctrlData, re0.q());
       fsm->setComError((simCom - ctrlCom).head<2>());
       fsm->update(dtc);
-      for (const std::string& tr : fsm->takeTransitions()) {
+      fsm->takeRecords();
+      for (; shownLines < fsm->timeline().size(); ++shownLines) {
+        const std::string& tr = fsm->timeline()[shownLines];
         sum.events.push_back(tr);
         if (!sinks.empty()) tickTransitions.push_back(tr);
         if (log) *log << "  " << tr << "\n";
@@ -618,6 +621,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
     sum.live = fsm->isLive();
     sum.liveStats = fsm->liveStats();
     sum.liveWaitTicks = fsm->liveWaitTicks();
+    sum.transitions = fsm->records();
     for (const FsmPhase& p : fsm->phases()) {
       RunSummary::Phase ph{p.name, p.start, p.end, {}};
       for (const auto& l : p.tracking)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mrqp/fsm/transition_record.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
 
 #include "mrqp/run/scenario.hpp"
@@ -67,7 +68,9 @@ struct RunSummary {
   std::vector<GoalResult> goals;
   std::vector<std::string> snapshots;  ///< PNG files written.
   std::vector<std::string> events;     ///< Timeline (setup, disturbances, failures, FSM).
-  std::string firstFailure;            ///< First QP failure message.
+  /// The state machine's structured records, in order (what tests and tools read).
+  std::vector<TransitionRecord> transitions;
+  std::string firstFailure;  ///< First QP failure message.
   /// Demonstration runs: per-phase tracking of the E2/E3 links against the retargeted human.
   struct Phase {
     std::string name;

@@ -1,0 +1,217 @@
+#include "mrqp/fsm/retargeting_fsm.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "mrqp/error.hpp"
+#include "mrqp/model/algorithms.hpp"
+
+namespace mrqp {
+namespace {
+
+std::string names(const std::vector<int>& ids, const World& w) {
+  std::string out;
+  for (int i : ids) out += (out.empty() ? "" : ", ") + w.entity(i).name();
+  return out;
+}
+
+}  // namespace
+
+RetargetingFsm::RetargetingFsm(World& world, MultiRobotQp& controller,
+                               const PluginRegistry& registry, int robot, HumanMotion motion,
+                               ContactEventFile events, RetargetMap map, FsmOptions options)
+    : ctx_(world, controller, registry, robot, std::move(map), std::move(options)),
+      scheduler_(std::move(motion), std::move(events), ctx_.options.speed, ctx_.options.settleTime,
+                 ctx_.options.liveTimeout) {
+  if (scheduler_.motion().frames().empty())
+    throw Error("retargeting: the demonstration has no frames");
+}
+
+RetargetingFsm::~RetargetingFsm() = default;
+
+void RetargetingFsm::setLiveSource(std::unique_ptr<MocapSource> source, double startTime) {
+  scheduler_.setLiveSource(std::move(source), startTime);
+}
+
+const std::string& RetargetingFsm::state() const {
+  static const std::string tracking = "tracking", finished = "finished";
+  if (transition_ && !transition_->state().empty()) return transition_->state();
+  return finished_ ? finished : tracking;
+}
+
+void RetargetingFsm::start() {
+  scheduler_.motion().sample(0.0, ctx_.frame);
+  ctx_.ahead = ctx_.frame;
+  Entity& r = ctx_.world.entity(ctx_.robot);
+  const Model& m = r.model();
+  std::map<std::string, SE3> poses;
+  for (const auto& l : ctx_.map.links()) poses[l.surface] = ctx_.robotSurfacePose(l.surface);
+  std::vector<Eigen::Matrix3d> bodies;
+  for (const auto& b : ctx_.map.bodies()) {
+    forwardKinematics(m, r.data(), r.q());
+    bodies.push_back(updateFramePlacement(m, r.data(), m.frameId(b.frame)).rotation());
+  }
+  centerOfMass(m, r.data(), r.q());
+  ctx_.map.calibrate(ctx_.frame, poses, m.hasFloatingBase() ? r.q()[2] : 0.0, r.data().com().z(),
+                     bodies);
+  ctx_.tracking.addBodies(ctx_);
+  // The initial partition from the world's contacts: supports on the environment (E1),
+  // surfaces on objects (E3), the other mapped surfaces free (E2).
+  for (const Contact& c : ctx_.world.contacts()) {
+    if (c.entityA != ctx_.robot) continue;
+    const std::string s = m.surface(c.surfaceA).name;
+    const Entity& other = ctx_.world.entity(c.entityB);
+    if (other.kind() == EntityKind::Environment) {
+      ctx_.e1.push_back(s);
+      continue;
+    }
+    ctx_.e3.push_back(s);
+    if (other.kind() == EntityKind::Object &&
+        std::find(ctx_.comObjects.begin(), ctx_.comObjects.end(), c.entityB) ==
+            ctx_.comObjects.end())
+      ctx_.comObjects.push_back(c.entityB);
+  }
+  for (const std::string& s : ctx_.map.tracked())
+    if (!FsmContext::contains(ctx_.e1, s) && !FsmContext::contains(ctx_.e3, s))
+      ctx_.e2.push_back(s);
+  ctx_.world.updateDynamics();
+  ctx_.balance.reference = ctx_.comNow(ctx_.comEntities(false), nullptr);
+  ctx_.balance.rebuild(ctx_, false);
+  for (const std::string& s : ctx_.e2) ctx_.tracking.set(ctx_, s, true);
+  for (const std::string& s : ctx_.e3) ctx_.tracking.set(ctx_, s, true);
+  ctx_.tracking.phases.push_back({"start", 0, 0, {}});
+  TransitionRecord rec;
+  rec.supports = ctx_.e1;
+  rec.reason = "started";
+  rec.text =
+      fmt::format("start: E1 = {{{}}}, E2 = {{{}}}, E3 = {{{}}}; scale {:.3f}; CoM of {}",
+                  fmt::join(ctx_.e1, ", "), fmt::join(ctx_.e2, ", "), fmt::join(ctx_.e3, ", "),
+                  ctx_.map.scale(), names(ctx_.comEntities(false), ctx_.world));
+  ctx_.record(std::move(rec));
+}
+
+void RetargetingFsm::beginDue() {
+  while (!transition_ && !ctx_.failed()) {
+    const ContactEvent* e = scheduler_.due(ctx_.demoTime);
+    if (!e) return;
+    transition_ = makeTransition(*e, scheduler_.nextId());
+    ctx_.current = &transition_->event();
+    transition_->start(ctx_);
+    if (transition_->done()) endTransition();
+  }
+}
+
+void RetargetingFsm::endTransition() {
+  std::vector<FsmPhase>& phases = ctx_.tracking.phases;
+  if (!phases.empty()) phases.back().end = ctx_.time;
+  phases.push_back(
+      {fmt::format("after {}", transition_->event().describe()), ctx_.time, ctx_.time, {}});
+  ctx_.current = nullptr;
+  scheduler_.advance();
+  transition_->teardown(ctx_);
+  transition_.reset();
+}
+
+void RetargetingFsm::play(double dt) {
+  ctx_.demoTime = scheduler_.play(ctx_.demoTime, dt);
+  if (!scheduler_.finished()) return;
+  finished_ = true;
+  if (!ctx_.tracking.phases.empty()) ctx_.tracking.phases.back().end = ctx_.time;
+  TransitionRecord rec;
+  rec.kind = TransitionKind::Finish;
+  rec.reason = "completed";
+  rec.supports = ctx_.e1;
+  rec.text = "demonstration finished";
+  ctx_.record(std::move(rec));
+}
+
+void RetargetingFsm::update(double dt) {
+  ctx_.time += dt;
+  if (ctx_.failed()) return;
+  if (scheduler_.isLive()) {
+    const std::string silent = scheduler_.pollLive(dt, ctx_.demoTime);
+    if (!silent.empty()) {
+      TransitionRecord rec;
+      rec.reason = "live-timeout";
+      rec.text = silent;
+      ctx_.fail(std::move(rec));
+      return;
+    }
+  }
+  if (!finished_) {
+    if (!transition_) {
+      beginDue();
+      if (!transition_) play(dt);
+    } else {
+      transition_->run(ctx_);
+      if (transition_->done()) endTransition();
+    }
+  }
+  const bool moving = !transition_ && !finished_;
+  const HumanMotion& motion = scheduler_.motion();
+  motion.sample(ctx_.demoTime, ctx_.frame);
+  const double h = std::max(dt * ctx_.options.speed, 1e-4);
+  if (moving) motion.sample(std::min(ctx_.demoTime + h, motion.duration()), ctx_.ahead);
+  ctx_.tracking.update(ctx_, moving, dt);
+  ctx_.balance.update(ctx_, dt, ctx_.frame);
+}
+
+namespace {
+
+// The source's whole recording, or, for a live source, its first frame (the calibration
+// needs one: the sender is waited for).
+HumanMotion firstMotion(const ConfigNode& n, MocapSource& source, double timeout,
+                        double& liveStart) {
+  if (!source.isLive()) return readAll(source);
+  auto first = source.next(timeout);
+  if (!first)
+    n["source"].fail(
+        fmt::format("live mocap '{}': no frame within {:.0f} s (is the sender "
+                    "running?)",
+                    source.info().name, timeout));
+  liveStart = first->time;
+  first->time = 0;
+  return HumanMotion(source.info().name, source.info().frameRate, {*first});
+}
+
+// Every event names a surface the robot has and entities the scenario has.
+void checkEvents(const ContactEventFile& events, const World& world, const Model& robot) {
+  for (const ContactEvent& e : events.events) {
+    if (e.pair != ContactPair::ObjectEnvironment && !robot.findSurface(e.link))
+      throw ConfigError(fmt::format("{}: the robot has no surface '{}' for this contact event",
+                                    e.location, e.link));
+    for (const std::string& ent : {e.object, e.environment})
+      if (!ent.empty() && !world.findEntity(ent))
+        throw ConfigError(fmt::format("{}: the scenario has no entity '{}' (add it under objects:)",
+                                      e.location, ent));
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& world,
+                                                MultiRobotQp& controller, PluginRegistry& registry,
+                                                int robot) {
+  const FsmOptions o = fsmOptionsBinding().load(n);
+  auto source = registry.createMocapSource(n.required("source"));
+  double liveStart = 0;
+  HumanMotion motion = firstMotion(n, *source, o.liveTimeout, liveStart);
+  ContactEventFile events;
+  try {
+    events = loadContactEventFile(n.resolvePath(o.events));
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const Error& e) {
+    n["events"].fail(e.what());
+  }
+  const Model& rmodel = world.entity(robot).model();
+  RetargetMap map = RetargetMap::loadFile(n.resolvePath(o.retargeting), rmodel);
+  checkEvents(events, world, rmodel);
+  auto fsm = std::make_unique<RetargetingFsm>(world, controller, registry, robot, std::move(motion),
+                                              std::move(events), std::move(map), o);
+  if (source->isLive()) fsm->setLiveSource(std::move(source), liveStart);
+  return fsm;
+}
+
+}  // namespace mrqp

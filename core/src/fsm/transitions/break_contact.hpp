@@ -1,0 +1,44 @@
+#pragma once
+// Breaking a contact: a foot lifted, a hand let go of a box or a door, a box lifted off the
+// floor. The CoM (the robot's own when a hand lets go, the multi-robot one otherwise) is
+// first brought over the remaining supports (and a sprung object eased back), then the
+// contact is removed and the released surface retreats along the normal before it tracks
+// the human again.
+
+#include "mrqp/control/task_handle.hpp"
+#include "mrqp/fsm/fsm_context.hpp"
+#include "mrqp/fsm/transition.hpp"
+#include "mrqp/tasks/posture_task.hpp"
+#include "mrqp/tasks/surface_transform_task.hpp"
+#include "mrqp/tasks/transform_task.hpp"
+
+namespace mrqp {
+
+/// break robot-environment / break robot-object / break object-environment (lift-off).
+class BreakContactTransition final : public Transition {
+ public:
+  BreakContactTransition(const ContactEvent& event, int eventId);
+  void start(FsmContext& ctx) override;
+  void run(FsmContext& ctx) override;
+  void teardown(FsmContext& ctx) override;
+
+ private:
+  void shiftCom(FsmContext& ctx);
+  // Says so when holding the current posture at rest on `supports` alone would take a joint
+  // near or past its effort limit (staticTorques): a removal the robot may not bear.
+  void checkStatics(FsmContext& ctx, const std::vector<std::string>& supports);
+  void release(FsmContext& ctx);
+  void beginRetreat(FsmContext& ctx);
+  void letGoOfObject(FsmContext& ctx, int object);
+  void retreat(FsmContext& ctx);
+  // What the event moves off its surface: the robot's link, or the object.
+  const std::string& moving() const;
+
+  TaskHandle<PostureTask> unload_;
+  TaskHandle<SurfaceTransformTask> retreat_;
+  TaskHandle<TransformTask> hold_;
+  std::vector<Eigen::Vector2d> hull_;
+  Eigen::VectorXd tau_;
+};
+
+}  // namespace mrqp
