@@ -1,5 +1,6 @@
 #include "mrqp/model/spatial.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mrqp {
@@ -88,6 +89,20 @@ Eigen::Matrix3d exp3(const Eigen::Vector3d& w) {
 Eigen::Vector3d log3(const Eigen::Matrix3d& R) {
   Eigen::AngleAxisd aa(R);
   return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d rpyToMatrix(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d matrixToRpy(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  if (std::abs(R(2, 0)) < 1 - 1e-12)
+    return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+  return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};
 }
 
 SE3 exp6(const Vector6d& nu) {

@@ -162,9 +162,5 @@ class Track {
 
 /// The minimum-jerk profile 10s^3 - 15s^4 + 6s^5 of s in [0, 1] (clamped).
 double minimumJerk(double s);
-/// Rotation of roll-pitch-yaw angles (URDF convention: Rz(y) Ry(p) Rx(r)).
-Eigen::Matrix3d rpyToMatrix(const Eigen::Vector3d& rpy);
-/// Roll-pitch-yaw angles of a rotation (pitch in [-pi/2, pi/2]).
-Eigen::Vector3d matrixToRpy(const Eigen::Matrix3d& R);
 
 }  // namespace mrqp

@@ -165,5 +165,9 @@ Vector6d log6(const SE3& m);
 Eigen::Matrix3d exp3(const Eigen::Vector3d& w);
 /// Rotation logarithm: axis-angle vector of R (angle in [0, π]).
 Eigen::Vector3d log3(const Eigen::Matrix3d& R);
+/// Rotation of roll-pitch-yaw angles (URDF convention: Rz(y) Ry(p) Rx(r)).
+Eigen::Matrix3d rpyToMatrix(const Eigen::Vector3d& rpy);
+/// Roll-pitch-yaw angles of a rotation (pitch in [-pi/2, pi/2]).
+Eigen::Vector3d matrixToRpy(const Eigen::Matrix3d& R);
 
 }  // namespace mrqp
