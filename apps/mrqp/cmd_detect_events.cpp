@@ -12,7 +12,7 @@
 #include "motion_file.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/mocap/bvh.hpp"
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/mocap/demo_scene.hpp"
 #include "mrqp/mocap/event_detector.hpp"
 #include "mrqp/mocap/mvnx.hpp"
 #include "mrqp/plugin/registry.hpp"

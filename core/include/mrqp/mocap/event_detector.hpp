@@ -4,7 +4,7 @@
 /// demonstration (what demos/*.events.yaml annotate by hand) from the motion and its scene.
 
 #include "mrqp/mocap/contact_events.hpp"
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/mocap/demo_scene.hpp"
 #include "mrqp/mocap/human_motion.hpp"
 
 namespace mrqp {
