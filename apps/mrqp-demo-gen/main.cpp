@@ -1,5 +1,5 @@
 // mrqp-demo-gen: generates demos/<name>.bvh, <name>.events.yaml, <name>.scene.yaml and
-// xsens23.mapping.yaml from the built-in demonstrations (mrqp/mocap/demonstrations.hpp).
+// xsens23.mapping.yaml from the built-in demonstrations (mrqp/demo_gen/demonstrations.hpp).
 // `--check` compares the files on disk with what it would write (for CI).
 
 #include <fmt/format.h>
@@ -10,9 +10,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "mrqp/demo_gen/demonstrations.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/mocap/bvh.hpp"
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/mocap/demo_scene.hpp"
 
 namespace fs = std::filesystem;
 
@@ -74,9 +75,9 @@ int main(int argc, char** argv) {
     std::vector<std::pair<fs::path, std::string>> files{
         {dir / "xsens23.mapping.yaml", mappingYaml()}};
     for (const std::string& name : only.empty() ? kTaskDemos : only) {
-      const auto script = mrqp::makeDemoScript(name);
-      const mrqp::HumanMotion motion = mrqp::sampleDemo(*script, rate);
-      const mrqp::HumanDimensions& d = script->model().dimensions();
+      const auto script = mrqp::demo_gen::makeDemoScript(name);
+      const mrqp::HumanMotion motion = mrqp::demo_gen::sampleDemo(*script, rate);
+      const mrqp::HumanDimensions& d = script->human().dimensions();
       std::array<std::optional<Eigen::Vector3d>, mrqp::kNumSegments> ends{};
       ends[static_cast<std::size_t>(mrqp::Segment::Head)] = Eigen::Vector3d(0, 0, d.headTop);
       for (mrqp::Segment h : {mrqp::Segment::LeftHand, mrqp::Segment::RightHand})

@@ -1,13 +1,14 @@
 /// @file
 /// Registers the "synthetic" mocap source: a built-in procedural demonstration generated
-/// frame by frame from the kinematic human (tests and CI without files).
+/// frame by frame from the kinematic human (tests and CI without files). The generators are
+/// mrqp_demo_gen's (apps/mrqp-demo-gen), linked into this module.
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <memory>
 
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/demo_gen/demonstrations.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
 #include "mrqp/plugin/plugin.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 // Frames are computed when asked for, at i / rate for i = 0 .. duration * rate.
 class SyntheticSource final : public mrqp::MocapSource {
  public:
-  SyntheticSource(std::unique_ptr<mrqp::DemoScript> script, double duration, double rate)
+  SyntheticSource(std::unique_ptr<mrqp::demo_gen::DemoScript> script, double duration, double rate)
       : script_(std::move(script)),
         rate_(rate),
         count_(static_cast<long>(std::floor(duration * rate + 1e-9)) + 1) {
@@ -38,7 +39,7 @@ class SyntheticSource final : public mrqp::MocapSource {
   }
 
  private:
-  std::unique_ptr<mrqp::DemoScript> script_;
+  std::unique_ptr<mrqp::demo_gen::DemoScript> script_;
   mrqp::MocapInfo info_;
   double rate_;
   long count_;
@@ -61,9 +62,9 @@ MRQP_PLUGIN("mocap_synthetic") {
   registrar.addMocapSource(
       std::move(info), [](const mrqp::ConfigNode& c) -> std::unique_ptr<mrqp::MocapSource> {
         const std::string demo = c.get<std::string>("demo", "stand");
-        std::unique_ptr<mrqp::DemoScript> script;
+        std::unique_ptr<mrqp::demo_gen::DemoScript> script;
         try {
-          script = mrqp::makeDemoScript(demo);
+          script = mrqp::demo_gen::makeDemoScript(demo);
         } catch (const mrqp::Error& e) {
           c["demo"].fail(e.what());
         }

@@ -11,12 +11,16 @@
 #include <optional>
 
 #include "mocap_test_util.hpp"
+#include "mrqp/demo_gen/demonstrations.hpp"
 #include "mrqp/mocap/bvh.hpp"
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/mocap/demo_scene.hpp"
+#include "mrqp/mocap/human_model.hpp"
 
 namespace mrqp {
 namespace {
 
+using demo_gen::makeDemoScript;
+using demo_gen::sampleDemo;
 using testing::createSource;
 using testing::demosDir;
 

@@ -10,12 +10,18 @@
 #include <map>
 
 #include "mocap_test_util.hpp"
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/demo_gen/demonstrations.hpp"
+#include "mrqp/demo_gen/human_poser.hpp"
+#include "mrqp/mocap/demo_scene.hpp"
 #include "mrqp/mocap/event_detector.hpp"
 
 namespace mrqp {
 namespace {
 
+using demo_gen::HumanPose;
+using demo_gen::HumanPoser;
+using demo_gen::makeDemoScript;
+using demo_gen::Side;
 using testing::demosDir;
 using testing::messageOf;
 
@@ -132,7 +138,7 @@ TEST(KinematicDetector, BadParametersNameTheirKey) {
 
 // The N-pose with the right foot lifted by `lift`, resting there for the whole recording.
 HumanMotion footInTheAir(double lift, double duration) {
-  const HumanModel model;
+  const HumanPoser model;
   HumanPose pose = model.nPose();
   SE3 foot = model.standingFoot(Side::Right);
   foot.translation().z() += lift;

@@ -12,13 +12,22 @@
 
 #include "allocation_counter.hpp"
 #include "mocap_test_util.hpp"
-#include "mrqp/mocap/demonstrations.hpp"
-#include "mrqp/mocap/human_model.hpp"
+#include "mrqp/demo_gen/demonstrations.hpp"
+#include "mrqp/demo_gen/human_poser.hpp"
+#include "mrqp/demo_gen/track.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
 
 namespace mrqp {
 namespace {
 
+using demo_gen::demoNames;
+using demo_gen::HumanPose;
+using demo_gen::HumanPoser;
+using demo_gen::makeDemoScript;
+using demo_gen::PostureGoal;
+using demo_gen::sampleDemo;
+using demo_gen::Side;
+using demo_gen::Track;
 using testing::createSource;
 using testing::messageOf;
 
@@ -85,7 +94,7 @@ TEST(HumanMotion, RejectsNonFiniteFramesAndUnorderedTimes) {
 }
 
 TEST(HumanCom, StandingNPoseIsAtStandardHeightBetweenTheFeet) {
-  const HumanModel model;
+  const HumanPoser model;
   HumanFrame f;
   model.forwardKinematics(model.nPose(), f);
   const Eigen::Vector3d com = humanCenterOfMass(f);
@@ -112,7 +121,7 @@ TEST(HumanCom, TableCoversTheWholeBodyAndMissingSegmentsRenormalize) {
     if (std::string_view(row.name) != "Trunk")
       mass += row.massFraction * (bilateral.count(row.name) ? 2 : 1);
   EXPECT_NEAR(mass, 1.0, 1e-9);
-  const HumanModel model;
+  const HumanPoser model;
   HumanFrame f;
   model.forwardKinematics(model.nPose(), f);
   HumanFrame legsOnly = f;
@@ -129,7 +138,7 @@ TEST(HumanCom, TableCoversTheWholeBodyAndMissingSegmentsRenormalize) {
 }
 
 TEST(HumanModel, LegAndArmIkReachTheirTargetsExactly) {
-  const HumanModel model;
+  const HumanPoser model;
   HumanPose pose = model.nPose();
   pose.pelvis.translation() = Eigen::Vector3d(-0.1, 0.02, 0.6);
   pose.pelvis.rotation() = rpyToMatrix(Eigen::Vector3d(0.05, 0.3, 0.1));
@@ -153,7 +162,7 @@ TEST(HumanModel, LegAndArmIkReachTheirTargetsExactly) {
 }
 
 TEST(HumanModel, PostureSolverBalancesTheCentreOfMass) {
-  const HumanModel model;
+  const HumanPoser model;
   PostureGoal g;
   g.pelvis = SE3(rpyToMatrix(Eigen::Vector3d(0, 0.4, 0)), Eigen::Vector3d(0, 0, 0.85));
   g.trunk = Eigen::Vector3d(0, 0.5, 0);

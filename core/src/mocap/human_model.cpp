@@ -2,9 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cmath>
-
 #include "mrqp/error.hpp"
 
 namespace mrqp {
@@ -12,281 +9,25 @@ namespace {
 
 using S = Segment;
 
-std::size_t idx(Segment s) {
-  return static_cast<std::size_t>(s);
-}
-
-Eigen::Vector3d mirror(const Eigen::Vector3d& v, Side side) {
-  return side == Side::Left ? v : Eigen::Vector3d(v.x(), -v.y(), v.z());
-}
-
-struct Limb {
-  Segment upper, lower, end;
-};
-Limb leg(Side s) {
-  return s == Side::Left ? Limb{S::LeftUpperLeg, S::LeftLowerLeg, S::LeftFoot}
-                         : Limb{S::RightUpperLeg, S::RightLowerLeg, S::RightFoot};
-}
-Limb arm(Side s) {
-  return s == Side::Left ? Limb{S::LeftUpperArm, S::LeftForeArm, S::LeftHand}
-                         : Limb{S::RightUpperArm, S::RightForeArm, S::RightHand};
-}
-Segment shoulder(Side s) {
-  return s == Side::Left ? S::LeftShoulder : S::RightShoulder;
-}
-
-// A unit vector perpendicular to `axis`, as close as possible to `hint`.
-Eigen::Vector3d perpendicular(const Eigen::Vector3d& axis, const Eigen::Vector3d& hint) {
-  Eigen::Vector3d h = hint - hint.dot(axis) * axis;
-  if (h.norm() < 1e-9) {
-    // Hint along the axis: any perpendicular keeps the solution defined.
-    h = axis.unitOrthogonal();
-  }
-  return h.normalized();
-}
-
-// Frame with z = `z` and x = the part of `x` perpendicular to it.
-Eigen::Matrix3d frameZX(const Eigen::Vector3d& z, const Eigen::Vector3d& x) {
-  Eigen::Matrix3d R;
-  const Eigen::Vector3d zz = z.normalized();
-  const Eigen::Vector3d xx = perpendicular(zz, x);
-  R.col(0) = xx;
-  R.col(1) = zz.cross(xx);
-  R.col(2) = zz;
-  return R;
-}
-
-// Two-link IK: the middle joint of a chain from `root` to `target` with link lengths l1, l2,
-// displaced from the root-target line toward `bend`.
-struct TwoLink {
-  Eigen::Vector3d joint;    // middle joint position
-  Eigen::Vector3d reached;  // end position (the target, or the closest reachable point)
-  Eigen::Vector3d side;     // unit vector perpendicular to the first link, in the chain's
-                            // plane, on the side the middle joint is pushed to
-  double excess = 0;        // how far the target is out of reach
-};
-TwoLink twoLink(const Eigen::Vector3d& root, const Eigen::Vector3d& target, double l1, double l2,
-                const Eigen::Vector3d& bend) {
-  TwoLink out;
-  const Eigen::Vector3d d = target - root;
-  double dist = d.norm();
-  const Eigen::Vector3d dir = dist > 1e-12 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d(0, 0, -1);
-  if (dist > l1 + l2) {
-    out.excess = dist - (l1 + l2);
-    dist = l1 + l2;
-  }
-  const double minDist = std::abs(l1 - l2) + 1e-6;
-  if (dist < minDist) {
-    out.excess = minDist - dist;
-    dist = minDist;
-  }
-  out.reached = root + dist * dir;
-  const double a = (l1 * l1 - l2 * l2 + dist * dist) / (2 * dist);
-  const double r = std::sqrt(std::max(0.0, l1 * l1 - a * a));
-  const Eigen::Vector3d h = perpendicular(dir, bend);
-  out.joint = root + a * dir + r * h;
-  // (a h - r dir) / l1 is the first link's direction (a dir + r h) / l1 turned by 90 degrees
-  // in the plane: continuous as the chain straightens (r -> 0, side -> h).
-  out.side = (a * h - r * dir).normalized();
-  return out;
-}
+// Which hand a contact frame is on (the palm and grip vectors are the right hand's).
+enum class Hand { Left, Right };
 
 }  // namespace
 
-double minimumJerk(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * s * (10 + s * (-15 + 6 * s));
-}
-
-HumanModel::HumanModel(const HumanDimensions& d) : dims_(d) {
-  offsets_.fill(Eigen::Vector3d::Zero());
-  const auto set = [&](Segment s, const Eigen::Vector3d& v) { offsets_[idx(s)] = v; };
-  set(S::L5, {0, 0, d.lumbar[0]});
-  set(S::L3, {0, 0, d.lumbar[1]});
-  set(S::T12, {0, 0, d.lumbar[2]});
-  set(S::T8, {0, 0, d.lumbar[3]});
-  set(S::Neck, {0, 0, d.t8ToNeck});
-  set(S::Head, {0, 0, d.neck});
-  for (Side side : {Side::Left, Side::Right}) {
-    const Limb a = arm(side), l = leg(side);
-    set(shoulder(side), mirror(d.t8ToShoulder, side));
-    set(a.upper, mirror(d.shoulderToArm, side));
-    set(a.lower, {0, 0, -d.upperArm});
-    set(a.end, {0, 0, -d.forearm});
-    set(l.upper, mirror({0, d.hipHalfWidth, 0}, side));
-    set(l.lower, {0, 0, -d.thigh});
-    set(l.end, {0, 0, -d.shank});
-    set(side == Side::Left ? S::LeftToe : S::RightToe, mirror(d.ankleToBall, side));
-  }
-  if (d.hipHeight - d.thigh - d.shank + d.ankleToHeel.z() < -1e-9 ||
-      d.hipHeight - d.thigh - d.shank <= 0)
-    throw Error("HumanDimensions: the legs are longer than the hip height allows");
-}
-
-void HumanModel::forwardKinematics(const HumanPose& pose, HumanFrame& out) const {
-  // MVNX order lists parents before children.
-  for (Segment s : allSegments()) {
-    const auto parent = segmentParent(s);
-    if (!parent) {
-      out.poses[idx(s)] = pose.pelvis;
-    } else {
-      const SE3& p = out.poses[idx(*parent)];
-      out.poses[idx(s)] = SE3(p.rotation() * pose[s], p.actPoint(offsets_[idx(s)]));
-    }
-  }
-  out.valid.set();
-}
-
-HumanPose HumanModel::nPose() const {
-  HumanPose p;
-  p.pelvis = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, dims_.hipHeight));
-  return p;
-}
-
-SE3 HumanModel::standingFoot(Side side) const {
-  return SE3(Eigen::Matrix3d::Identity(),
-             Eigen::Vector3d(0, side == Side::Left ? dims_.hipHalfWidth : -dims_.hipHalfWidth,
-                             dims_.hipHeight - dims_.thigh - dims_.shank));
-}
-
-double HumanModel::solveLeg(Side side, HumanPose& pose, const SE3& foot,
-                            const std::optional<Eigen::Vector3d>& kneeHint) const {
-  const Limb l = leg(side);
-  const Eigen::Vector3d hip = pose.pelvis.actPoint(offsets_[idx(l.upper)]);
-  const Eigen::Vector3d hint = kneeHint.value_or(foot.rotation().col(0));
-  const TwoLink ik = twoLink(hip, foot.translation(), dims_.thigh, dims_.shank, hint);
-  // The knee is a hinge about the thigh's y axis and flexes the shank toward the thigh's -x:
-  // the thigh's x points to the side the knee is pushed to, and the shank shares its y.
-  const Eigen::Matrix3d thigh = frameZX(hip - ik.joint, ik.side);
-  Eigen::Matrix3d shank;
-  shank.col(1) = thigh.col(1);
-  shank.col(2) = (ik.joint - ik.reached).normalized();
-  shank.col(0) = shank.col(1).cross(shank.col(2));
-  pose[l.upper] = pose.pelvis.rotation().transpose() * thigh;
-  pose[l.lower] = thigh.transpose() * shank;
-  pose[l.end] = shank.transpose() * foot.rotation();
-  return ik.excess;
-}
-
-double HumanModel::solveArm(Side side, HumanPose& pose, const HumanFrame& frame, const SE3& wrist,
-                            const std::optional<Eigen::Vector3d>& elbowHint) const {
-  const Limb a = arm(side);
-  const SE3& sh = frame.pose(shoulder(side));
-  const Eigen::Vector3d root = sh.actPoint(offsets_[idx(a.upper)]);
-  const Eigen::Vector3d hint =
-      elbowHint.value_or(Eigen::Vector3d(-0.35, side == Side::Left ? 0.6 : -0.6, -0.7));
-  const TwoLink ik = twoLink(root, wrist.translation(), dims_.upperArm, dims_.forearm, hint);
-  // The elbow flexes about the upper arm's y and swings the forearm toward the upper arm's
-  // +x, which is opposite to the side the elbow is pushed to.
-  const Eigen::Matrix3d upper = frameZX(root - ik.joint, -ik.side);
-  Eigen::Matrix3d fore;
-  fore.col(1) = upper.col(1);
-  fore.col(2) = (ik.joint - ik.reached).normalized();
-  fore.col(0) = fore.col(1).cross(fore.col(2));
-  pose[a.upper] = sh.rotation().transpose() * upper;
-  pose[a.lower] = upper.transpose() * fore;
-  pose[a.end] = fore.transpose() * wrist.rotation();
-  return ik.excess;
-}
-
-void HumanModel::solve(const PostureGoal& goal, HumanPose& pose, HumanFrame& frame) const {
-  pose = HumanPose();
-  pose.pelvis = goal.pelvis;
-  const Eigen::Matrix3d trunk = rpyToMatrix(goal.trunk / 4);
-  for (Segment s : {S::L5, S::L3, S::T12, S::T8}) pose[s] = trunk;
-  const Eigen::Matrix3d neck = rpyToMatrix(goal.neck / 2);
-  pose[S::Neck] = neck;
-  pose[S::Head] = neck;
-  for (Side side : {Side::Left, Side::Right})
-    pose[shoulder(side)] = rpyToMatrix(goal.shoulders[sideIndex(side)]);
-  // Relaxed arms hang with gravity: their rotation is given in the trunk's heading frame
-  // (world vertical, the chest's yaw), which the pelvis translations of the balance loop
-  // below do not change.
-  forwardKinematics(pose, frame);
-  const Eigen::Vector3d chest = frame.pose(S::T8).rotation().col(0);
-  const Eigen::Matrix3d heading =
-      Eigen::AngleAxisd(std::atan2(chest.y(), chest.x()), Eigen::Vector3d::UnitZ())
-          .toRotationMatrix();
-  std::array<Eigen::Matrix3d, 2> relaxedUpper;
-  for (Side side : {Side::Left, Side::Right}) {
-    const std::size_t k = sideIndex(side);
-    relaxedUpper[k] = frame.pose(shoulder(side)).rotation().transpose() * heading *
-                      rpyToMatrix(goal.relaxedArm[k]);
-    pose[arm(side).upper] = relaxedUpper[k];
-    pose[arm(side).lower] = rpyToMatrix(Eigen::Vector3d(0, -goal.relaxedElbow[k], 0));
-  }
-  const double bodyMass = dims_.mass;
-  double excess = 0;
-  std::string failing;
-  for (int iter = 0;; ++iter) {
-    excess = 0;
-    failing.clear();
-    for (Side side : {Side::Left, Side::Right}) {
-      const double e = solveLeg(side, pose, goal.feet[sideIndex(side)]);
-      if (e > excess) {
-        excess = e;
-        failing = side == Side::Left ? "left leg" : "right leg";
-      }
-    }
-    // Arms need the trunk's FK; relaxed arms are already set, reaching arms are blended.
-    forwardKinematics(pose, frame);
-    bool armsChanged = false;
-    for (Side side : {Side::Left, Side::Right}) {
-      const HandGoal& h = goal.hands[sideIndex(side)];
-      if (h.weight <= 0) continue;
-      const Limb a = arm(side);
-      HumanPose relaxed = pose;
-      relaxed[a.upper] = relaxedUpper[sideIndex(side)];
-      relaxed[a.lower] = rpyToMatrix(Eigen::Vector3d(0, -goal.relaxedElbow[sideIndex(side)], 0));
-      relaxed[a.end] = Eigen::Matrix3d::Identity();
-      HumanFrame rf;
-      forwardKinematics(relaxed, rf);
-      const SE3& r = rf.pose(a.end);
-      const double w = std::min(h.weight, 1.0);
-      const Eigen::Quaterniond q =
-          Eigen::Quaterniond(r.rotation()).slerp(w, Eigen::Quaterniond(h.wrist.rotation()));
-      const SE3 target(q.toRotationMatrix(), (1 - w) * r.translation() + w * h.wrist.translation());
-      const double e = solveArm(side, pose, frame, target, h.elbowHint);
-      // While blending, a target beyond reach just stretches the arm toward it; only a
-      // fully weighted goal must be reached exactly.
-      if (w >= 1 && e > excess) {
-        excess = e;
-        failing = side == Side::Left ? "left arm" : "right arm";
-      }
-      armsChanged = true;
-    }
-    if (armsChanged) forwardKinematics(pose, frame);
-    if (!goal.comTarget) break;
-    const Eigen::Vector3d com =
-        (bodyMass * humanCenterOfMass(frame) + goal.extraMass * goal.extraMassPosition) /
-        (bodyMass + goal.extraMass);
-    const Eigen::Vector2d err = *goal.comTarget - com.head<2>();
-    if (err.norm() < 1e-7) break;
-    if (iter >= 60)
-      throw Error(
-          fmt::format("posture: the centre of mass balance did not converge (still {:.4f} m "
-                      "from its target)",
-                      err.norm()));
-    // The CoM moves by less than the pelvis (feet and reaching hands stay), so a unit gain
-    // converges without overshoot.
-    pose.pelvis.translation().head<2>() += err;
-  }
-  if (excess > 1e-9)
-    throw Error(fmt::format("posture: the {} goal is {:.4f} m out of reach", failing, excess));
-}
+HumanModel::HumanModel(const HumanDimensions& d) : dims_(d) {}
 
 std::pair<Segment, SE3> HumanModel::contactInSegment(std::string_view name) const {
-  const auto palmFrame = [](Side side) {
+  const auto palmFrame = [](Hand side) {
     // x toward the fingers (hand -z), z out of the palm (right hand +y, left hand -y).
     Eigen::Matrix3d R;
-    const double s = side == Side::Right ? 1.0 : -1.0;
+    const double s = side == Hand::Right ? 1.0 : -1.0;
     R.col(0) = Eigen::Vector3d(0, 0, -1);
     R.col(2) = Eigen::Vector3d(0, s, 0);
     R.col(1) = R.col(2).cross(R.col(0));
     return R;
   };
-  const auto mirrorHand = [](const Eigen::Vector3d& v, Side side) {
-    return side == Side::Right ? v : Eigen::Vector3d(v.x(), -v.y(), v.z());
+  const auto mirrorHand = [](const Eigen::Vector3d& v, Hand side) {
+    return side == Hand::Right ? v : Eigen::Vector3d(v.x(), -v.y(), v.z());
   };
   const Eigen::Vector3d sole(
       (dims_.ankleToHeel.x() + dims_.ankleToBall.x() + dims_.ballToToeTip.x()) / 2, 0.0,
@@ -295,11 +36,11 @@ std::pair<Segment, SE3> HumanModel::contactInSegment(std::string_view name) cons
   if (name == "LeftFoot") return {S::LeftFoot, SE3(soleR, sole)};
   if (name == "RightFoot") return {S::RightFoot, SE3(soleR, sole)};
   if (name == "LeftHand")
-    return {S::LeftHand, SE3(palmFrame(Side::Left), mirrorHand(dims_.palm, Side::Left))};
-  if (name == "RightHand") return {S::RightHand, SE3(palmFrame(Side::Right), dims_.palm)};
+    return {S::LeftHand, SE3(palmFrame(Hand::Left), mirrorHand(dims_.palm, Hand::Left))};
+  if (name == "RightHand") return {S::RightHand, SE3(palmFrame(Hand::Right), dims_.palm)};
   if (name == "LeftGripper")
-    return {S::LeftHand, SE3(palmFrame(Side::Left), mirrorHand(dims_.grip, Side::Left))};
-  if (name == "RightGripper") return {S::RightHand, SE3(palmFrame(Side::Right), dims_.grip)};
+    return {S::LeftHand, SE3(palmFrame(Hand::Left), mirrorHand(dims_.grip, Hand::Left))};
+  if (name == "RightGripper") return {S::RightHand, SE3(palmFrame(Hand::Right), dims_.grip)};
   throw Error(
       fmt::format("no human contact frame '{}' (expected LeftFoot, RightFoot, LeftHand, "
                   "RightHand, LeftGripper or RightGripper)",
@@ -309,42 +50,6 @@ std::pair<Segment, SE3> HumanModel::contactInSegment(std::string_view name) cons
 SE3 HumanModel::contactFrame(const HumanFrame& frame, std::string_view robotSurface) const {
   const auto [segment, local] = contactInSegment(robotSurface);
   return frame.pose(segment) * local;
-}
-
-SE3 HumanModel::segmentForContact(std::string_view robotSurface, const SE3& contact) const {
-  return contact * contactInSegment(robotSurface).second.inverse();
-}
-
-Track& Track::key(double t, const Eigen::VectorXd& value) {
-  if (!keys_.empty() && !(t > keys_.back().first))
-    throw Error(
-        fmt::format("Track: key at t = {} s does not come after {} s", t, keys_.back().first));
-  if (!keys_.empty() && value.size() != keys_.back().second.size())
-    throw Error("Track: keys must have the same size");
-  keys_.emplace_back(t, value);
-  return *this;
-}
-
-Track& Track::hold(double t) {
-  if (keys_.empty()) throw Error("Track: hold() needs a first key");
-  if (t > keys_.back().first) key(t, Eigen::VectorXd(keys_.back().second));
-  return *this;
-}
-
-Eigen::VectorXd Track::at(double t) const {
-  if (keys_.empty()) throw Error("Track: no keys");
-  if (t <= keys_.front().first) return keys_.front().second;
-  if (t >= keys_.back().first) return keys_.back().second;
-  const auto it = std::upper_bound(keys_.begin(), keys_.end(), t,
-                                   [](double v, const auto& k) { return v < k.first; });
-  const auto& [t1, v1] = *it;
-  const auto& [t0, v0] = *(it - 1);
-  const double s = minimumJerk((t - t0) / (t1 - t0));
-  return v0 + s * (v1 - v0);
-}
-
-double Track::endTime() const {
-  return keys_.empty() ? 0.0 : keys_.back().first;
 }
 
 }  // namespace mrqp

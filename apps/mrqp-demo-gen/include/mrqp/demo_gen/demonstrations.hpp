@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// Built-in human demonstrations generated from the kinematic human (human_model.hpp):
+/// Built-in human demonstrations generated from the kinematic human (human_poser.hpp):
 /// procedural motions for tests (stand, wave, squat) and the three task demonstrations the
 /// project ships in demos/ (box_lift, door_open, bag_retrieval) with their contact events
-/// and scene descriptions. Everything is in the human's world frame: x forward, y left,
+/// and scene descriptions. mrqp-demo-gen writes them out, the synthetic mocap source
+/// streams them. Everything is in the human's world frame: x forward, y left,
 /// z up, metres, seconds; the human starts standing with the pelvis above the origin.
 
 #include <memory>
@@ -11,11 +12,12 @@
 #include <string_view>
 #include <vector>
 
+#include "mrqp/demo_gen/human_poser.hpp"
 #include "mrqp/mocap/contact_events.hpp"
 #include "mrqp/mocap/demo_scene.hpp"
-#include "mrqp/mocap/human_model.hpp"
+#include "mrqp/mocap/human_motion.hpp"
 
-namespace mrqp {
+namespace mrqp::demo_gen {
 
 /// A procedural demonstration: the human's pose as a function of time.
 class DemoScript {
@@ -32,10 +34,10 @@ class DemoScript {
   /// Its scene (the procedural motions: the ground only).
   virtual DemoScene scene() const;
   /// The kinematic human it animates.
-  const HumanModel& model() const { return model_; }
+  const HumanPoser& human() const { return human_; }
 
  protected:
-  HumanModel model_;
+  HumanPoser human_;
 };
 
 /// Names of the built-in demonstrations: stand, wave, squat, box_lift, door_open, bag_retrieval.
@@ -45,4 +47,4 @@ std::unique_ptr<DemoScript> makeDemoScript(std::string_view name);
 /// Samples `script` at `rate` Hz from 0 to its duration (inclusive).
 HumanMotion sampleDemo(const DemoScript& script, double rate);
 
-}  // namespace mrqp
+}  // namespace mrqp::demo_gen

@@ -1,13 +1,15 @@
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/demo_gen/demonstrations.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "mrqp/demo_gen/track.hpp"
 #include "mrqp/error.hpp"
 
-namespace mrqp {
+namespace mrqp::demo_gen {
 namespace {
 
 using V = Eigen::VectorXd;
@@ -122,7 +124,7 @@ class Script : public DemoScript {
     PostureGoal g = goal(t);
     HumanPose pose;
     try {
-      model_.solve(g, pose, out);
+      human_.solve(g, pose, out);
     } catch (const Error& e) {
       throw Error(fmt::format("demonstration {} at t = {:.3f} s: {}", name_, t, e.what()));
     }
@@ -136,20 +138,20 @@ class Script : public DemoScript {
   PostureGoal standing() const {
     PostureGoal g;
     g.pelvis = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, standingHeight()));
-    g.feet = {model_.standingFoot(Side::Left), model_.standingFoot(Side::Right)};
+    g.feet = {human_.standingFoot(Side::Left), human_.standingFoot(Side::Right)};
     g.comTarget = Eigen::Vector2d(kStandComX, 0.0);
     return g;
   }
   // Where a standing person's CoM projects: a few centimetres in front of the ankles.
   static constexpr double kStandComX = 0.04;
   // Knees slightly bent, so that balancing can move the pelvis without stretching the legs.
-  double standingHeight() const { return model_.dimensions().hipHeight - 0.01; }
+  double standingHeight() const { return human_.dimensions().hipHeight - 0.01; }
   double soleCentreX() const {
-    return model_.contactInSegment("LeftFoot").second.translation().x();
+    return human_.model().contactInSegment("LeftFoot").second.translation().x();
   }
   // The Hand segment pose for a contact frame of a hand ("LeftHand", "RightGripper", ...).
   SE3 wristFor(std::string_view link, const SE3& contactFrame) const {
-    return model_.segmentForContact(link, contactFrame);
+    return human_.segmentForContact(link, contactFrame);
   }
   // The pelvis pose [z, roll, pitch, yaw] of a track value.
   void setPelvis(PostureGoal& g, const V& zrpy) const {
@@ -245,7 +247,7 @@ class BoxLift final : public Script {
         .hold(kRetreat)
         .key(kFootDown, vec({0.91, 0.02, 0.05, 0, 0.10, 0}))
         .key(kSettle, vec({hip, 0, 0, 0, 0, 0}));
-    const double x = soleCentreX(), y = model_.dimensions().hipHalfWidth;
+    const double x = soleCentreX(), y = human_.dimensions().hipHalfWidth;
     com_.key(0, vec({kStandComX, 0}))
         .hold(2.0)
         .key(kPre, vec({x + 0.04, 0}))
@@ -254,7 +256,7 @@ class BoxLift final : public Script {
         .key(kShifted, vec({x, y}))
         .hold(kFootDown)
         .key(kSettle, vec({kStandComX, 0}));
-    const SE3 foot = model_.standingFoot(Side::Right);
+    const SE3 foot = human_.standingFoot(Side::Right);
     rightFoot_.key(0, vec6(foot))
         .hold(kShifted)
         .key(kFootBack, vec({-0.36, -0.11, 0.27, 0, 0.6, 0}))
@@ -576,8 +578,8 @@ DemoScene DemoScript::scene() const {
   s.demo = name();
   s.motion = name() + ".bvh";
   s.events = name() + ".events.yaml";
-  s.humanHeight = model_.dimensions().height;
-  s.humanMass = model_.dimensions().mass;
+  s.humanHeight = human_.dimensions().height;
+  s.humanMass = human_.dimensions().mass;
   s.entities.push_back(ground());
   return s;
 }
@@ -611,4 +613,4 @@ HumanMotion sampleDemo(const DemoScript& script, double rate) {
   return HumanMotion(script.name(), rate, std::move(frames));
 }
 
-}  // namespace mrqp
+}  // namespace mrqp::demo_gen
