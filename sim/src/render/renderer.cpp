@@ -545,73 +545,71 @@ struct Renderer::Impl {
     glDisable(GL_POLYGON_OFFSET_FILL);
   }
 
-  Image render(const Scene& scene, const Camera& camera) {
-    if (camera.width <= 0 || camera.height <= 0) {
-      throw Error(
-          fmt::format("renderer: image size {}x{} is not positive", camera.width, camera.height));
-    }
-    context.makeCurrent();
-    Frame frame;
-    std::deque<GlMesh> scratch;  // stable addresses for the draw items
-    collect(scene, frame, scratch);
-    makeTargets(camera.width, camera.height);
-
-    // Lights follow the camera: the key from its upper left and slightly in front of the
-    // scene, so the lit faces are the ones seen and shadows fall back and to the right.
-    const Eigen::Vector3d eye = camera.eye, target = camera.target;
-    Eigen::Vector3d back = eye - target;
+  // Where the lights are: they follow the camera, the key from its upper left and slightly
+  // in front of the scene, so the lit faces are the ones seen and shadows fall back and to
+  // the right; the fill from the right, low.
+  struct Lights {
+    Eigen::Vector3d key, fill;
+  };
+  static Lights lightsFor(const Camera& camera) {
+    Eigen::Vector3d back = camera.eye - camera.target;
     back.z() = 0;
     back = back.norm() > 1e-9 ? back.normalized() : Eigen::Vector3d::UnitX();
     const Eigen::Vector3d right = Eigen::Vector3d::UnitZ().cross(back);
-    const Eigen::Vector3d key =
-        (-0.37 * right + 0.52 * back + Eigen::Vector3d(0, 0, 0.77)).normalized();
-    const Eigen::Vector3d fill =
-        (0.8 * right + 0.45 * back + Eigen::Vector3d(0, 0, 0.2)).normalized();
+    return {(-0.37 * right + 0.52 * back + Eigen::Vector3d(0, 0, 0.77)).normalized(),
+            (0.8 * right + 0.45 * back + Eigen::Vector3d(0, 0, 0.2)).normalized()};
+  }
 
-    const bool shadows = options.shadows && !frame.casterBounds.isEmpty();
-    Eigen::Matrix4d light = Eigen::Matrix4d::Identity();
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glDisable(GL_BLEND);
-    glFrontFace(GL_CCW);
-    glCullFace(GL_BACK);
-    if (shadows) {
-      light = lightViewProjection(frame, key);
-      const ShaderProgram& depth = programs[kDepth];
-      glUseProgram(depth.get());
-      glBindFramebuffer(GL_FRAMEBUFFER, shadowFbo.get());
-      glViewport(0, 0, options.shadowMapSize, options.shadowMapSize);
-      glClear(GL_DEPTH_BUFFER_BIT);
-      setMatrix(depth.get(), "uViewProjection", light);
-      glEnable(GL_POLYGON_OFFSET_FILL);
-      glPolygonOffset(1.5f, 3.0f);
-      for (const auto* list : {&frame.opaque, &frame.transparent}) {
-        for (DrawItem item : *list) {
-          if (!item.castsShadow) continue;
-          // Thin open meshes must cast from both sides; closed primitives too, cheaply.
-          item.cull = false;
-          draw(depth, item);
-        }
+  // Shadow pass: the casters' depth seen from the key light into the shadow map. Returns the
+  // light's view-projection, which the lit programs sample the map with.
+  Eigen::Matrix4d drawShadowMap(const Frame& frame, const Eigen::Vector3d& key) {
+    const Eigen::Matrix4d light = lightViewProjection(frame, key);
+    const ShaderProgram& depth = programs[kDepth];
+    glUseProgram(depth.get());
+    glBindFramebuffer(GL_FRAMEBUFFER, shadowFbo.get());
+    glViewport(0, 0, options.shadowMapSize, options.shadowMapSize);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    setMatrix(depth.get(), "uViewProjection", light);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.5f, 3.0f);
+    for (const auto* list : {&frame.opaque, &frame.transparent}) {
+      for (DrawItem item : *list) {
+        if (!item.castsShadow) continue;
+        // Thin open meshes must cast from both sides; closed primitives too, cheaply.
+        item.cull = false;
+        draw(depth, item);
       }
-      glDisable(GL_POLYGON_OFFSET_FILL);
     }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    return light;
+  }
 
+  // The colour target, cleared to the background (stencil 0: no shadowed ground yet).
+  void beginColorPass(const Camera& camera, const Eigen::Vector4d& bg) {
     glBindFramebuffer(GL_FRAMEBUFFER, drawFbo.get());
     glViewport(0, 0, camera.width, camera.height);
-    const Eigen::Vector4d& bg = scene.background;
     glClearColor(static_cast<float>(bg[0]), static_cast<float>(bg[1]), static_cast<float>(bg[2]),
                  static_cast<float>(bg[3]));
     glClearStencil(0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  }
 
-    const double distance = (eye - target).norm();
+  // The camera's view-projection, its far plane beyond the faded ground and the scene.
+  static Eigen::Matrix4d viewProjectionOf(const Frame& frame, const Camera& camera) {
+    const double distance = (camera.eye - camera.target).norm();
     const double sceneSize = frame.bounds.isEmpty() ? 0.0 : frame.bounds.diagonal().norm();
     const double far = distance + kGroundFadeEnd + 2 * sceneSize + 10;
     const double near = std::clamp(distance * 0.01, 0.005, 0.05);
-    const Eigen::Matrix4d viewProjection =
-        perspective(camera.fovYDegrees, static_cast<double>(camera.width) / camera.height, near,
-                    far) *
-        lookAt(eye, target, camera.up);
+    return perspective(camera.fovYDegrees, static_cast<double>(camera.width) / camera.height, near,
+                       far) *
+           lookAt(camera.eye, camera.target, camera.up);
+  }
+
+  // The uniforms every colour program shares (all but the depth program), and the shadow
+  // map bound to unit 0 (or nothing, without shadows).
+  void setColorUniforms(const Frame& frame, const Camera& camera, const Lights& lights,
+                        const Eigen::Matrix4d& light, const Eigen::Vector4d& bg, bool shadows) {
+    const Eigen::Matrix4d viewProjection = viewProjectionOf(frame, camera);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, shadows ? shadowMap.get() : 0);
     for (std::size_t k = 0; k < kDepth; ++k) {
@@ -619,12 +617,12 @@ struct Renderer::Impl {
       glUseProgram(program);
       setMatrix(program, "uViewProjection", viewProjection);
       setMatrix(program, "uLightViewProjection", light);
-      setVector(program, "uEye", eye);
-      setVector(program, "uKeyDirection", key);
-      setVector(program, "uFillDirection", fill);
+      setVector(program, "uEye", camera.eye);
+      setVector(program, "uKeyDirection", lights.key);
+      setVector(program, "uFillDirection", lights.fill);
       setVector(program, "uBackground", bg);
-      glUniform2f(glGetUniformLocation(program, "uGroundCentre"), static_cast<float>(target.x()),
-                  static_cast<float>(target.y()));
+      glUniform2f(glGetUniformLocation(program, "uGroundCentre"),
+                  static_cast<float>(camera.target.x()), static_cast<float>(camera.target.y()));
       glUniform2f(glGetUniformLocation(program, "uGroundFade"),
                   static_cast<float>(kGroundFadeStart), static_cast<float>(kGroundFadeEnd));
       glUniform1f(glGetUniformLocation(program, "uGridSpacing"), static_cast<float>(kGridSpacing));
@@ -632,22 +630,21 @@ struct Renderer::Impl {
                   1.0f / static_cast<float>(options.shadowMapSize));
       glUniform1i(glGetUniformLocation(program, "uShadowMap"), 0);
     }
-    const ShaderProgram& lit = programs[shadows ? kLitShadowed : kLit];
-    glUseProgram(lit.get());
-    for (const auto& item : frame.opaque) draw(lit, item);
+  }
 
-    if (scene.grid) drawGround(frame, target, key, shadows);
-
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
+  // Overlays on the ground (support polygon, CoM marker), flat, pulled toward the camera so
+  // that they win over the ground they lie on. Blending is on.
+  void drawOverlays(const Frame& frame) {
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(-1.0f, -4.0f);
     glUseProgram(programs[kFlat].get());
     for (const auto& item : frame.overlays) draw(programs[kFlat], item);
     glDisable(GL_POLYGON_OFFSET_FILL);
+  }
 
-    // Back to front by centre distance; a stable sort keeps equal distances in scene order.
+  // Transparent items, back to front by centre distance; a stable sort keeps equal
+  // distances in scene order. Blending is on.
+  void drawTransparent(Frame& frame, const ShaderProgram& lit, const Eigen::Vector3d& eye) {
     std::stable_sort(frame.transparent.begin(), frame.transparent.end(),
                      [&](const DrawItem& a, const DrawItem& b) {
                        return (a.model.topRightCorner<3, 1>() - eye).squaredNorm() >
@@ -655,17 +652,21 @@ struct Renderer::Impl {
                      });
     glUseProgram(lit.get());
     for (const auto& item : frame.transparent) draw(lit, item);
+  }
 
-    // The CoM is usually inside the robot: show the hidden part faintly through it.
+  // The CoM is usually inside the robot: show the hidden part faintly through it. Blending
+  // is on.
+  static void drawHiddenCom(const Frame& frame, const ShaderProgram& lit) {
     glDepthFunc(GL_GREATER);
     for (DrawItem item : frame.comItems) {
       item.rgba[3] = 0.45;
       draw(lit, item);
     }
     glDepthFunc(GL_LESS);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
+  }
 
+  // The rendered pixels (resolved when multisampled), top row first.
+  Image readImage(const Camera& camera) {
     GLuint readFbo = drawFbo.get();
     if (options.samples > 1) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo.get());
@@ -692,6 +693,46 @@ struct Renderer::Impl {
               static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(camera.height - 1 - y)));
     }
     return image;
+  }
+
+  // One image: the shadow pass, then opaque items, the ground, and the blended passes.
+  Image render(const Scene& scene, const Camera& camera) {
+    if (camera.width <= 0 || camera.height <= 0) {
+      throw Error(
+          fmt::format("renderer: image size {}x{} is not positive", camera.width, camera.height));
+    }
+    context.makeCurrent();
+    Frame frame;
+    std::deque<GlMesh> scratch;  // stable addresses for the draw items
+    collect(scene, frame, scratch);
+    makeTargets(camera.width, camera.height);
+    const Lights lights = lightsFor(camera);
+
+    const bool shadows = options.shadows && !frame.casterBounds.isEmpty();
+    Eigen::Matrix4d light = Eigen::Matrix4d::Identity();
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_BLEND);
+    glFrontFace(GL_CCW);
+    glCullFace(GL_BACK);
+    if (shadows) light = drawShadowMap(frame, lights.key);
+
+    beginColorPass(camera, scene.background);
+    setColorUniforms(frame, camera, lights, light, scene.background, shadows);
+    const ShaderProgram& lit = programs[shadows ? kLitShadowed : kLit];
+    glUseProgram(lit.get());
+    for (const auto& item : frame.opaque) draw(lit, item);
+    if (scene.grid) drawGround(frame, camera.target, lights.key, shadows);
+
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    drawOverlays(frame);
+    drawTransparent(frame, lit, camera.eye);
+    drawHiddenCom(frame, lit);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    return readImage(camera);
   }
 };
 
