@@ -1,21 +1,18 @@
 #pragma once
 /// @file
-/// Built-in human demonstrations generated from the kinematic human (human_model.hpp):
-/// procedural motions for tests (stand, wave, squat) and the three task demonstrations the
-/// project ships in demos/ (box_lift, door_open, bag_retrieval) with their contact events
-/// and scene descriptions. Everything is in the human's world frame: x forward, y left,
-/// z up, metres, seconds; the human starts standing with the pelvis above the origin.
+/// The scene a demonstration assumes (a `<demo>.scene.yaml` file, keys in docs/mocap.md):
+/// the environment's and the objects' shapes, poses and contact surfaces, in the human's
+/// world frame (x forward, y left, z up, metres). Contact-event detectors and `mrqp
+/// detect-events` read it; the demonstration generators (mrqp-demo-gen) write it.
 
 #include <filesystem>
-#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "mrqp/config/config.hpp"
-#include "mrqp/mocap/contact_events.hpp"
-#include "mrqp/mocap/human_model.hpp"
+#include "mrqp/model/spatial.hpp"
 
 namespace mrqp {
 
@@ -68,33 +65,5 @@ DemoScene parseDemoScene(const ConfigNode& root);
 DemoScene loadDemoScene(const std::filesystem::path& file);
 /// YAML text of `scene`, after `headerComment` lines.
 std::string formatDemoScene(const DemoScene& scene, const std::string& headerComment);
-
-/// A procedural demonstration: the human's pose as a function of time.
-class DemoScript {
- public:
-  virtual ~DemoScript() = default;
-  /// Its name ("box_lift", ...).
-  virtual const std::string& name() const = 0;
-  /// Natural length (s); frameAt holds the last pose afterwards.
-  virtual double duration() const = 0;
-  /// The human at time t (clamped to [0, duration]); sets poses and valid, not time/index.
-  virtual void frameAt(double t, HumanFrame& out) const = 0;
-  /// Its contact events (the procedural motions: both feet on the ground, no events).
-  virtual ContactEventFile contactEvents() const;
-  /// Its scene (the procedural motions: the ground only).
-  virtual DemoScene scene() const;
-  /// The kinematic human it animates.
-  const HumanModel& model() const { return model_; }
-
- protected:
-  HumanModel model_;
-};
-
-/// Names of the built-in demonstrations: stand, wave, squat, box_lift, door_open, bag_retrieval.
-const std::vector<std::string>& demoNames();
-/// The demonstration named `name`; throws Error listing the names for an unknown one.
-std::unique_ptr<DemoScript> makeDemoScript(std::string_view name);
-/// Samples `script` at `rate` Hz from 0 to its duration (inclusive).
-HumanMotion sampleDemo(const DemoScript& script, double rate);
 
 }  // namespace mrqp

@@ -1,14 +1,15 @@
-#include "mrqp/mocap/demonstrations.hpp"
+#include "mrqp/demo_gen/demonstrations.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
+#include "mrqp/demo_gen/track.hpp"
 #include "mrqp/error.hpp"
 
-namespace mrqp {
+namespace mrqp::demo_gen {
 namespace {
 
 using V = Eigen::VectorXd;
@@ -123,7 +124,7 @@ class Script : public DemoScript {
     PostureGoal g = goal(t);
     HumanPose pose;
     try {
-      model_.solve(g, pose, out);
+      human_.solve(g, pose, out);
     } catch (const Error& e) {
       throw Error(fmt::format("demonstration {} at t = {:.3f} s: {}", name_, t, e.what()));
     }
@@ -137,20 +138,20 @@ class Script : public DemoScript {
   PostureGoal standing() const {
     PostureGoal g;
     g.pelvis = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, standingHeight()));
-    g.feet = {model_.standingFoot(Side::Left), model_.standingFoot(Side::Right)};
+    g.feet = {human_.standingFoot(Side::Left), human_.standingFoot(Side::Right)};
     g.comTarget = Eigen::Vector2d(kStandComX, 0.0);
     return g;
   }
   // Where a standing person's CoM projects: a few centimetres in front of the ankles.
   static constexpr double kStandComX = 0.04;
   // Knees slightly bent, so that balancing can move the pelvis without stretching the legs.
-  double standingHeight() const { return model_.dimensions().hipHeight - 0.01; }
+  double standingHeight() const { return human_.dimensions().hipHeight - 0.01; }
   double soleCentreX() const {
-    return model_.contactInSegment("LeftFoot").second.translation().x();
+    return human_.model().contactInSegment("LeftFoot").second.translation().x();
   }
   // The Hand segment pose for a contact frame of a hand ("LeftHand", "RightGripper", ...).
   SE3 wristFor(std::string_view link, const SE3& contactFrame) const {
-    return model_.segmentForContact(link, contactFrame);
+    return human_.segmentForContact(link, contactFrame);
   }
   // The pelvis pose [z, roll, pitch, yaw] of a track value.
   void setPelvis(PostureGoal& g, const V& zrpy) const {
@@ -246,7 +247,7 @@ class BoxLift final : public Script {
         .hold(kRetreat)
         .key(kFootDown, vec({0.91, 0.02, 0.05, 0, 0.10, 0}))
         .key(kSettle, vec({hip, 0, 0, 0, 0, 0}));
-    const double x = soleCentreX(), y = model_.dimensions().hipHalfWidth;
+    const double x = soleCentreX(), y = human_.dimensions().hipHalfWidth;
     com_.key(0, vec({kStandComX, 0}))
         .hold(2.0)
         .key(kPre, vec({x + 0.04, 0}))
@@ -255,7 +256,7 @@ class BoxLift final : public Script {
         .key(kShifted, vec({x, y}))
         .hold(kFootDown)
         .key(kSettle, vec({kStandComX, 0}));
-    const SE3 foot = model_.standingFoot(Side::Right);
+    const SE3 foot = human_.standingFoot(Side::Right);
     rightFoot_.key(0, vec6(foot))
         .hold(kShifted)
         .key(kFootBack, vec({-0.36, -0.11, 0.27, 0, 0.6, 0}))
@@ -577,8 +578,8 @@ DemoScene DemoScript::scene() const {
   s.demo = name();
   s.motion = name() + ".bvh";
   s.events = name() + ".events.yaml";
-  s.humanHeight = model_.dimensions().height;
-  s.humanMass = model_.dimensions().mass;
+  s.humanHeight = human_.dimensions().height;
+  s.humanMass = human_.dimensions().mass;
   s.entities.push_back(ground());
   return s;
 }
@@ -612,142 +613,4 @@ HumanMotion sampleDemo(const DemoScript& script, double rate) {
   return HumanMotion(script.name(), rate, std::move(frames));
 }
 
-// ---- scene files --------------------------------------------------------------------------
-
-const SceneSurface& SceneEntity::surface(std::string_view n) const {
-  for (const SceneSurface& s : surfaces)
-    if (s.name == n) return s;
-  std::string names;
-  for (const SceneSurface& s : surfaces) names += (names.empty() ? "" : ", ") + s.name;
-  throw Error(fmt::format("{} has no surface '{}' (surfaces: {})", name, n, names));
-}
-
-SE3 SceneEntity::surfaceInWorld(std::string_view n, const SE3& p, double angle) const {
-  const SE3 hinge(rpyToMatrix(Eigen::Vector3d(0, 0, angle)), Eigen::Vector3d::Zero());
-  return shape == "door" ? p * hinge * surface(n).pose : p * surface(n).pose;
-}
-
-const SceneEntity& DemoScene::entity(std::string_view n) const {
-  for (const SceneEntity& e : entities)
-    if (e.name == n) return e;
-  std::string names;
-  for (const SceneEntity& e : entities) names += (names.empty() ? "" : ", ") + e.name;
-  throw Error(fmt::format("scene {} has no entity '{}' (entities: {})", demo, n, names));
-}
-
-namespace {
-
-std::string num(double v) {
-  std::string s = fmt::format("{:.4f}", v);
-  while (s.back() == '0') s.pop_back();
-  if (s.back() == '.') s.pop_back();
-  return s == "-0" ? "0" : s;
-}
-std::string list(const Eigen::VectorXd& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
-  return s + "]";
-}
-std::string poseKeys(const SE3& p) {
-  return fmt::format("xyz: {}, rpy: {}", list(p.translation()), list(matrixToRpy(p.rotation())));
-}
-
-SE3 readPose(const ConfigNode& n) {
-  const Eigen::Vector3d xyz = n.get<Eigen::Vector3d>("xyz", Eigen::Vector3d::Zero());
-  const Eigen::Vector3d rpy = n.get<Eigen::Vector3d>("rpy", Eigen::Vector3d::Zero());
-  return SE3(rpyToMatrix(rpy), xyz);
-}
-
-SceneEntity readEntity(const std::string& name, const ConfigNode& n, bool object) {
-  SceneEntity e;
-  e.name = name;
-  e.isObject = object;
-  std::vector<std::string> keys{"shape", "size", "xyz", "rpy", "surfaces"};
-  if (object) keys.insert(keys.end(), {"mass", "final", "hinge"});
-  n.checkKeys(keys);
-  e.shape = n.getChoice("shape", {"plane", "box", "door"});
-  if (e.shape != "plane") e.size = n.get<Eigen::Vector3d>("size");
-  e.pose = readPose(n);
-  if (object) {
-    e.mass = n.getNonNegative("mass", 0.0);
-    if (n.has("final")) {
-      n["final"].checkKeys({"xyz", "rpy"});
-      e.finalPose = readPose(n["final"]);
-    }
-    if (n.has("hinge")) {
-      if (e.shape != "door") n["hinge"].fail("only a door has a hinge");
-      n["hinge"].checkKeys({"initial", "final"});
-      e.hingeInitial = n["hinge"].get<double>("initial", 0.0);
-      e.hingeFinal = n["hinge"].get<double>("final", 0.0);
-    }
-  }
-  const ConfigNode surfaces = n["surfaces"];
-  if (surfaces.isDefined() && !surfaces.isMap()) surfaces.fail("expected a map of surfaces");
-  if (surfaces.isMap())
-    for (const std::string& sn : surfaces.keys()) {
-      const ConfigNode s = surfaces[sn];
-      s.checkKeys({"xyz", "rpy", "size"});
-      e.surfaces.push_back({sn, readPose(s), s.get<Eigen::Vector2d>("size")});
-    }
-  return e;
-}
-
-}  // namespace
-
-DemoScene parseDemoScene(const ConfigNode& root) {
-  root.checkKeys({"demo", "motion", "events", "human", "environment", "objects"});
-  DemoScene s;
-  s.demo = root.get<std::string>("demo");
-  s.motion = root.get<std::string>("motion", "");
-  s.events = root.get<std::string>("events", "");
-  if (root.has("human")) {
-    root["human"].checkKeys({"height", "mass"});
-    s.humanHeight = root["human"].getPositive("height", 1.75);
-    s.humanMass = root["human"].getPositive("mass", 70.0);
-  }
-  for (const char* group : {"environment", "objects"}) {
-    const ConfigNode g = root[group];
-    if (!g.isDefined() || g.isNull()) continue;
-    if (!g.isMap()) g.fail("expected a map from names to entities");
-    for (const std::string& name : g.keys())
-      s.entities.push_back(readEntity(name, g[name], std::string_view(group) == "objects"));
-  }
-  return s;
-}
-
-DemoScene loadDemoScene(const std::filesystem::path& file) {
-  return parseDemoScene(ConfigNode::loadFile(file));
-}
-
-std::string formatDemoScene(const DemoScene& scene, const std::string& headerComment) {
-  std::string out;
-  std::istringstream lines(headerComment);
-  for (std::string line; std::getline(lines, line);)
-    out += line.empty() ? "#\n" : "# " + line + "\n";
-  out +=
-      fmt::format("demo: {}\nmotion: {}\nevents: {}\nhuman: {{height: {}, mass: {}}}\n", scene.demo,
-                  scene.motion, scene.events, num(scene.humanHeight), num(scene.humanMass));
-  for (bool objects : {false, true}) {
-    bool any = false;
-    for (const SceneEntity& e : scene.entities) {
-      if (e.isObject != objects) continue;
-      if (!any) out += objects ? "objects:\n" : "environment:\n";
-      any = true;
-      out += fmt::format("  {}:\n    shape: {}\n", e.name, e.shape);
-      if (e.shape != "plane") out += fmt::format("    size: {}\n", list(e.size));
-      out += fmt::format("    xyz: {}\n    rpy: {}\n", list(e.pose.translation()),
-                         list(matrixToRpy(e.pose.rotation())));
-      if (objects) out += fmt::format("    mass: {}\n", num(e.mass));
-      if (e.finalPose) out += fmt::format("    final: {{{}}}\n", poseKeys(*e.finalPose));
-      if (e.shape == "door")
-        out += fmt::format("    hinge: {{initial: {}, final: {}}}\n", num(e.hingeInitial),
-                           num(e.hingeFinal));
-      out += "    surfaces:\n";
-      for (const SceneSurface& s : e.surfaces)
-        out += fmt::format("      {}: {{{}, size: {}}}\n", s.name, poseKeys(s.pose), list(s.size));
-    }
-  }
-  return out;
-}
-
-}  // namespace mrqp
+}  // namespace mrqp::demo_gen
