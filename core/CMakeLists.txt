@@ -40,7 +40,10 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(mrqp_core SHARED ${MRQP_CORE_SOURCES})
 add_library(mrqp::core ALIAS mrqp_core)
-set_target_properties(mrqp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mrqp_core)
+# SONAME libmrqp_core.so.<major>.<minor>: the package promises SameMinorVersion compatibility
+# (mrqpConfigVersion.cmake), so 0.1.x releases are interchangeable and 0.2 is not.
+set_target_properties(mrqp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mrqp_core
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_compile_options(mrqp_core PUBLIC ${MRQP_ARCH_FLAGS})
 target_include_directories(mrqp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -13,7 +13,8 @@ file(GLOB sim_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp)
 add_library(mrqp_sim SHARED ${sim_sources})
 add_library(mrqp::sim ALIAS mrqp_sim)
-set_target_properties(mrqp_sim PROPERTIES EXPORT_NAME sim)
+set_target_properties(mrqp_sim PROPERTIES EXPORT_NAME sim VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # as libmrqp_core's
 target_include_directories(mrqp_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
