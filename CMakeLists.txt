@@ -30,8 +30,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE} -O3")
 # Instruction set. Eigen's kernels (the sparse solver's supernodes, the dense solver's
 # updates, the dynamics) run twice as wide with AVX2 and FMA: the default is x86-64-v3 when
 # the compiler builds for it and this machine runs it, else the compiler's baseline. Set
-# MRQP_ARCH to another -march value (native, x86-64, ...) or to an empty string. mrqp::core
-# passes it on to what links it: Eigen's fixed-size types are laid out by it.
+# MRQP_ARCH to another -march value (native, x86-64, ...) or to an empty string. It applies
+# to this build only: mrqp::core pins Eigen's layout with compile definitions instead
+# (core/CMakeLists.txt), so code that links it may be built for any -march.
 if(NOT DEFINED MRQP_ARCH)
   include(CheckCXXSourceRuns)
   set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)

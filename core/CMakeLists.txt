@@ -44,7 +44,11 @@ add_library(mrqp::core ALIAS mrqp_core)
 # (mrqpConfigVersion.cmake), so 0.1.x releases are interchangeable and 0.2 is not.
 set_target_properties(mrqp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mrqp_core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-target_compile_options(mrqp_core PUBLIC ${MRQP_ARCH_FLAGS})
+# Eigen lays out fixed-size types (alignas) and picks its heap allocator by the instruction
+# set unless these are fixed. Pinned to what x86-64-v3 implies, they make a consumer built for
+# any -march (baseline x86-64 included) agree with this library and its plugins, so -march is
+# not passed on (MRQP_ARCH stays this build's own choice). docs/plugins.md has the measurements.
+target_compile_definitions(mrqp_core PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=32)
 target_include_directories(mrqp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
