@@ -12,6 +12,7 @@ set(MRQP_CORE_SOURCES
   src/qp/assembler.cpp
   src/qp/qp_file.cpp
   src/plugin/plugin.cpp
+  src/plugin/build_facts.cpp
   src/plugin/registry.cpp
   ${MRQP_MOCAP_SOURCES}
   src/model/spatial.cpp
@@ -47,7 +48,8 @@ set_target_properties(mrqp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mrqp_cor
 # Eigen lays out fixed-size types (alignas) and picks its heap allocator by the instruction
 # set unless these are fixed. Pinned to what x86-64-v3 implies, they make a consumer built for
 # any -march (baseline x86-64 included) agree with this library and its plugins, so -march is
-# not passed on (MRQP_ARCH stays this build's own choice). docs/plugins.md has the measurements.
+# not passed on (MRQP_ARCH stays this build's own choice). The plugin loader checks them
+# (mrqp/plugin/build_facts.hpp). docs/plugins.md has the measurements.
 target_compile_definitions(mrqp_core PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=32)
 target_include_directories(mrqp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,10 +1,12 @@
 // The plugin registry: search path, loading errors (exact messages), type lookup from YAML.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "mrqp/error.hpp"
+#include "mrqp/plugin/build_facts.hpp"
 #include "mrqp/plugin/registry.hpp"
 
 namespace fs = std::filesystem;
@@ -57,6 +59,40 @@ TEST(Plugins, AbiMismatchNamesBothVersions) {
             "plugin library " + abs(lib) + ": plugin 'test_abi' was built for plugin ABI version " +
                 std::to_string(kPluginAbiVersion + 998) + ", but this mrqp uses ABI version " +
                 std::to_string(kPluginAbiVersion) + "; rebuild the plugin against this mrqp");
+}
+
+TEST(Plugins, DifferentEigenAlignmentIsRefusedNamingWhatDiffers) {
+  PluginRegistry r;
+  r.setSearchPath({kDir / "layout"});
+  const fs::path lib = kDir / "layout/libmrqp_plugin_test_layout.so";
+  EXPECT_EQ(errorOf([&] { r.loadAll(); }),
+            "plugin library " + abs(lib) +
+                ": plugin 'test_layout' was built with EIGEN_MAX_ALIGN_BYTES=16, "
+                "EIGEN_MAX_STATIC_ALIGN_BYTES=16, alignof(Eigen::Matrix4d)=16, mrqp_core with "
+                "32, 32, 32: Eigen objects, strings or configuration nodes would be laid out "
+                "differently on the two sides; rebuild it with mrqp's flags (link mrqp::core, "
+                "which defines EIGEN_MAX_ALIGN_BYTES=32 and EIGEN_MAX_STATIC_ALIGN_BYTES=32, and "
+                "do not redefine them)");
+  EXPECT_TRUE(r.types().empty());
+}
+
+TEST(Plugins, DifferentEigenHeapAllocatorIsRefused) {
+  PluginRegistry r;
+  EXPECT_THAT(errorOf([&] { r.load((kDir / "heap/libmrqp_plugin_test_heap.so").string()); }),
+              ::testing::HasSubstr("plugin 'test_heap' was built with "
+                                   "EIGEN_MALLOC_ALREADY_ALIGNED=1, mrqp_core with 0: "));
+}
+
+TEST(Plugins, CodeLinkingTheCoreHasTheCoresBuildFacts) {
+  // This test is built like any plugin: mrqp::core's compile definitions and nothing else.
+  const BuildFacts mine = MRQP_BUILD_FACTS, core = coreBuildFacts();
+  EXPECT_EQ(buildFactsMismatch(mine, core), "");
+  EXPECT_EQ(core.eigenMaxAlignBytes, 32);
+  EXPECT_EQ(core.eigenMaxStaticAlignBytes, 32);
+  EXPECT_EQ(core.alignofMatrix4d, 32);
+  BuildFacts other = core;
+  other.sizeofString = 8;
+  EXPECT_EQ(buildFactsMismatch(other, core), "sizeof(std::string)=8, mrqp_core with 32");
 }
 
 TEST(Plugins, DuplicateTypeNameNamesBothFiles) {

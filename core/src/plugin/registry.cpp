@@ -147,6 +147,18 @@ void PluginRegistry::loadFile(const fs::path& file) {
         "uses ABI version {}; rebuild the plugin against this mrqp",
         path, name, abi, kPluginAbiVersion));
   }
+  // Refused before any of its code runs on core objects: the mismatch would crash instead.
+  const BuildFacts core = coreBuildFacts();
+  if (const std::string bad = buildFactsMismatch(entry->build, core); !bad.empty()) {
+    const std::string name = entry->name ? entry->name : "?";
+    dlclose(handle);
+    throw PluginError(fmt::format(
+        "plugin library {}: plugin '{}' was built with {}: Eigen objects, strings or "
+        "configuration nodes would be laid out differently on the two sides; rebuild it with "
+        "mrqp's flags (link mrqp::core, which defines EIGEN_MAX_ALIGN_BYTES={} and "
+        "EIGEN_MAX_STATIC_ALIGN_BYTES={}, and do not redefine them)",
+        path, name, bad, core.eigenMaxAlignBytes, core.eigenMaxStaticAlignBytes));
+  }
   registeringLibrary_ = path;
   try {
     entry->registerTypes(*this);

@@ -3,7 +3,7 @@
 /// What a plugin library includes: the registrar it fills and the MRQP_PLUGIN entry macro.
 ///
 /// A plugin is a shared library exporting one C function, `mrqp_plugin_entry`, that returns
-/// its ABI version and a function registering named factories:
+/// its ABI version, its build facts (BuildFacts) and a function registering named factories:
 /// @code
 ///   MRQP_PLUGIN("my_tasks") {
 ///     registrar.addTask({"my_task", "What it does", {{"weight", "number", "1", "task weight"}}},
@@ -17,11 +17,13 @@
 #include <vector>
 
 #include "mrqp/config/config.hpp"
+#include "mrqp/plugin/build_facts.hpp"
 
 namespace mrqp {
 
 /// Bumped whenever an interface a plugin implements, or the registrar, changes layout.
-inline constexpr int kPluginAbiVersion = 1;
+/// 2: PluginEntry records the plugin's BuildFacts.
+inline constexpr int kPluginAbiVersion = 2;
 
 /// The kinds of plugin types the registry knows.
 enum class PluginKind { Solver, Task, Constraint, MocapSource, TelemetrySink, EventDetector };
@@ -93,11 +95,13 @@ class PluginRegistrar {
   virtual void addEventDetector(TypeInfo info, EventDetectorFactory factory);
 };
 
-/// What `mrqp_plugin_entry` returns.
+/// What `mrqp_plugin_entry` returns. New fields go last: the loader reads `abiVersion` (and
+/// `name`) of a plugin of any version to tell it about an ABI mismatch.
 struct PluginEntry {
   int abiVersion;                           ///< Must equal kPluginAbiVersion.
   const char* name;                         ///< Plugin (library) name, for messages.
   void (*registerTypes)(PluginRegistrar&);  ///< Registers the plugin's types.
+  BuildFacts build;  ///< The plugin's MRQP_BUILD_FACTS; must equal the core's.
 };
 
 }  // namespace mrqp
@@ -106,12 +110,12 @@ struct PluginEntry {
 #define MRQP_PLUGIN_ENTRY_SYMBOL "mrqp_plugin_entry"
 
 /// Defines the plugin's entry point; the body that follows registers types on `registrar`.
-#define MRQP_PLUGIN(PLUGIN_NAME)                                                   \
-  static void mrqpRegisterPluginTypes(::mrqp::PluginRegistrar& registrar);         \
-  extern "C" __attribute__((visibility("default"))) const ::mrqp::PluginEntry*     \
-  mrqp_plugin_entry() {                                                            \
-    static const ::mrqp::PluginEntry entry{::mrqp::kPluginAbiVersion, PLUGIN_NAME, \
-                                           &mrqpRegisterPluginTypes};              \
-    return &entry;                                                                 \
-  }                                                                                \
+#define MRQP_PLUGIN(PLUGIN_NAME)                                                        \
+  static void mrqpRegisterPluginTypes(::mrqp::PluginRegistrar& registrar);              \
+  extern "C" __attribute__((visibility("default"))) const ::mrqp::PluginEntry*          \
+  mrqp_plugin_entry() {                                                                 \
+    static const ::mrqp::PluginEntry entry{::mrqp::kPluginAbiVersion, PLUGIN_NAME,      \
+                                           &mrqpRegisterPluginTypes, MRQP_BUILD_FACTS}; \
+    return &entry;                                                                      \
+  }                                                                                     \
   static void mrqpRegisterPluginTypes([[maybe_unused]] ::mrqp::PluginRegistrar& registrar)
