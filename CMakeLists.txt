@@ -116,14 +116,16 @@ if(MRQP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# --- installed CMake package: find_package(mrqp) gives mrqp::core and mrqp_add_plugin() ---
+# --- installed CMake package: find_package(mrqp) gives mrqp::core, mrqp::sim, mrqp::lcmtypes,
+# mrqp::lcm and mrqp_add_plugin() ---
 include(CMakePackageConfigHelpers)
 install(EXPORT mrqpTargets NAMESPACE mrqp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+set(MRQP_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/mrqp)
 configure_package_config_file(cmake/mrqpConfig.cmake.in
   ${PROJECT_BINARY_DIR}/mrqpConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp
-  PATH_VARS MRQP_PLUGIN_SUBDIR)
+  PATH_VARS MRQP_PLUGIN_SUBDIR MRQP_DATA_SUBDIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mrqpConfig.cmake ${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
-  cmake/MrqpPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+  cmake/MrqpPlugin.cmake cmake/MrqpFindLcm.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mrqp/models)

@@ -1,11 +1,13 @@
 # LCM message types (package mrqp_lcm, docs/lcm.md) and the code that speaks them.
 #   mrqp_lcmtypes        INTERFACE: the C++ headers lcm-gen writes into the build tree, and -llcm
+#                        (installed: include/mrqp_lcm/*.hpp; exported as mrqp::lcmtypes)
 #   mrqp_lcmtypes_java   ${PROJECT_BINARY_DIR}/share/java/mrqp_lcmtypes.jar, for lcm-spy and Java tools
 #   mrqp_lcm             STATIC: telemetry encoding, the sinks, the mocap source and log reading,
 #                        shared by the plugins, the mrqp command, tests and benchmarks
+#                        (installed, position independent; exported as mrqp::lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
-find_library(LCM_LIBRARY lcm REQUIRED)
-find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
+include(MrqpFindLcm)
+mrqp_find_lcm(REQUIRED)
 find_program(JAVAC javac REQUIRED)
 find_program(JAR jar REQUIRED)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java REQUIRED)
@@ -37,10 +39,18 @@ add_custom_command(
 add_custom_target(mrqp_lcmtypes_cpp DEPENDS ${cpp_headers})
 
 add_library(mrqp_lcmtypes INTERFACE)
-# SYSTEM: the generated headers are not warning-clean under -Wall -Wextra -Wpedantic.
-target_include_directories(mrqp_lcmtypes SYSTEM INTERFACE ${cpp_dir} ${LCM_INCLUDE_DIR})
-target_link_libraries(mrqp_lcmtypes INTERFACE ${LCM_LIBRARY})
+add_library(mrqp::lcmtypes ALIAS mrqp_lcmtypes)
+set_target_properties(mrqp_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
+# SYSTEM: the generated headers are not warning-clean under -Wall -Wextra -Wpedantic (an
+# imported target's headers are system headers for its users anyway).
+target_include_directories(mrqp_lcmtypes SYSTEM INTERFACE $<BUILD_INTERFACE:${cpp_dir}>
+                                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(mrqp_lcmtypes INTERFACE mrqp::liblcm)
 add_dependencies(mrqp_lcmtypes mrqp_lcmtypes_cpp)
+install(TARGETS mrqp_lcmtypes EXPORT mrqpTargets)
+install(FILES ${cpp_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mrqp_lcm)
+# The definitions, for other languages' lcm-gen (Python, C) and as the reference of the fields.
+install(FILES ${MRQP_LCM_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/mrqp/lcmtypes)
 
 add_custom_command(
   OUTPUT ${MRQP_LCMTYPES_JAR}
@@ -57,5 +67,13 @@ install(FILES ${MRQP_LCMTYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 
 file(GLOB mrqp_lcm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mrqp_lcm STATIC ${mrqp_lcm_sources})
-target_include_directories(mrqp_lcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mrqp_lcm PUBLIC mrqp_core mrqp_lcmtypes Threads::Threads PRIVATE mrqp_warnings)
+add_library(mrqp::lcm ALIAS mrqp_lcm)
+# Position independent: it is linked into plugins (shared modules), in the tree and out of it.
+set_target_properties(mrqp_lcm PROPERTIES EXPORT_NAME lcm POSITION_INDEPENDENT_CODE ON)
+target_include_directories(mrqp_lcm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# mrqp_warnings only while building it: a static library's private links are exported too.
+target_link_libraries(mrqp_lcm PUBLIC mrqp_core mrqp_lcmtypes Threads::Threads
+                               PRIVATE $<BUILD_INTERFACE:mrqp_warnings>)
+install(TARGETS mrqp_lcm EXPORT mrqpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
