@@ -64,6 +64,15 @@ add_custom_command(
   VERBATIM)
 add_custom_target(mrqp_lcmtypes_java ALL DEPENDS ${MRQP_LCMTYPES_JAR})
 install(FILES ${MRQP_LCMTYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
+# scripts/lcm-spy as <prefix>/bin/mrqp-lcm-spy: it takes the jar from <bin>/../share/java; with
+# other install folders, the installed copy is told where the jar is instead.
+file(RELATIVE_PATH spy_jar_dir ${CMAKE_INSTALL_FULL_BINDIR}/.. ${CMAKE_INSTALL_FULL_DATADIR}/java)
+file(READ ${PROJECT_SOURCE_DIR}/scripts/lcm-spy spy_script)
+string(REPLACE [["$root/share/java/mrqp_lcmtypes.jar"]] "\"\$root/${spy_jar_dir}/mrqp_lcmtypes.jar\""
+       spy_script "${spy_script}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mrqp-lcm-spy "${spy_script}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/lcm-spy)
+install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/mrqp-lcm-spy DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 file(GLOB mrqp_lcm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mrqp_lcm STATIC ${mrqp_lcm_sources})
