@@ -128,4 +128,6 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mrqpConfig.cmake ${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
   cmake/MrqpPlugin.cmake cmake/MrqpFindLcm.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
-install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mrqp/models)
+# The data `mrqp run NAME` finds (core/src/config/search_path.cpp), in the source tree's
+# relative layout: configs refer to ../models/... and ../demos/....
+install(DIRECTORY configs demos models DESTINATION ${CMAKE_INSTALL_DATADIR}/mrqp)

@@ -5,6 +5,7 @@ file(GLOB MRQP_MOCAP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/m
 set(MRQP_CORE_SOURCES
   src/error.cpp
   src/config/config.cpp
+  src/config/search_path.cpp
   src/qp/qp_problem.cpp
   src/qp/variable_layout.cpp
   src/qp/task.cpp
@@ -62,9 +63,14 @@ target_include_directories(mrqp_core PRIVATE ${TINYXML_INCLUDE_DIR})
 target_compile_definitions(mrqp_core PRIVATE
   MRQP_PLUGIN_SUBDIR="mrqp/plugins"
   MRQP_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${MRQP_PLUGIN_SUBDIR}"
-  MRQP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
-  MRQP_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/mrqp/models"
   TIXML_USE_STL)
+# Scenario and model search (src/config/search_path.cpp): the installed share/mrqp relative
+# to the installed library, and the source tree for this build tree's library only.
+file(RELATIVE_PATH mrqp_data_from_lib ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/mrqp)
+set_property(SOURCE src/config/search_path.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  MRQP_DATA_DIR_FROM_LIBRARY="${mrqp_data_from_lib}"
+  MRQP_BUILD_LIBRARY_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
+  MRQP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 install(TARGETS mrqp_core EXPORT mrqpTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

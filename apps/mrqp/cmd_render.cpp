@@ -39,7 +39,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd =
       app.add_subcommand("render", "Render one frame of a scenario at simulated time T (PNG)");
-  cmd->add_option("config", o->config, "Scenario YAML")->required()->check(CLI::ExistingFile);
+  cmd->add_option("config", o->config, "Scenario YAML")->required()->transform(scenarioArgument());
   cmd->add_option("--time", o->time, "Simulated time (s)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", o->set, "Override a config key (repeatable)");
   cmd->add_option("--out", o->out, "Output folder");

@@ -62,7 +62,7 @@ void addRunCommand(CLI::App& app, Action& action) {
       "run", "Run a scenario (configs/*.yaml) in closed loop with a physics simulator");
   cmd->add_option("config", o->config, "Scenario YAML (e.g. configs/stand.yaml)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->transform(scenarioArgument());
   cmd->add_option(
       "--set", o->set,
       "Override a config key, e.g. --set sim.backend=ode --set objects.box.mass=8 (repeatable)");

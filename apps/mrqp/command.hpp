@@ -7,6 +7,9 @@
 #include <functional>
 #include <vector>
 
+#include "mrqp/config/search_path.hpp"
+#include "mrqp/error.hpp"
+
 namespace mrqp::app {
 
 /// What a parsed subcommand runs; returns the process exit status.
@@ -29,6 +32,22 @@ struct CommandEntry {
 };
 /// Every registered subcommand.
 std::vector<CommandEntry>& commandRegistry();
+
+/// For a scenario argument (`->transform(scenarioArgument())`): replaces a name such as
+/// `box_lift` by the file findScenarioFile() finds; a path to an existing file is kept. Not
+/// found is a command-line error (exit 2) that lists the folders searched.
+inline CLI::Validator scenarioArgument() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        try {
+          value = findScenarioFile(value).string();
+          return "";
+        } catch (const Error& e) {
+          return e.what();
+        }
+      },
+      "NAME|FILE");
+}
 
 /// Registers a subcommand at static-initialization time.
 struct CommandRegistration {

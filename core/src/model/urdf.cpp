@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "mrqp/config/config.hpp"
+#include "mrqp/config/search_path.hpp"
 #include "mrqp/error.hpp"
 
 namespace fs = std::filesystem;
@@ -443,15 +444,10 @@ Model loadRobotModule(const fs::path& file, RobotModule* moduleOut,
 }
 
 fs::path defaultModelDirectory() {
-  if (const char* env = std::getenv("MRQP_MODEL_DIR")) return env;
-#ifdef MRQP_SOURCE_MODEL_DIR
-  if (fs::exists(MRQP_SOURCE_MODEL_DIR)) return MRQP_SOURCE_MODEL_DIR;
-#endif
-#ifdef MRQP_INSTALL_MODEL_DIR
-  return MRQP_INSTALL_MODEL_DIR;
-#else
+  std::error_code ec;
+  for (const fs::path& dir : modelSearchPath())
+    if (fs::is_directory(dir, ec)) return dir;
   return "models";
-#endif
 }
 
 }  // namespace mrqp

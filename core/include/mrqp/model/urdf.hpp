@@ -51,8 +51,9 @@ struct RobotModule {
 Model loadRobotModule(const std::filesystem::path& file, RobotModule* moduleOut = nullptr,
                       const std::vector<std::filesystem::path>& packagePaths = {});
 
-/// The folder holding the project's models: $MRQP_MODEL_DIR, else the source tree's or the
-/// installed `share/mrqp/models`.
+/// The folder holding the project's models: the first existing folder of modelSearchPath()
+/// (MRQP_MODEL_PATH, the installed `share/mrqp/models`, the source tree's for a build tree;
+/// mrqp/config/search_path.hpp), else `models`.
 std::filesystem::path defaultModelDirectory();
 
 }  // namespace mrqp

@@ -1,0 +1,1 @@
+mrqp_add_test(test_search_path test_search_path.cpp)
