@@ -1,9 +1,11 @@
-# An out-of-tree project using an installed mrqp: one plugin and one program.
+# An out-of-tree project using an installed mrqp: one plugin, a program loading it, and, when
+# mrqp has LCM, two programs decoding mrqp's messages. The test builds it for baseline x86-64
+# (CMAKE_CXX_FLAGS=-march=x86-64), whatever -march the installed mrqp was built for.
 cmake_minimum_required(VERSION 3.25)
 project(mrqp_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
-find_package(mrqp 0.1 REQUIRED)
 # The README's two lines: the plugin, installed into the installed mrqp's plugin folder.
+find_package(mrqp 0.1 REQUIRED)
 mrqp_add_plugin(consumer_hello SOURCES hello_plugin.cpp)
 set_target_properties(mrqp_plugin_consumer_hello PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 get_filename_component(mrqp_prefix "${mrqp_DIR}/../../.." ABSOLUTE)
@@ -12,6 +14,20 @@ if(NOT at EQUAL 0)
   message(FATAL_ERROR "MRQP_PLUGIN_INSTALL_DIR '${MRQP_PLUGIN_INSTALL_DIR}' is not under the "
                       "prefix of the mrqp found (${mrqp_prefix})")
 endif()
+# A plugin left out of the install: NO_INSTALL.
+mrqp_add_plugin(consumer_uninstalled SOURCES hello_plugin.cpp NO_INSTALL)
+target_compile_definitions(mrqp_plugin_consumer_uninstalled PRIVATE HELLO_NAME="consumer_uninstalled")
+set_target_properties(mrqp_plugin_consumer_uninstalled PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/uninstalled)
+
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE mrqp::core)
-set_target_properties(consumer PROPERTIES BUILD_RPATH "${mrqp_DIR}/../..")
+
+if(MRQP_HAVE_LCM)
+  # Decoding mrqp's messages needs only the generated headers and liblcm.
+  add_executable(consumer_lcm_messages lcm_messages.cpp)
+  target_link_libraries(consumer_lcm_messages PRIVATE mrqp::lcmtypes)
+  # mrqp's own log reader, from the static mrqp_lcm library.
+  add_executable(consumer_lcm_log lcm_log.cpp)
+  target_link_libraries(consumer_lcm_log PRIVATE mrqp::lcm)
+endif()

@@ -15,7 +15,11 @@ class HelloSolver final : public mrqp::QpSolver {
 };
 }  // namespace
 
-MRQP_PLUGIN("consumer_hello") {
+#ifndef HELLO_NAME
+#define HELLO_NAME "consumer_hello"
+#endif
+
+MRQP_PLUGIN(HELLO_NAME) {
   registrar.addSolver({"hello", "Out-of-tree test solver", {}},
                       [](const mrqp::ConfigNode&) { return std::make_unique<HelloSolver>(); });
 }
