@@ -30,8 +30,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE} -O3")
 # Instruction set. Eigen's kernels (the sparse solver's supernodes, the dense solver's
 # updates, the dynamics) run twice as wide with AVX2 and FMA: the default is x86-64-v3 when
 # the compiler builds for it and this machine runs it, else the compiler's baseline. Set
-# MRQP_ARCH to another -march value (native, x86-64, ...) or to an empty string. mrqp::core
-# passes it on to what links it: Eigen's fixed-size types are laid out by it.
+# MRQP_ARCH to another -march value (native, x86-64, ...) or to an empty string. It applies
+# to this build only: mrqp::core pins Eigen's layout with compile definitions instead
+# (core/CMakeLists.txt), so code that links it may be built for any -march.
 if(NOT DEFINED MRQP_ARCH)
   include(CheckCXXSourceRuns)
   set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
@@ -115,14 +116,18 @@ if(MRQP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# --- installed CMake package: find_package(mrqp) gives mrqp::core and mrqp_add_plugin() ---
+# --- installed CMake package: find_package(mrqp) gives mrqp::core, mrqp::sim, mrqp::lcmtypes,
+# mrqp::lcm and mrqp_add_plugin() ---
 include(CMakePackageConfigHelpers)
 install(EXPORT mrqpTargets NAMESPACE mrqp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+set(MRQP_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/mrqp)
 configure_package_config_file(cmake/mrqpConfig.cmake.in
   ${PROJECT_BINARY_DIR}/mrqpConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp
-  PATH_VARS MRQP_PLUGIN_SUBDIR)
+  PATH_VARS MRQP_PLUGIN_SUBDIR MRQP_DATA_SUBDIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mrqpConfig.cmake ${PROJECT_BINARY_DIR}/mrqpConfigVersion.cmake
-  cmake/MrqpPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
-install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mrqp/models)
+  cmake/MrqpPlugin.cmake cmake/MrqpFindLcm.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mrqp)
+# The data `mrqp run NAME` finds (core/src/config/search_path.cpp), in the source tree's
+# relative layout: configs refer to ../models/... and ../demos/....
+install(DIRECTORY configs demos models DESTINATION ${CMAKE_INSTALL_DATADIR}/mrqp)

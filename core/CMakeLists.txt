@@ -7,6 +7,7 @@ set(MRQP_CORE_SOURCES
   src/error.cpp
   src/config/config.cpp
   src/config/schema.cpp
+  src/config/search_path.cpp
   src/qp/qp_problem.cpp
   src/qp/variable_layout.cpp
   src/qp/task.cpp
@@ -14,6 +15,7 @@ set(MRQP_CORE_SOURCES
   src/qp/assembler.cpp
   src/qp/qp_file.cpp
   src/plugin/plugin.cpp
+  src/plugin/build_facts.cpp
   src/plugin/registry.cpp
   ${MRQP_MOCAP_SOURCES}
   src/model/spatial.cpp
@@ -54,8 +56,16 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(mrqp_core SHARED ${MRQP_CORE_SOURCES})
 add_library(mrqp::core ALIAS mrqp_core)
-set_target_properties(mrqp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mrqp_core)
-target_compile_options(mrqp_core PUBLIC ${MRQP_ARCH_FLAGS})
+# SONAME libmrqp_core.so.<major>.<minor>: the package promises SameMinorVersion compatibility
+# (mrqpConfigVersion.cmake), so 0.1.x releases are interchangeable and 0.2 is not.
+set_target_properties(mrqp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mrqp_core
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+# Eigen lays out fixed-size types (alignas) and picks its heap allocator by the instruction
+# set unless these are fixed. Pinned to what x86-64-v3 implies, they make a consumer built for
+# any -march (baseline x86-64 included) agree with this library and its plugins, so -march is
+# not passed on (MRQP_ARCH stays this build's own choice). The plugin loader checks them
+# (mrqp/plugin/build_facts.hpp). docs/plugins.md has the measurements.
+target_compile_definitions(mrqp_core PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=32)
 target_include_directories(mrqp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -67,9 +77,14 @@ target_include_directories(mrqp_core PRIVATE ${TINYXML_INCLUDE_DIR})
 target_compile_definitions(mrqp_core PRIVATE
   MRQP_PLUGIN_SUBDIR="mrqp/plugins"
   MRQP_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${MRQP_PLUGIN_SUBDIR}"
-  MRQP_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
-  MRQP_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/mrqp/models"
   TIXML_USE_STL)
+# Scenario and model search (src/config/search_path.cpp): the installed share/mrqp relative
+# to the installed library, and the source tree for this build tree's library only.
+file(RELATIVE_PATH mrqp_data_from_lib ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/mrqp)
+set_property(SOURCE src/config/search_path.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  MRQP_DATA_DIR_FROM_LIBRARY="${mrqp_data_from_lib}"
+  MRQP_BUILD_LIBRARY_DIR="${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
+  MRQP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 install(TARGETS mrqp_core EXPORT mrqpTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
