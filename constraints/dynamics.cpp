@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "mrqp/control/context.hpp"
+#include "mrqp/control/equation_of_motion_rows.hpp"
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/qp/constraint.hpp"
 
@@ -25,25 +26,17 @@ class DynamicsConstraint final : public Constraint {
     for (const VariableBlock& b : layout.blocks()) {
       if (b.kind != VariableBlock::Kind::Acceleration) continue;
       const Entity& e = world_.entity(b.owner);
-      Part part;
-      part.entity = b.owner;
+      std::vector<int> rows;
       for (int k = 0; k < e.nv(); ++k)
-        if (!e.isActuated(k)) part.rows.push_back(k);
-      if (part.rows.empty()) continue;
+        if (!e.isActuated(k)) rows.push_back(k);
+      if (rows.empty()) continue;
       ConstraintRows set;
-      set.reset(ConstraintRows::Type::Equality, static_cast<int>(part.rows.size()));
-      set.addBlock(layout, layout.accelerationBlock(b.owner).value());
-      for (const VariableBlock& f : layout.blocks()) {
-        if (f.kind != VariableBlock::Kind::ContactForce) continue;
-        const Contact& c = world_.contact(f.owner);
-        if (c.entityA != b.owner && c.entityB != b.owner) continue;
-        set.addBlock(layout, layout.forceBlock(f.owner).value());
-        part.contacts.push_back({f.owner, c.entityA == b.owner});
-      }
-      for (std::size_t r = 0; r < part.rows.size(); ++r)
-        set.rowNames()[r] =
-            fmt::format("{}[{}] {}", name(), e.name(), e.model().dofName(part.rows[r]));
-      part.passive.setZero(e.nv());
+      Part part{EquationOfMotionRows(world_, layout, b.owner, std::move(rows),
+                                     ConstraintRows::Type::Equality, set),
+                Eigen::VectorXd::Zero(e.nv())};
+      const std::vector<int>& dofs = part.rows.dofs();
+      for (std::size_t r = 0; r < dofs.size(); ++r)
+        set.rowNames()[r] = fmt::format("{}[{}] {}", name(), e.name(), e.model().dofName(dofs[r]));
       sets_.push_back(std::move(set));
       parts_.push_back(std::move(part));
     }
@@ -53,38 +46,21 @@ class DynamicsConstraint final : public Constraint {
     for (std::size_t s = 0; s < sets_.size(); ++s) {
       Part& part = parts_[s];
       ConstraintRows& set = sets_[s];
-      const Entity& e = world_.entity(part.entity);
-      const Eigen::MatrixXd& M = e.data().massMatrix();
+      part.rows.fillCoefficients(world_, set);
+      // τ is known on these rows (zero, or the passive springs and dampers): an equality.
+      const Entity& e = world_.entity(part.rows.entity());
       const Eigen::VectorXd& N = e.data().nonLinearEffects();
       e.passiveTorques(part.passive);
-      Eigen::MatrixXd& C = set.coefficients(0);
-      for (std::size_t r = 0; r < part.rows.size(); ++r) {
-        const int k = part.rows[r];
-        C.row(static_cast<Eigen::Index>(r)) = M.row(k);
-        set.lower()[static_cast<Eigen::Index>(r)] = part.passive[k] - N[k];
-      }
-      for (std::size_t i = 0; i < part.contacts.size(); ++i) {
-        const ContactKinematics& k = world_.contactKinematics(part.contacts[i].contact);
-        const Eigen::MatrixXd& JtG = part.contacts[i].isA ? k.JAtG : k.JBtG;
-        // A receives +Gλ, B the opposite (Newton's third law): moved to the left-hand side.
-        const double sign = part.contacts[i].isA ? -1.0 : 1.0;
-        Eigen::MatrixXd& Cf = set.coefficients(static_cast<int>(i) + 1);
-        for (std::size_t r = 0; r < part.rows.size(); ++r)
-          Cf.row(static_cast<Eigen::Index>(r)) = sign * JtG.row(part.rows[r]);
-      }
+      const std::vector<int>& dofs = part.rows.dofs();
+      for (std::size_t r = 0; r < dofs.size(); ++r)
+        set.lower()[static_cast<Eigen::Index>(r)] = part.passive[dofs[r]] - N[dofs[r]];
     }
   }
 
  private:
-  struct ContactRef {
-    int contact;
-    bool isA;
-  };
   struct Part {
-    int entity = -1;
-    std::vector<int> rows;
-    std::vector<ContactRef> contacts;
-    Eigen::VectorXd passive;
+    EquationOfMotionRows rows;
+    Eigen::VectorXd passive;  // preallocated: update() must not allocate
   };
   const World& world_;
   std::vector<Part> parts_;

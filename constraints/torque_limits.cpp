@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "mrqp/control/context.hpp"
+#include "mrqp/control/equation_of_motion_rows.hpp"
 #include "mrqp/plugin/plugin.hpp"
 #include "mrqp/qp/constraint.hpp"
 
@@ -34,26 +35,18 @@ class TorqueLimitsConstraint final : public Constraint {
       if (b.kind != VariableBlock::Kind::Acceleration) continue;
       const Entity& e = world_.entity(b.owner);
       if (e.actuatedDofs().empty()) continue;
-      Part part;
-      part.entity = b.owner;
-      part.rows = e.actuatedDofs();
       ConstraintRows set;
-      set.reset(ConstraintRows::Type::Inequality, static_cast<int>(part.rows.size()));
-      set.addBlock(layout, *layout.accelerationBlock(b.owner));
-      for (const VariableBlock& f : layout.blocks()) {
-        if (f.kind != VariableBlock::Kind::ContactForce) continue;
-        const Contact& c = world_.contact(f.owner);
-        if (c.entityA != b.owner && c.entityB != b.owner) continue;
-        set.addBlock(layout, *layout.forceBlock(f.owner));
-        part.contacts.push_back({f.owner, c.entityA == b.owner});
-      }
-      part.limit.resize(static_cast<Eigen::Index>(part.rows.size()));
-      for (std::size_t r = 0; r < part.rows.size(); ++r) {
-        const std::string& joint = e.model().dofName(part.rows[r]);
+      Part part{EquationOfMotionRows(world_, layout, b.owner, e.actuatedDofs(),
+                                     ConstraintRows::Type::Inequality, set),
+                Eigen::VectorXd()};
+      const std::vector<int>& dofs = part.rows.dofs();
+      part.limit.resize(static_cast<Eigen::Index>(dofs.size()));
+      for (std::size_t r = 0; r < dofs.size(); ++r) {
+        const std::string& joint = e.model().dofName(dofs[r]);
         set.rowNames()[r] = fmt::format("{}[{}/{}]", name(), e.name(), joint);
         auto it = overrides_.find(joint);
         part.limit[static_cast<Eigen::Index>(r)] =
-            it != overrides_.end() ? it->second : scale_ * e.model().effortLimit()[part.rows[r]];
+            it != overrides_.end() ? it->second : scale_ * e.model().effortLimit()[dofs[r]];
       }
       sets_.push_back(std::move(set));
       parts_.push_back(std::move(part));
@@ -61,7 +54,8 @@ class TorqueLimitsConstraint final : public Constraint {
     for (const auto& [joint, v] : overrides_) {
       bool found = false;
       for (const Part& p : parts_)
-        for (int k : p.rows) found = found || world_.entity(p.entity).model().dofName(k) == joint;
+        for (int k : p.rows.dofs())
+          found = found || world_.entity(p.rows.entity()).model().dofName(k) == joint;
       if (!found)
         throw Error(
             fmt::format("constraint '{}': limits names joint '{}', which no actuated entity has",
@@ -73,38 +67,21 @@ class TorqueLimitsConstraint final : public Constraint {
     for (std::size_t s = 0; s < sets_.size(); ++s) {
       const Part& part = parts_[s];
       ConstraintRows& set = sets_[s];
-      const Entity& e = world_.entity(part.entity);
-      const Eigen::MatrixXd& M = e.data().massMatrix();
-      const Eigen::VectorXd& N = e.data().nonLinearEffects();
-      Eigen::MatrixXd& C = set.coefficients(0);
-      for (std::size_t r = 0; r < part.rows.size(); ++r) {
+      part.rows.fillCoefficients(world_, set);
+      const Eigen::VectorXd& N = world_.entity(part.rows.entity()).data().nonLinearEffects();
+      const std::vector<int>& dofs = part.rows.dofs();
+      for (std::size_t r = 0; r < dofs.size(); ++r) {
         const auto ri = static_cast<Eigen::Index>(r);
-        const int k = part.rows[r];
-        C.row(ri) = M.row(k);
-        set.lower()[ri] = -part.limit[ri] - N[k];
-        set.upper()[ri] = part.limit[ri] - N[k];
-      }
-      for (std::size_t i = 0; i < part.contacts.size(); ++i) {
-        const ContactKinematics& k = world_.contactKinematics(part.contacts[i].contact);
-        const Eigen::MatrixXd& JtG = part.contacts[i].isA ? k.JAtG : k.JBtG;
-        const double sign = part.contacts[i].isA ? -1.0 : 1.0;
-        Eigen::MatrixXd& Cf = set.coefficients(static_cast<int>(i) + 1);
-        for (std::size_t r = 0; r < part.rows.size(); ++r)
-          Cf.row(static_cast<Eigen::Index>(r)) = sign * JtG.row(part.rows[r]);
+        set.lower()[ri] = -part.limit[ri] - N[dofs[r]];
+        set.upper()[ri] = part.limit[ri] - N[dofs[r]];
       }
     }
   }
 
  private:
-  struct ContactRef {
-    int contact;
-    bool isA;
-  };
   struct Part {
-    int entity = -1;
-    std::vector<int> rows;
-    std::vector<ContactRef> contacts;
-    Eigen::VectorXd limit;
+    EquationOfMotionRows rows;
+    Eigen::VectorXd limit;  // per row (N m)
   };
   const World& world_;
   double scale_ = 1.0;

@@ -25,6 +25,7 @@ set(MRQP_CORE_SOURCES
   src/model/convex_distance.cpp
   src/control/entity.cpp
   src/control/world.cpp
+  src/control/equation_of_motion_rows.cpp
   src/control/controller.cpp
   src/control/context.cpp
   src/control/support_polygon.cpp
