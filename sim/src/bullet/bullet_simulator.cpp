@@ -165,7 +165,7 @@ class BulletSimulator final : public Simulator {
 };
 
 BulletSimulator::BulletSimulator(const SimOptions& options) : options_(options) {
-  if (!(options.timeStep > 0)) throw Error("bullet simulator: the time step must be positive");
+  checkSimOptions(options);
   config_ = std::make_unique<btDefaultCollisionConfiguration>();
   // Several contact points at once between a flat face and the plane, instead of one per
   // step gathered over a few steps: a foot set down flat is supported from its first step.
@@ -232,12 +232,7 @@ const Entity& BulletSimulator::entity(int e, const char* what) const {
 int BulletSimulator::addEntity(const std::string& name, std::shared_ptr<const Model> model,
                                const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
                                const SimEntityOptions& options) {
-  if (!model) throw Error(fmt::format("bullet simulator: entity '{}' has no model", name));
-  if (q0.size() != model->nq() || v0.size() != model->nv())
-    throw Error(
-        fmt::format("bullet simulator: entity '{}': q0 has size {} and v0 {}, the model "
-                    "'{}' needs {} and {}",
-                    name, q0.size(), v0.size(), model->name(), model->nq(), model->nv()));
+  checkSimEntity(name, model.get(), q0, v0, options);
   const int index = static_cast<int>(entities_.size());
   Entity e;
   e.name = name;
@@ -246,20 +241,8 @@ int BulletSimulator::addEntity(const std::string& name, std::shared_ptr<const Mo
   e.numJoints = e.model->nv() - e.model->firstActuatedDof();
   e.isStatic = options.isStatic || e.model->nv() == 0;
   e.q0 = q0;
-  e.v0 = e.isStatic ? Eigen::VectorXd::Zero(e.model->nv()) : v0;
+  e.v0 = e.isStatic || v0.size() == 0 ? Eigen::VectorXd::Zero(e.model->nv()) : v0;
   const auto nj = static_cast<Eigen::Index>(e.numJoints);
-  auto checkSize = [&](const Eigen::VectorXd& x, const char* what) {
-    if (x.size() != 0 && x.size() != nj)
-      throw Error(
-          fmt::format("bullet simulator: entity '{}': {} has size {}, expected {} (one "
-                      "per joint) or 0",
-                      name, what, x.size(), nj));
-  };
-  checkSize(options.kp, "kp");
-  checkSize(options.kd, "kd");
-  checkSize(options.springStiffness, "springStiffness");
-  checkSize(options.springDamping, "springDamping");
-  checkSize(options.springRest, "springRest");
   e.tauCommand = Eigen::VectorXd::Zero(nj);
   e.tauApplied = Eigen::VectorXd::Zero(nj);
   e.tauFeedForward = Eigen::VectorXd::Zero(nj);
@@ -464,6 +447,7 @@ void BulletSimulator::setMultiBodyState(Entity& e, const Eigen::VectorXd& q,
 void BulletSimulator::setPairFriction(int entityA, int entityB, double mu) {
   for (int x : {entityA, entityB})
     if (x != kGroundEntity) entity(x, "setPairFriction");
+  checkPairFriction(entityA, entityB, mu);
   friction_.pairs[std::minmax(entityA, entityB)] = mu;
 }
 

@@ -139,9 +139,7 @@ struct PendingContact {
 class OdeSimulator final : public Simulator {
  public:
   explicit OdeSimulator(const SimOptions& options) : options_(options) {
-    if (!(options.timeStep > 0)) {
-      throw ConfigError(fmt::format("ode: time step must be positive (got {})", options.timeStep));
-    }
+    checkSimOptions(options);
     world_.reset(dWorldCreate());
     space_.reset(dSimpleSpaceCreate(nullptr));
     contactGroup_.reset(dJointGroupCreate(0));
@@ -214,33 +212,14 @@ Entity& OdeSimulator::get(int entity) {
 int OdeSimulator::addEntity(const std::string& name, std::shared_ptr<const Model> model,
                             const VectorXd& q0In, const VectorXd& v0In,
                             const SimEntityOptions& options) {
-  if (!model) throw ConfigError(fmt::format("ode: entity '{}' has no model", name));
+  checkSimEntity(name, model.get(), q0In, v0In, options);
   const Model& m = *model;
-  if (q0In.size() != m.nq()) {
-    throw ConfigError(fmt::format("ode: entity '{}': q0 has size {}, the model needs nq = {}", name,
-                                  q0In.size(), m.nq()));
-  }
-  if (v0In.size() != 0 && v0In.size() != m.nv()) {
-    throw ConfigError(fmt::format("ode: entity '{}': v0 has size {}, the model needs nv = {}", name,
-                                  v0In.size(), m.nv()));
-  }
   auto e = std::make_unique<Entity>();
   e->name = name;
   e->model = model;
   e->options = options;
   e->firstJointDof = m.firstActuatedDof();
   const int nj = m.nv() - e->firstJointDof;
-  auto checkSize = [&](const VectorXd& x, const char* what) {
-    if (x.size() != 0 && x.size() != nj) {
-      throw ConfigError(fmt::format("ode: entity '{}': {} has size {}, expected 0 or {} (joints)",
-                                    name, what, x.size(), nj));
-    }
-  };
-  checkSize(options.kp, "kp");
-  checkSize(options.kd, "kd");
-  checkSize(options.springStiffness, "springStiffness");
-  checkSize(options.springDamping, "springDamping");
-  checkSize(options.springRest, "springRest");
   for (int i = 1; i < m.numBodies(); ++i) {
     if (m.body(i).jointType == JointType::FreeFlyer && i != 1) {
       throw ModelError(
@@ -456,7 +435,7 @@ GeomOwner OdeSimulator::owner(dGeomID g) const {
 void OdeSimulator::setPairFriction(int entityA, int entityB, double mu) {
   if (entityA != -1) get(entityA);
   if (entityB != -1) get(entityB);
-  if (!(mu >= 0)) throw ConfigError(fmt::format("ode: friction must be >= 0 (got {})", mu));
+  checkPairFriction(entityA, entityB, mu);
   pairFriction_[{std::min(entityA, entityB), std::max(entityA, entityB)}] = mu;
 }
 

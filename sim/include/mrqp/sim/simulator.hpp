@@ -70,7 +70,8 @@ class Simulator {
   virtual ~Simulator() = default;
 
   /// Adds an entity at configuration q0 (mrqp convention: quaternion base [x y z qx qy qz qw],
-  /// body-twist base velocity) and returns its index. Colliders come from the Model's
+  /// body-twist base velocity v0, empty for at rest) and returns its index; bad arguments
+  /// throw ConfigError (checkSimEntity). Colliders come from the Model's
   /// collision geometry (boxes, cylinders, spheres; meshes as their bounding boxes).
   virtual int addEntity(const std::string& name, std::shared_ptr<const Model> model,
                         const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
@@ -102,6 +103,18 @@ class Simulator {
   /// Name of the backend ("bullet", "ode").
   virtual std::string backend() const = 0;
 };
+
+/// Checks the options of a simulator before a backend builds anything, the same for every
+/// backend: throws ConfigError naming the field (timeStep, groundFriction,
+/// contactPatchRadius) and the value.
+void checkSimOptions(const SimOptions& options);
+/// Checks the arguments of Simulator::addEntity, the same for every backend: a model, q0 of
+/// size nq, v0 of size nv or empty (at rest), per-joint options of size 0 or one per joint,
+/// a non-negative friction. Throws ConfigError naming the entity and the field.
+void checkSimEntity(const std::string& name, const Model* model, const Eigen::VectorXd& q0,
+                    const Eigen::VectorXd& v0, const SimEntityOptions& options);
+/// Checks the friction coefficient of Simulator::setPairFriction: ConfigError unless >= 0.
+void checkPairFriction(int entityA, int entityB, double mu);
 
 /// The Bullet backend (double precision btMultiBody).
 std::unique_ptr<Simulator> makeBulletSimulator(const SimOptions& options);
