@@ -10,14 +10,11 @@
 #include <algorithm>
 #include <iostream>
 #include <map>
-#include <mrqp_lcm/contact_event_t.hpp>
-#include <mrqp_lcm/fsm_state_t.hpp>
-#include <mrqp_lcm/run_info_t.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "command.hpp"
-#include "mrqp/lcm/lcm_log.hpp"
+#include "mrqp/lcm/telemetry_log.hpp"
 
 namespace mrqp::app {
 namespace {
@@ -61,136 +58,152 @@ struct TimelineEntry {
   std::string what;
 };
 
-int run(const InspectOptions& o) {
-  LcmLogReader reader(o.file);
+// Everything `mrqp inspect` reports about one log.
+struct LogSummary {
   std::map<std::string, ChannelStats> channels;
   long events = 0;
   std::int64_t first = 0, last = 0;
   std::vector<TimelineEntry> timeline, contactEvents;
-  std::string lastState;
-  bool haveState = false;
   std::optional<mrqp_lcm::run_info_t> info;
   long runs = 0;
-  std::int64_t runStart = 0;
 
-  LcmLogEvent e;
-  mrqp_lcm::fsm_state_t fsm;
-  mrqp_lcm::contact_event_t event;
-  mrqp_lcm::run_info_t ri;
-  while (reader.next(e)) {
+  long failures() const {
+    long n = 0;
+    for (const auto& [name, c] : channels) n += c.failures();
+    return n;
+  }
+  double span() const { return events > 1 ? (last - first) * 1e-6 : 0.0; }
+};
+
+// Fills a LogSummary from the events of a log.
+class Summarizer final : public TelemetryLogVisitor {
+ public:
+  LogSummary summary;
+
+  void onEvent(const LcmLogEvent& e, const LcmMessageCheck& check) override {
+    LogSummary& s = summary;
     // Min and max rather than first and last: appended or merged logs need not be sorted.
-    first = events == 0 ? e.timestamp : std::min(first, e.timestamp);
-    last = events == 0 ? e.timestamp : std::max(last, e.timestamp);
-    ++events;
-    ChannelStats& c = channels[e.channel];
+    s.first = s.events == 0 ? e.timestamp : std::min(s.first, e.timestamp);
+    s.last = s.events == 0 ? e.timestamp : std::max(s.last, e.timestamp);
+    ++s.events;
+    ChannelStats& c = s.channels[e.channel];
     c.first = c.messages == 0 ? e.timestamp : std::min(c.first, e.timestamp);
     c.last = c.messages == 0 ? e.timestamp : std::max(c.last, e.timestamp);
     ++c.messages;
     c.bytes += e.size;
-    const LcmMessageCheck check = checkLcmMessage(e.data, e.size);
     switch (check.result) {
       case LcmMessageCheck::Result::Ok:
         ++c.types[check.type];
         break;
       case LcmMessageCheck::Result::Truncated:
         ++c.truncated;
-        continue;
+        break;
       case LcmMessageCheck::Result::Foreign:
         ++c.foreign;
-        continue;
+        break;
       case LcmMessageCheck::Result::BadSchema:
         ++c.badSchema;
-        continue;
-    }
-    const std::string_view type = check.type;
-    if (type == "run_info_t" && decodeLcm(e.data, e.size, ri)) {
-      if (!info || ri.start_utime != runStart) ++runs;
-      runStart = ri.start_utime;
-      info = ri;
-    } else if (type == "fsm_state_t" && decodeLcm(e.data, e.size, fsm)) {
-      if (!haveState || fsm.state != lastState)
-        timeline.push_back({fsm.time, static_cast<long>(fsm.tick),
-                            fsm.state.empty() ? std::string("(no FSM state)") : fsm.state});
-      for (const std::string& t : fsm.transitions)
-        timeline.push_back({fsm.time, static_cast<long>(fsm.tick), "transition: " + t});
-      lastState = fsm.state;
-      haveState = true;
-    } else if (type == "contact_event_t" && decodeLcm(e.data, e.size, event)) {
-      contactEvents.push_back(
-          {event.time, static_cast<long>(event.tick),
-           fmt::format("{} {} ({})", event.make ? "make" : "break", event.contact, event.source)});
+        break;
     }
   }
 
-  long totalFailures = 0;
-  for (const auto& [name, c] : channels) totalFailures += c.failures();
-  const double span = events > 1 ? (last - first) * 1e-6 : 0.0;
-
-  if (o.json) {
-    using nlohmann::json;
-    json j;
-    j["file"] = o.file;
-    j["events"] = events;
-    j["first_utime"] = first;
-    j["last_utime"] = last;
-    j["duration"] = span;
-    j["decode_failures"] = totalFailures;
-    j["runs"] = runs;
-    json chans = json::object();
-    for (const auto& [name, c] : channels)
-      chans[name] = {{"type", c.mainType()},
-                     {"messages", c.messages},
-                     {"bytes", c.bytes},
-                     {"rate", c.rate()},
-                     {"first_utime", c.first},
-                     {"last_utime", c.last},
-                     {"decode_failures", c.failures()},
-                     {"truncated", c.truncated},
-                     {"foreign", c.foreign + c.otherType()},
-                     {"schema_mismatch", c.badSchema}};
-    j["channels"] = chans;
-    if (info) {
-      json ents = json::array();
-      for (const auto& en : info->entities)
-        ents.push_back({{"name", en.name}, {"kind", en.kind}, {"nq", en.nq}, {"nv", en.nv}});
-      j["run"] = {{"scenario", info->scenario},
-                  {"dt", info->dt},
-                  {"prefix", info->channel_prefix},
-                  {"robot", info->robot},
-                  {"entities", ents}};
-    }
-    auto list = [](const std::vector<TimelineEntry>& v) {
-      json a = json::array();
-      for (const auto& t : v) a.push_back({{"time", t.time}, {"tick", t.tick}, {"what", t.what}});
-      return a;
-    };
-    j["fsm_timeline"] = list(timeline);
-    j["contact_events"] = list(contactEvents);
-    std::cout << j.dump(2) << "\n";
-    return kExitSuccess;
+  void onRunInfo(const LcmLogEvent&, const mrqp_lcm::run_info_t& ri) override {
+    // A new start time is a new run appended to the same log.
+    if (!summary.info || ri.start_utime != runStart_) ++summary.runs;
+    runStart_ = ri.start_utime;
+    summary.info = ri;
   }
 
-  std::cout << fmt::format("{}: {} messages on {} channels over {:.3f} s", o.file, events,
-                           channels.size(), span);
-  if (totalFailures > 0) std::cout << fmt::format(", {} could not be decoded", totalFailures);
-  std::cout << "\n";
-  if (info) {
-    std::cout << fmt::format("run: scenario '{}', dt {} s, channel prefix {}{}\n", info->scenario,
-                             info->dt, info->channel_prefix,
-                             runs > 1 ? fmt::format(" ({} runs in this log)", runs) : "");
-    for (int i = 0; i < info->num_entities; ++i) {
-      const auto& en = info->entities[static_cast<std::size_t>(i)];
-      std::cout << fmt::format("  entity {} '{}' ({}{}): nq {}, nv {}\n", i, en.name, en.kind,
-                               i == info->robot ? ", controlled" : "", en.nq, en.nv);
-    }
-  } else {
+  void onFsmState(const LcmLogEvent&, const mrqp_lcm::fsm_state_t& fsm) override {
+    const auto tick = static_cast<long>(fsm.tick);
+    if (!haveState_ || fsm.state != lastState_)
+      summary.timeline.push_back(
+          {fsm.time, tick, fsm.state.empty() ? std::string("(no FSM state)") : fsm.state});
+    for (const std::string& t : fsm.transitions)
+      summary.timeline.push_back({fsm.time, tick, "transition: " + t});
+    lastState_ = fsm.state;
+    haveState_ = true;
+  }
+
+  void onContactEvent(const LcmLogEvent&, const mrqp_lcm::contact_event_t& event) override {
+    summary.contactEvents.push_back(
+        {event.time, static_cast<long>(event.tick),
+         fmt::format("{} {} ({})", event.make ? "make" : "break", event.contact, event.source)});
+  }
+
+ private:
+  std::string lastState_;
+  bool haveState_ = false;
+  std::int64_t runStart_ = 0;
+};
+
+nlohmann::json runJson(const mrqp_lcm::run_info_t& info) {
+  nlohmann::json ents = nlohmann::json::array();
+  for (const auto& en : info.entities)
+    ents.push_back({{"name", en.name}, {"kind", en.kind}, {"nq", en.nq}, {"nv", en.nv}});
+  return {{"scenario", info.scenario},
+          {"dt", info.dt},
+          {"prefix", info.channel_prefix},
+          {"robot", info.robot},
+          {"entities", ents}};
+}
+
+void printJson(const InspectOptions& o, const LogSummary& s) {
+  using nlohmann::json;
+  json j;
+  j["file"] = o.file;
+  j["events"] = s.events;
+  j["first_utime"] = s.first;
+  j["last_utime"] = s.last;
+  j["duration"] = s.span();
+  j["decode_failures"] = s.failures();
+  j["runs"] = s.runs;
+  json chans = json::object();
+  for (const auto& [name, c] : s.channels)
+    chans[name] = {{"type", c.mainType()},
+                   {"messages", c.messages},
+                   {"bytes", c.bytes},
+                   {"rate", c.rate()},
+                   {"first_utime", c.first},
+                   {"last_utime", c.last},
+                   {"decode_failures", c.failures()},
+                   {"truncated", c.truncated},
+                   {"foreign", c.foreign + c.otherType()},
+                   {"schema_mismatch", c.badSchema}};
+  j["channels"] = chans;
+  if (s.info) j["run"] = runJson(*s.info);
+  auto list = [](const std::vector<TimelineEntry>& v) {
+    json a = json::array();
+    for (const auto& t : v) a.push_back({{"time", t.time}, {"tick", t.tick}, {"what", t.what}});
+    return a;
+  };
+  j["fsm_timeline"] = list(s.timeline);
+  j["contact_events"] = list(s.contactEvents);
+  std::cout << j.dump(2) << "\n";
+}
+
+void printRun(const LogSummary& s) {
+  if (!s.info) {
     std::cout << "run: no run_info message (not a telemetry log, or it lost its header)\n";
+    return;
   }
+  const mrqp_lcm::run_info_t& info = *s.info;
+  std::cout << fmt::format("run: scenario '{}', dt {} s, channel prefix {}{}\n", info.scenario,
+                           info.dt, info.channel_prefix,
+                           s.runs > 1 ? fmt::format(" ({} runs in this log)", s.runs) : "");
+  for (int i = 0; i < info.num_entities; ++i) {
+    const auto& en = info.entities[static_cast<std::size_t>(i)];
+    std::cout << fmt::format("  entity {} '{}' ({}{}): nq {}, nv {}\n", i, en.name, en.kind,
+                             i == info.robot ? ", controlled" : "", en.nq, en.nv);
+  }
+}
+
+void printChannels(const LogSummary& s) {
   std::size_t width = 7;
-  for (const auto& [name, c] : channels) width = std::max(width, name.size());
+  for (const auto& [name, c] : s.channels) width = std::max(width, name.size());
   std::cout << fmt::format("{:<{}}  {:<20} {:>9} {:>10} {:>11} {:>9}\n", "channel", width, "type",
                            "messages", "rate (Hz)", "bytes", "failures");
-  for (const auto& [name, c] : channels) {
+  for (const auto& [name, c] : s.channels) {
     std::cout << fmt::format("{:<{}}  {:<20} {:>9} {:>10.1f} {:>11} {:>9}", name, width,
                              c.mainType().empty() ? "?" : c.mainType(), c.messages, c.rate(),
                              c.bytes, c.failures());
@@ -204,16 +217,35 @@ int run(const InspectOptions& o) {
     }
     std::cout << "\n";
   }
-  auto print = [&](const char* title, const std::vector<TimelineEntry>& v) {
-    if (v.empty()) return;
-    std::cout << title << "\n";
-    const std::size_t n = std::min<std::size_t>(v.size(), static_cast<std::size_t>(o.maxTimeline));
-    for (std::size_t i = 0; i < n; ++i)
-      std::cout << fmt::format("  {:9.3f} s  tick {:<7} {}\n", v[i].time, v[i].tick, v[i].what);
-    if (v.size() > n) std::cout << fmt::format("  ... {} more (--max-timeline)\n", v.size() - n);
-  };
-  print("FSM timeline:", timeline);
-  print("contact events:", contactEvents);
+}
+
+void printTimeline(const char* title, const std::vector<TimelineEntry>& v, int maxEntries) {
+  if (v.empty()) return;
+  std::cout << title << "\n";
+  const std::size_t n = std::min<std::size_t>(v.size(), static_cast<std::size_t>(maxEntries));
+  for (std::size_t i = 0; i < n; ++i)
+    std::cout << fmt::format("  {:9.3f} s  tick {:<7} {}\n", v[i].time, v[i].tick, v[i].what);
+  if (v.size() > n) std::cout << fmt::format("  ... {} more (--max-timeline)\n", v.size() - n);
+}
+
+void printText(const InspectOptions& o, const LogSummary& s) {
+  std::cout << fmt::format("{}: {} messages on {} channels over {:.3f} s", o.file, s.events,
+                           s.channels.size(), s.span());
+  if (s.failures() > 0) std::cout << fmt::format(", {} could not be decoded", s.failures());
+  std::cout << "\n";
+  printRun(s);
+  printChannels(s);
+  printTimeline("FSM timeline:", s.timeline, o.maxTimeline);
+  printTimeline("contact events:", s.contactEvents, o.maxTimeline);
+}
+
+int run(const InspectOptions& o) {
+  Summarizer summarizer;
+  readTelemetryLog(o.file, summarizer);
+  if (o.json)
+    printJson(o, summarizer.summary);
+  else
+    printText(o, summarizer.summary);
   return kExitSuccess;
 }
 

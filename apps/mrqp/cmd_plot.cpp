@@ -15,19 +15,12 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <mrqp_lcm/com_t.hpp>
-#include <mrqp_lcm/contact_wrenches_t.hpp>
-#include <mrqp_lcm/entity_state_t.hpp>
-#include <mrqp_lcm/robot_command_t.hpp>
-#include <mrqp_lcm/run_info_t.hpp>
-#include <mrqp_lcm/solver_stats_t.hpp>
-#include <mrqp_lcm/task_errors_t.hpp>
 #include <optional>
 #include <random>
 
 #include "command.hpp"
 #include "mrqp/error.hpp"
-#include "mrqp/lcm/lcm_log.hpp"
+#include "mrqp/lcm/telemetry_log.hpp"
 
 namespace mrqp::app {
 namespace {
@@ -158,154 +151,162 @@ struct Series {
   std::vector<double> t, v;
 };
 
-// The samples of every signal in one log.
-std::vector<Series> readSignals(const std::string& file, std::vector<Signal>& signals) {
-  LcmLogReader reader(file);
-  std::vector<Series> out(signals.size());
-  std::optional<mrqp_lcm::run_info_t> info;
-  std::string prefix;
-  // Per signal: the STATE channel it reads and the DoF index (resolved once run_info is known).
-  std::vector<std::string> channel(signals.size());
-  std::vector<int> dof(signals.size(), -1);
-  auto resolve = [&] {
-    for (std::size_t i = 0; i < signals.size(); ++i) {
-      Signal& s = signals[i];
-      if (s.kind != Signal::Kind::State && s.kind != Signal::Kind::Command) continue;
-      const int robot = info->robot;
-      int entity = robot;
-      if (!s.entity.empty()) {
-        entity = -1;
-        for (int k = 0; k < info->num_entities; ++k)
-          if (info->entities[static_cast<std::size_t>(k)].name == s.entity) entity = k;
-        if (entity < 0)
-          throw ConfigError(
-              fmt::format("--signal {}: {} has no entity '{}'", s.text, file, s.entity));
-      }
-      const auto& en = info->entities[static_cast<std::size_t>(entity)];
-      auto it = std::find(en.dof_names.begin(), en.dof_names.end(), s.name);
-      if (it == en.dof_names.end()) {
-        std::string names;
-        for (const auto& n : en.dof_names) names += (names.empty() ? "" : ", ") + n;
-        throw ConfigError(fmt::format("--signal {}: entity '{}' in {} has no DoF '{}' (it has: {})",
-                                      s.text, en.name, file, s.name, names));
-      }
-      dof[i] = static_cast<int>(it - en.dof_names.begin());
-      channel[i] = prefix + "STATE_" + en.name;
-      const bool linear = s.name.rfind("root.v", 0) == 0;
-      if (s.kind == Signal::Kind::Command)
-        s.unit = s.field == "command" ? "rad" : s.field == "command_velocity" ? "rad/s" : "N m";
-      else
-        s.unit = dofUnit(s.field, linear);
-    }
-  };
-  LcmLogEvent e;
-  mrqp_lcm::run_info_t ri;
-  mrqp_lcm::entity_state_t state;
-  mrqp_lcm::com_t com;
-  mrqp_lcm::contact_wrenches_t contacts;
-  mrqp_lcm::task_errors_t tasks;
-  mrqp_lcm::solver_stats_t solver;
-  mrqp_lcm::robot_command_t command;
-  while (reader.next(e)) {
-    const LcmMessageCheck check = checkLcmMessage(e.data, e.size);
-    if (check.result != LcmMessageCheck::Result::Ok) continue;
-    const std::string_view type = check.type;
-    if (type == "run_info_t") {
-      if (!info && decodeLcm(e.data, e.size, ri)) {
-        info = ri;
-        prefix = ri.channel_prefix;
-        resolve();
-      }
-      continue;
-    }
-    if (!info) continue;
-    if (type == "entity_state_t") {
-      if (!decodeLcm(e.data, e.size, state)) continue;
-      for (std::size_t i = 0; i < signals.size(); ++i) {
-        if (signals[i].kind != Signal::Kind::State || e.channel != channel[i]) continue;
-        const auto& f = signals[i].field;
-        const std::vector<double>& v = f == "q"      ? state.q
-                                       : f == "qdot" ? state.qdot
-                                       : f == "qdd"  ? state.qdd
-                                                     : state.tau;
-        // q has the base quaternion's extra coordinate: joints sit one index later (and
-        // q:root.wx reads the quaternion's x).
-        const bool floating = state.nq > state.nv;
-        const int k = f == "q" && floating && dof[i] >= 6 ? dof[i] + (state.nq - state.nv) : dof[i];
-        if (k < 0 || k >= static_cast<int>(v.size())) continue;
-        out[i].t.push_back(state.time);
-        out[i].v.push_back(v[static_cast<std::size_t>(k)]);
-      }
-    } else if (type == "robot_command_t") {
-      if (!decodeLcm(e.data, e.size, command)) continue;
-      for (std::size_t i = 0; i < signals.size(); ++i) {
-        if (signals[i].kind != Signal::Kind::Command) continue;
-        const auto& f = signals[i].field;
-        const std::vector<double>& v = f == "command"            ? command.position
-                                       : f == "command_velocity" ? command.velocity
-                                                                 : command.torque;
-        const int k = dof[i] - command.first_dof;
-        if (k < 0 || k >= static_cast<int>(v.size())) continue;
-        out[i].t.push_back(command.time);
-        out[i].v.push_back(v[static_cast<std::size_t>(k)]);
-      }
-    } else if (type == "com_t") {
-      if (!decodeLcm(e.data, e.size, com)) continue;
-      for (std::size_t i = 0; i < signals.size(); ++i) {
-        const Signal& s = signals[i];
-        if (s.kind != Signal::Kind::Com) continue;
-        const double value = s.field == "com"             ? com.com[s.component]
-                             : s.field == "com_reference" ? com.com_reference[s.component]
-                             : s.field == "multi_com"     ? com.multi_com[s.component]
-                                                          : com.support_margin;
-        out[i].t.push_back(com.time);
-        out[i].v.push_back(value);
-      }
-    } else if (type == "contact_wrenches_t") {
-      if (!decodeLcm(e.data, e.size, contacts)) continue;
-      for (std::size_t i = 0; i < signals.size(); ++i) {
-        const Signal& s = signals[i];
-        if (s.kind != Signal::Kind::Contact) continue;
-        // A contact absent this tick (not made yet, or broken) carries no force.
-        double value = 0;
-        for (const auto& c : contacts.contacts)
-          if (c.name == s.name)
-            value = s.component < 3 ? c.force[s.component] : c.torque[s.component - 3];
-        out[i].t.push_back(contacts.time);
-        out[i].v.push_back(value);
-      }
-    } else if (type == "task_errors_t") {
-      if (!decodeLcm(e.data, e.size, tasks)) continue;
-      for (std::size_t i = 0; i < signals.size(); ++i) {
-        const Signal& s = signals[i];
-        if (s.kind != Signal::Kind::Task) continue;
-        for (const auto& t : tasks.tasks)
-          if (t.name == s.name) {
-            out[i].t.push_back(tasks.time);
-            out[i].v.push_back(t.error_norm);
-          }
-      }
-    } else if (type == "solver_stats_t") {
-      if (!decodeLcm(e.data, e.size, solver)) continue;
-      for (std::size_t i = 0; i < signals.size(); ++i) {
-        const Signal& s = signals[i];
-        if (s.kind != Signal::Kind::Solver) continue;
-        out[i].t.push_back(solver.time);
-        out[i].v.push_back(s.field == "solve_time"  ? solver.solve_time
-                           : s.field == "tick_time" ? solver.tick_time
-                                                    : static_cast<double>(solver.iterations));
-      }
+// Samples every signal from the messages of one log. State and command signals name a DoF,
+// resolved to an index and a channel once the log's run_info says which entities it has;
+// messages before it are skipped.
+class SignalReader final : public TelemetryLogVisitor {
+ public:
+  SignalReader(std::string file, std::vector<Signal>& signals)
+      : file_(std::move(file)),
+        signals_(signals),
+        out_(signals.size()),
+        channel_(signals.size()),
+        dof_(signals.size(), -1) {}
+
+  void onRunInfo(const LcmLogEvent&, const mrqp_lcm::run_info_t& ri) override {
+    if (info_) return;  // the first run of an appended log is the one plotted
+    info_ = ri;
+    for (std::size_t i = 0; i < signals_.size(); ++i)
+      if (signals_[i].kind == Signal::Kind::State || signals_[i].kind == Signal::Kind::Command)
+        resolveDof(i);
+  }
+
+  void onEntityState(const LcmLogEvent& e, const mrqp_lcm::entity_state_t& state) override {
+    for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
+      if (signals_[i].kind != Signal::Kind::State || e.channel != channel_[i]) continue;
+      const auto& f = signals_[i].field;
+      const std::vector<double>& v = f == "q"      ? state.q
+                                     : f == "qdot" ? state.qdot
+                                     : f == "qdd"  ? state.qdd
+                                                   : state.tau;
+      // q has the base quaternion's extra coordinate: joints sit one index later (and
+      // q:root.wx reads the quaternion's x).
+      const bool floating = state.nq > state.nv;
+      const int k =
+          f == "q" && floating && dof_[i] >= 6 ? dof_[i] + (state.nq - state.nv) : dof_[i];
+      if (k >= 0 && k < static_cast<int>(v.size()))
+        add(i, state.time, v[static_cast<std::size_t>(k)]);
     }
   }
-  if (!info)
-    throw DataError(fmt::format("{}: no run_info message: not an mrqp telemetry log", file));
-  for (std::size_t i = 0; i < signals.size(); ++i)
-    if (out[i].t.empty())
-      throw DataError(
-          fmt::format("{}: no sample of signal '{}' (task or contact name misspelt, or "
-                      "the channel is absent)",
-                      file, signals[i].text));
-  return out;
+
+  void onRobotCommand(const LcmLogEvent&, const mrqp_lcm::robot_command_t& command) override {
+    for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
+      if (signals_[i].kind != Signal::Kind::Command) continue;
+      const auto& f = signals_[i].field;
+      const std::vector<double>& v = f == "command"            ? command.position
+                                     : f == "command_velocity" ? command.velocity
+                                                               : command.torque;
+      const int k = dof_[i] - command.first_dof;
+      if (k >= 0 && k < static_cast<int>(v.size()))
+        add(i, command.time, v[static_cast<std::size_t>(k)]);
+    }
+  }
+
+  void onCom(const LcmLogEvent&, const mrqp_lcm::com_t& com) override {
+    for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
+      const Signal& s = signals_[i];
+      if (s.kind != Signal::Kind::Com) continue;
+      add(i, com.time,
+          s.field == "com"             ? com.com[s.component]
+          : s.field == "com_reference" ? com.com_reference[s.component]
+          : s.field == "multi_com"     ? com.multi_com[s.component]
+                                       : com.support_margin);
+    }
+  }
+
+  void onContactWrenches(const LcmLogEvent&,
+                         const mrqp_lcm::contact_wrenches_t& contacts) override {
+    for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
+      const Signal& s = signals_[i];
+      if (s.kind != Signal::Kind::Contact) continue;
+      // A contact absent this tick (not made yet, or broken) carries no force.
+      double value = 0;
+      for (const auto& c : contacts.contacts)
+        if (c.name == s.name)
+          value = s.component < 3 ? c.force[s.component] : c.torque[s.component - 3];
+      add(i, contacts.time, value);
+    }
+  }
+
+  void onTaskErrors(const LcmLogEvent&, const mrqp_lcm::task_errors_t& tasks) override {
+    for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
+      if (signals_[i].kind != Signal::Kind::Task) continue;
+      for (const auto& t : tasks.tasks)
+        if (t.name == signals_[i].name) add(i, tasks.time, t.error_norm);
+    }
+  }
+
+  void onSolverStats(const LcmLogEvent&, const mrqp_lcm::solver_stats_t& solver) override {
+    for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
+      const Signal& s = signals_[i];
+      if (s.kind != Signal::Kind::Solver) continue;
+      add(i, solver.time,
+          s.field == "solve_time"  ? solver.solve_time
+          : s.field == "tick_time" ? solver.tick_time
+                                   : static_cast<double>(solver.iterations));
+    }
+  }
+
+  // The samples, once the whole log was read; DataError when a signal has none.
+  std::vector<Series> take() {
+    if (!info_)
+      throw DataError(fmt::format("{}: no run_info message: not an mrqp telemetry log", file_));
+    for (std::size_t i = 0; i < signals_.size(); ++i)
+      if (out_[i].t.empty())
+        throw DataError(
+            fmt::format("{}: no sample of signal '{}' (task or contact name misspelt, or "
+                        "the channel is absent)",
+                        file_, signals_[i].text));
+    return std::move(out_);
+  }
+
+ private:
+  void add(std::size_t i, double t, double v) {
+    out_[i].t.push_back(t);
+    out_[i].v.push_back(v);
+  }
+
+  // The entity a State or Command signal reads (the robot unless it names one).
+  const mrqp_lcm::entity_info_t& entityOf(const Signal& s) const {
+    if (s.entity.empty()) return info_->entities[static_cast<std::size_t>(info_->robot)];
+    for (const auto& en : info_->entities)
+      if (en.name == s.entity) return en;
+    throw ConfigError(fmt::format("--signal {}: {} has no entity '{}'", s.text, file_, s.entity));
+  }
+
+  // Signal i's DoF index, STATE channel and unit, from the run_info.
+  void resolveDof(std::size_t i) {
+    Signal& s = signals_[i];
+    const auto& en = entityOf(s);
+    auto it = std::find(en.dof_names.begin(), en.dof_names.end(), s.name);
+    if (it == en.dof_names.end()) {
+      std::string names;
+      for (const auto& n : en.dof_names) names += (names.empty() ? "" : ", ") + n;
+      throw ConfigError(fmt::format("--signal {}: entity '{}' in {} has no DoF '{}' (it has: {})",
+                                    s.text, en.name, file_, s.name, names));
+    }
+    dof_[i] = static_cast<int>(it - en.dof_names.begin());
+    channel_[i] = info_->channel_prefix + "STATE_" + en.name;
+    const bool linear = s.name.rfind("root.v", 0) == 0;
+    if (s.kind == Signal::Kind::Command)
+      s.unit = s.field == "command" ? "rad" : s.field == "command_velocity" ? "rad/s" : "N m";
+    else
+      s.unit = dofUnit(s.field, linear);
+  }
+
+  std::string file_;
+  std::vector<Signal>& signals_;
+  std::vector<Series> out_;
+  std::optional<mrqp_lcm::run_info_t> info_;
+  std::vector<std::string> channel_;  // per signal: the STATE channel it reads
+  std::vector<int> dof_;              // per signal: the DoF index
+};
+
+// The samples of every signal in one log.
+std::vector<Series> readSignals(const std::string& file, std::vector<Signal>& signals) {
+  SignalReader reader(file, signals);
+  readTelemetryLog(file, reader);
+  return reader.take();
 }
 
 // Runs argv, returning its exit status (127 when it cannot be started).

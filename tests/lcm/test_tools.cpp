@@ -1,5 +1,6 @@
 // The inspection tools: `mrqp inspect`, `mrqp plot` and `scripts/lcm-spy --check`.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <lcm/lcm-cpp.hpp>
@@ -125,6 +126,22 @@ TEST(MrqpInspect, CountsChannelsRatesFailuresAndTheFsmTimeline) {
   r = testing::runCommand({kMrqp, "inspect", (tmp / "bad.lcmlog").string()}, 30);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("not an LCM log"), std::string::npos) << r.err;
+}
+
+// LCM reads a file shorter than one event as an empty log: inspect must not call it one.
+TEST(MrqpInspect, AFileTooShortToBeALogIsAnErrorNamingIt) {
+  TempDir tmp;
+  for (const std::string bytes : {std::string("abc"), std::string()}) {
+    const auto file = tmp / fmt::format("short{}.lcmlog", bytes.size());
+    { std::ofstream(file, std::ios::binary) << bytes; }
+    const auto r = testing::runCommand({kMrqp, "inspect", file.string()}, 30);
+    EXPECT_EQ(r.status, 2) << r.out << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_NE(r.err.find(fmt::format("{}: too short to be an LCM log ({} bytes", file.string(),
+                                     bytes.size())),
+              std::string::npos)
+        << r.err;
+  }
 }
 
 bool haveMatplotlib() {
