@@ -13,12 +13,13 @@ namespace {
 struct RenderOptions {
   std::string config;
   std::vector<std::string> set;
+  std::vector<std::string> pluginPaths;
   double time = 0;
   std::string out;
 };
 
 int run(const RenderOptions& o) {
-  auto scenario = loadScenario(o.config, o.set);
+  auto scenario = loadScenario(o.config, o.set, {o.pluginPaths.begin(), o.pluginPaths.end()});
   const std::filesystem::path out =
       o.out.empty() ? std::filesystem::path("out") / (scenario->name() + "_render")
                     : std::filesystem::path(o.out);
@@ -42,6 +43,9 @@ void addRenderCommand(CLI::App& app, Action& action) {
   cmd->add_option("config", o->config, "Scenario YAML")->required()->check(CLI::ExistingFile);
   cmd->add_option("--time", o->time, "Simulated time (s)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", o->set, "Override a config key (repeatable)");
+  cmd->add_option(
+      "--plugin-path", o->pluginPaths,
+      "Extra folder to search for plugins, like plugin_paths: in the YAML (repeatable)");
   cmd->add_option("--out", o->out, "Output folder");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }

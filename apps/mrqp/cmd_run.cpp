@@ -14,6 +14,7 @@ namespace {
 struct RunCommandOptions {
   std::string config;
   std::vector<std::string> set;
+  std::vector<std::string> pluginPaths;
   std::string out;
   std::string backend;
   bool quiet = false, noSnapshots = false;
@@ -35,7 +36,7 @@ int run(const RunCommandOptions& o) {
       std::cout << fmt::format("live: waiting for mocap frames on channel {} ({})\n", o.liveChannel,
                                o.liveUrl.empty() ? "LCM_DEFAULT_URL or LCM's default" : o.liveUrl);
   }
-  auto scenario = loadScenario(o.config, set);
+  auto scenario = loadScenario(o.config, set, {o.pluginPaths.begin(), o.pluginPaths.end()});
   const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario->name()
                                                   : std::filesystem::path(o.out);
   RunOptions ro;
@@ -51,8 +52,12 @@ int run(const RunCommandOptions& o) {
         1000 * scenario->controller().options().dt, 1000 * scenario->sim().dt, out.string());
   const RunSummary summary = runScenario(*scenario, ro);
   writeSummary(out / "summary.json", summary);
-  printSummary(std::cout, summary);
-  std::cout << "  summary: " << (out / "summary.json").string() << "\n";
+  if (!o.quiet) {
+    printSummary(std::cout, summary);
+    std::cout << "  summary: " << (out / "summary.json").string() << "\n";
+  } else if (!summary.success) {
+    std::cerr << "mrqp run: " << summary.reason << "\n";  // quiet: only why it failed
+  }
   return summary.success ? kExitSuccess : kExitFailure;
 }
 
@@ -66,6 +71,9 @@ void addRunCommand(CLI::App& app, Action& action) {
   cmd->add_option(
       "--set", o->set,
       "Override a config key, e.g. --set sim.backend=ode --set objects.box.mass=8 (repeatable)");
+  cmd->add_option(
+      "--plugin-path", o->pluginPaths,
+      "Extra folder to search for plugins, like plugin_paths: in the YAML (repeatable)");
   cmd->add_option("--out", o->out, "Output folder (default out/<scenario>)");
   cmd->add_option("--backend", o->backend, "Shorthand for --set sim.backend=...")
       ->check(CLI::IsMember({"bullet", "ode"}));
@@ -79,7 +87,8 @@ void addRunCommand(CLI::App& app, Action& action) {
   cmd->add_option("--live-url", o->liveUrl, "LCM URL for --live (default: LCM_DEFAULT_URL)");
   cmd->add_option("--live-channel", o->liveChannel, "Channel of the mocap frames for --live")
       ->capture_default_str();
-  cmd->add_flag("--quiet", o->quiet, "No progress or summary text");
+  cmd->add_flag("--quiet", o->quiet,
+                "Print nothing on success (on failure only the reason, on stderr)");
   cmd->add_flag("--no-snapshots", o->noSnapshots, "Skip rendering PNG snapshots");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }

@@ -72,7 +72,8 @@ const std::vector<std::string> kRootKeys = {
 }  // namespace
 
 std::unique_ptr<Scenario> loadScenario(const fs::path& file,
-                                       const std::vector<std::string>& overrides) {
+                                       const std::vector<std::string>& overrides,
+                                       const std::vector<fs::path>& pluginPaths) {
   ConfigNode root = ConfigNode::loadFile(file);
   for (const std::string& kv : overrides) {
     const auto eq = kv.find('=');
@@ -80,6 +81,17 @@ std::unique_ptr<Scenario> loadScenario(const fs::path& file,
       throw ConfigError(
           fmt::format("--set '{}': expected key=value (e.g. objects.box.mass=8)", kv));
     root.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  if (!pluginPaths.empty()) {
+    // Appended to plugin_paths: as absolute paths, so the file's own entries keep resolving
+    // against its folder and the extra ones against the working directory.
+    YAML::Node paths(YAML::NodeType::Sequence);
+    for (const ConfigNode& p : root["plugin_paths"].elements())
+      paths.push_back(fs::absolute(root.resolvePath(p.as<std::string>())).string());
+    for (const fs::path& p : pluginPaths) paths.push_back(fs::absolute(p).string());
+    YAML::Emitter yaml;
+    yaml << YAML::Flow << paths;
+    root.set("plugin_paths", yaml.c_str());
   }
   return Scenario::load(root);
 }

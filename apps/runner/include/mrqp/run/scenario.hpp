@@ -128,8 +128,11 @@ class Scenario {
   double fallDrop_ = 0.2, fallTilt_ = 0.6;
 };
 
-/// Loads a scenario file with `key=value` overrides (each checked like the file).
+/// Loads a scenario file with `key=value` overrides (each checked like the file);
+/// `pluginPaths` (relative to the working directory) are searched for plugins after the
+/// file's `plugin_paths:`, as if listed there (`--plugin-path` of `mrqp run`).
 std::unique_ptr<Scenario> loadScenario(const std::filesystem::path& file,
-                                       const std::vector<std::string>& overrides);
+                                       const std::vector<std::string>& overrides,
+                                       const std::vector<std::filesystem::path>& pluginPaths = {});
 
 }  // namespace mrqp
