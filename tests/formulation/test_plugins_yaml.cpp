@@ -84,7 +84,8 @@ TEST_F(PluginYaml, UnknownTypeListsTheKnownTypes) {
   EXPECT_EQ(taskError("type: cmo\n"),
             "tasks.yaml:1:7: type: unknown task type 'cmo' (known task types: com, posture, "
             "surface_orientation, "
-            "surface_transform, transform)");
+            "surface_transform, transform); a plugin outside the build and install folders is "
+            "found through MRQP_PLUGIN_PATH or plugin_paths: in the scenario");
 }
 
 TEST_F(PluginYaml, BadReferencesAndValuesAreNamed) {

@@ -95,10 +95,12 @@ TEST_F(LoadedRegistry, CreatesATypeByNameWithItsParameters) {
 }
 
 TEST_F(LoadedRegistry, UnknownTypeListsTheKnownOnes) {
-  EXPECT_EQ(errorOf([&] {
-              registry_.createSolver(ConfigNode::loadString("type: tset-echo\n", "cfg.yaml"));
-            }),
-            "cfg.yaml:1:7: type: unknown solver type 'tset-echo' (known solver types: test-echo)");
+  EXPECT_EQ(
+      errorOf(
+          [&] { registry_.createSolver(ConfigNode::loadString("type: tset-echo\n", "cfg.yaml")); }),
+      "cfg.yaml:1:7: type: unknown solver type 'tset-echo' (known solver types: test-echo); a "
+      "plugin outside the build and install folders is found through MRQP_PLUGIN_PATH or "
+      "plugin_paths: in the scenario");
 }
 
 TEST_F(LoadedRegistry, UnknownParameterIsAnErrorWithItsLine) {

@@ -183,8 +183,11 @@ const PluginRegistry::Entry<Factory>& PluginRegistry::lookup(
   if (it == table.end()) {
     std::vector<std::string> names;
     for (const auto& [n, _] : table) names.push_back(n);
-    typeNode.fail(fmt::format("unknown {} type '{}' (known {} types: {})", toString(kind), type,
-                              toString(kind), joinNames(names)));
+    // The usual cause is a plugin built elsewhere that is not on the search path: say how.
+    typeNode.fail(fmt::format(
+        "unknown {} type '{}' (known {} types: {}); a plugin outside the build and install "
+        "folders is found through MRQP_PLUGIN_PATH or plugin_paths: in the scenario",
+        toString(kind), type, toString(kind), joinNames(names)));
   }
   std::vector<std::string> keys{"type"};
   for (const ParamInfo& p : it->second.info.params) keys.push_back(p.name);
