@@ -1,10 +1,14 @@
 // mrqp: human demonstrations to humanoid whole-body manipulation, one multi-robot QP per tick.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "command.hpp"
 #include "mrqp/error.hpp"
@@ -28,6 +32,19 @@ int main(int argc, char** argv) {
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.order < b.order; });
   for (const CommandEntry& c : commands) c.add(app, action);
+  if (argc > 1 && argv[1][0] != '-') {
+    // CLI11 would only say "The following argument was not expected": name the command.
+    std::vector<std::string> names;
+    for (const CLI::App* sub :
+         std::as_const(app).get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::cerr << fmt::format(
+          "mrqp: error: unknown command '{}' (commands: {}); see mrqp --help\n", argv[1],
+          fmt::join(names, ", "));
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
