@@ -59,7 +59,7 @@ void addQpCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<QpOptions>();
   CLI::App* cmd = app.add_subcommand(
       "qp", "Re-solve a QP file (a run's failed_qp.json or --dump-qp) with a chosen solver");
-  cmd->add_option("file", o->file, "QP file (docs/qp_format.md)")
+  cmd->add_option("file", o->file, "QP file (format: docs/solvers.md, section QP files)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--solver", o->solver, "Solver type (see mrqp plugins)")->capture_default_str();

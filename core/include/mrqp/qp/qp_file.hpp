@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Saving and loading assembled QPs in a documented, tool-neutral JSON format
-/// (docs/qp_format.md), so a failing tick can be inspected and re-solved elsewhere.
+/// (docs/solvers.md, "QP files"), so a failing tick can be inspected and re-solved elsewhere.
 
 #include <filesystem>
 #include <optional>
