@@ -1,0 +1,141 @@
+// The mrqp command line: --quiet, --plugin-path of run and render, an unknown command, and
+// the doc `mrqp qp --help` names. Each runs the built binary and reads its exit status,
+// stdout and stderr apart.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+const fs::path kConfigs = fs::path(MRQP_SOURCE_DIR) / "configs";
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+// A folder of its own under the temporary directory, removed at the end of the test.
+struct TempFolder {
+  fs::path path;
+  explicit TempFolder(const std::string& name)
+      : path(fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempFolder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// Runs `mrqp ARGS` through the shell (in `cwd` when given).
+Result mrqp(const std::string& args, const fs::path& errFile, const fs::path& cwd = {}) {
+  std::string cmd = std::string(MRQP_BIN) + " " + args + " 2>'" + errFile.string() + "'";
+  if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && " + cmd;
+  Result r;
+  std::array<char, 4096> buf{};
+  FILE* p = popen(cmd.c_str(), "r");
+  while (p && fgets(buf.data(), static_cast<int>(buf.size()), p)) r.out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::stringstream err;
+  err << std::ifstream(errFile).rdbuf();
+  r.err = err.str();
+  return r;
+}
+
+TEST(CliQuiet, RunPrintsNothingOnSuccessAndOnlyTheReasonOnFailure) {
+  TempFolder tmp("mrqp_cli_quiet");
+  const std::string stand = (kConfigs / "stand.yaml").string();
+  Result ok = mrqp("run " + stand + " --out " + (tmp.path / "ok").string() +
+                       " --no-snapshots --set duration=0.2 --quiet",
+                   tmp.path / "err");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_EQ(ok.out, "");
+  EXPECT_EQ(ok.err, "");
+  EXPECT_TRUE(fs::exists(tmp.path / "ok/summary.json"));
+
+  Result fell =
+      mrqp("run " + stand + " --out " + (tmp.path / "fell").string() +
+               " --no-snapshots --quiet --set duration=2 --set 'disturbances=[{time: 0.2, "
+               "duration: 0.4, force: [500, 0, 0]}]'",
+           tmp.path / "err");
+  EXPECT_EQ(fell.status, 1) << fell.err;
+  EXPECT_EQ(fell.out, "");
+  EXPECT_THAT(fell.err, HasSubstr("mrqp run: fell at t = "));
+  EXPECT_EQ(std::count(fell.err.begin(), fell.err.end(), '\n'), 1) << fell.err;
+}
+
+TEST(CliPluginPath, RunAndRenderFindASolverInAPluginPathFolder) {
+  const fs::path plugins = TEST_PLUGIN_GOOD_DIR;
+  if (plugins.empty()) GTEST_SKIP() << "tests/plugin is not built (MRQP_SKIP_TEST_DIRS)";
+  TempFolder tmp("mrqp_cli_plugin_path");
+  const std::string run = "run " + (kConfigs / "stand.yaml").string() + " --out " +
+                          (tmp.path / "run").string() +
+                          " --no-snapshots --quiet --set duration=0.02 --set "
+                          "'controller.solver={type: test-echo}'";
+  // Without the folder the type is unknown, and the message says where plugins are found.
+  Result missing = mrqp(run, tmp.path / "err");
+  EXPECT_EQ(missing.status, 2) << missing.err;
+  EXPECT_THAT(missing.err, HasSubstr("unknown solver type 'test-echo'"));
+  EXPECT_THAT(missing.err, HasSubstr("MRQP_PLUGIN_PATH"));
+  EXPECT_THAT(missing.err, HasSubstr("plugin_paths:"));
+  // Relative to the working directory, not to the scenario's folder.
+  Result found = mrqp(run + " --plugin-path " + plugins.filename().string(), tmp.path / "err",
+                      plugins.parent_path());
+  EXPECT_NE(found.status, 2) << found.err;
+  EXPECT_THAT(found.err, Not(HasSubstr("unknown solver type")));
+  EXPECT_TRUE(fs::exists(tmp.path / "run/summary.json"));
+
+  Result render = mrqp("render " + (kConfigs / "stand.yaml").string() + " --time 0 --out " +
+                           (tmp.path / "render").string() + " --plugin-path " + plugins.string() +
+                           " --set 'controller.solver={type: test-echo}'",
+                       tmp.path / "err");
+  EXPECT_EQ(render.status, 0) << render.err;
+  EXPECT_THAT(render.out, HasSubstr(".png"));
+}
+
+TEST(CliUnknownCommand, IsNamedWithExitStatus2) {
+  TempFolder tmp("mrqp_cli_unknown");
+  Result r = mrqp("frobnicate --out x", tmp.path / "err");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_THAT(r.err, HasSubstr("unknown command 'frobnicate'"));
+  EXPECT_THAT(r.err, HasSubstr("run"));  // lists the commands there are
+  Result help = mrqp("--help", tmp.path / "err");
+  EXPECT_EQ(help.status, 0) << help.err;
+}
+
+TEST(CliQpHelp, NamesADocThatHasTheQpFileSection) {
+  TempFolder tmp("mrqp_cli_qp_help");
+  Result r = mrqp("qp --help", tmp.path / "err");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("docs/[a-z_]+\\.md"))) << r.out;
+  const fs::path doc = fs::path(MRQP_SOURCE_DIR) / m.str();
+  ASSERT_TRUE(fs::is_regular_file(doc)) << doc;
+  std::stringstream text;
+  text << std::ifstream(doc).rdbuf();
+  EXPECT_THAT(text.str(), HasSubstr("\n## QP files"));
+  EXPECT_THAT(r.out, HasSubstr("section QP files"));
+}
+
+}  // namespace
+}  // namespace mrqp
