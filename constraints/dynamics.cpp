@@ -23,15 +23,14 @@ class DynamicsConstraint final : public Constraint {
   void layoutChanged(const VariableLayout& layout) override {
     sets_.clear();
     parts_.clear();
-    for (const VariableBlock& b : layout.blocks()) {
-      if (b.kind != VariableBlock::Kind::Acceleration) continue;
-      const Entity& e = world_.entity(b.owner);
+    for (int entity : EquationOfMotionRows::entitiesOf(layout)) {
+      const Entity& e = world_.entity(entity);
       std::vector<int> rows;
       for (int k = 0; k < e.nv(); ++k)
         if (!e.isActuated(k)) rows.push_back(k);
       if (rows.empty()) continue;
       ConstraintRows set;
-      Part part{EquationOfMotionRows(world_, layout, b.owner, std::move(rows),
+      Part part{EquationOfMotionRows(world_, layout, entity, std::move(rows),
                                      ConstraintRows::Type::Equality, set),
                 Eigen::VectorXd::Zero(e.nv())};
       const std::vector<int>& dofs = part.rows.dofs();

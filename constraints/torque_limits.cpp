@@ -31,12 +31,11 @@ class TorqueLimitsConstraint final : public Constraint {
   void layoutChanged(const VariableLayout& layout) override {
     sets_.clear();
     parts_.clear();
-    for (const VariableBlock& b : layout.blocks()) {
-      if (b.kind != VariableBlock::Kind::Acceleration) continue;
-      const Entity& e = world_.entity(b.owner);
+    for (int entity : EquationOfMotionRows::entitiesOf(layout)) {
+      const Entity& e = world_.entity(entity);
       if (e.actuatedDofs().empty()) continue;
       ConstraintRows set;
-      Part part{EquationOfMotionRows(world_, layout, b.owner, e.actuatedDofs(),
+      Part part{EquationOfMotionRows(world_, layout, entity, e.actuatedDofs(),
                                      ConstraintRows::Type::Inequality, set),
                 Eigen::VectorXd()};
       const std::vector<int>& dofs = part.rows.dofs();

@@ -19,6 +19,13 @@ EquationOfMotionRows::EquationOfMotionRows(const World& world, const VariableLay
   }
 }
 
+std::vector<int> EquationOfMotionRows::entitiesOf(const VariableLayout& layout) {
+  std::vector<int> entities;
+  for (const VariableBlock& b : layout.blocks())
+    if (b.kind == VariableBlock::Kind::Acceleration) entities.push_back(b.owner);
+  return entities;
+}
+
 void EquationOfMotionRows::fillCoefficients(const World& world, ConstraintRows& set) const {
   const Eigen::MatrixXd& M = world.entity(entity_).data().massMatrix();
   Eigen::MatrixXd& C = set.coefficients(0);

@@ -24,6 +24,10 @@ class EquationOfMotionRows {
   EquationOfMotionRows(const World& world, const VariableLayout& layout, int entity,
                        std::vector<int> dofs, ConstraintRows::Type type, ConstraintRows& set);
 
+  /// The entities whose accelerations are variables of `layout`, in layout order: those
+  /// with an equation of motion in the QP.
+  static std::vector<int> entitiesOf(const VariableLayout& layout);
+
   /// The entity whose equation this is.
   int entity() const { return entity_; }
   /// The DoFs (velocity indices) of the rows, in row order.
