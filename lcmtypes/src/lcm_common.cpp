@@ -19,7 +19,8 @@ TelemetryChannels::TelemetryChannels(std::string p)
       tasks(prefix + "TASKS"),
       fsm(prefix + "FSM"),
       solver(prefix + "SOLVER"),
-      contactEvent(prefix + "CONTACT_EVENT") {}
+      contactEvent(prefix + "CONTACT_EVENT"),
+      transition(prefix + "TRANSITION") {}
 
 std::string TelemetryChannels::state(std::string_view entity) const {
   return fmt::format("{}STATE_{}", prefix, entity);

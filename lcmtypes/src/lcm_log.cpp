@@ -16,6 +16,7 @@
 #include <mrqp_lcm/run_info_t.hpp>
 #include <mrqp_lcm/solver_stats_t.hpp>
 #include <mrqp_lcm/task_errors_t.hpp>
+#include <mrqp_lcm/transition_t.hpp>
 
 #include "mrqp/error.hpp"
 
@@ -84,7 +85,7 @@ LcmMessageCheck checkLcmMessage(const void* data, int size) {
    check<contact_wrenches_t>(data, size, hash, out) || check<com_t>(data, size, hash, out) ||
    check<task_errors_t>(data, size, hash, out) || check<fsm_state_t>(data, size, hash, out) ||
    check<solver_stats_t>(data, size, hash, out) || check<contact_event_t>(data, size, hash, out) ||
-   check<mocap_frame_t>(data, size, hash, out));
+   check<transition_t>(data, size, hash, out) || check<mocap_frame_t>(data, size, hash, out));
   return out;
 }
 

@@ -91,7 +91,7 @@ void TelemetryEncoder::begin(const TelemetryInfo& info, std::int64_t utime, LcmW
   }
   for (auto* header : {&command_.schema_version, &contacts_.schema_version, &com_.schema_version,
                        &tasks_.schema_version, &fsm_.schema_version, &solver_.schema_version,
-                       &event_.schema_version})
+                       &event_.schema_version, &transition_.schema_version})
     *header = kLcmSchemaVersion;
   const std::size_t robot = static_cast<std::size_t>(std::max(0, info.robot));
   command_.robot = robot < info.entities.size() ? info.entities[robot].name : std::string();
@@ -216,6 +216,32 @@ void TelemetryEncoder::publish(const TelemetryFrame& f, std::int64_t utime, LcmW
   send(channels_.solver, solver_, utime, out);
 
   sendContactEvents(f, utime, out);
+  sendTransitions(f, utime, out);
+}
+
+void TelemetryEncoder::sendTransitions(const TelemetryFrame& f, std::int64_t utime,
+                                       LcmWriter& out) {
+  mrqp_lcm::transition_t& m = transition_;
+  for (const TransitionRecord& r : f.records) {
+    m.utime = utime;
+    m.tick = f.tick;
+    m.time = r.time;
+    m.demo_time = r.demoTime;
+    m.event_id = r.eventId;
+    m.kind = toString(r.kind);
+    m.phase = toString(r.phase);
+    m.pair = r.pair;
+    m.contact = r.contact;
+    m.event_time = r.eventTime;
+    m.reason = r.reason;
+    m.num_supports = static_cast<std::int32_t>(r.supports.size());
+    m.supports = r.supports;
+    m.subject = r.subject;
+    m.value = r.value;
+    m.unit = r.unit;
+    m.text = r.text;
+    send(channels_.transition, m, utime, out);
+  }
 }
 
 void TelemetryEncoder::sendContactEvents(const TelemetryFrame& f, std::int64_t utime,

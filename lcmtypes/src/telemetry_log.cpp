@@ -21,6 +21,7 @@ struct Messages {
   mrqp_lcm::fsm_state_t fsmState;
   mrqp_lcm::solver_stats_t solverStats;
   mrqp_lcm::contact_event_t contactEvent;
+  mrqp_lcm::transition_t transition;
   mrqp_lcm::mocap_frame_t mocapFrame;
 };
 
@@ -46,6 +47,7 @@ void decodeEvent(const LcmLogEvent& e, std::string_view type, Messages& m, Telem
    dispatch(type, e, m.fsmState, call(&V::onFsmState)) ||
    dispatch(type, e, m.solverStats, call(&V::onSolverStats)) ||
    dispatch(type, e, m.contactEvent, call(&V::onContactEvent)) ||
+   dispatch(type, e, m.transition, call(&V::onTransition)) ||
    dispatch(type, e, m.mocapFrame, call(&V::onMocapFrame)));
 }
 

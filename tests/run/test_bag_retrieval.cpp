@@ -17,7 +17,9 @@ namespace {
 
 const fs::path kConfig = fs::path(MRQP_SOURCE_DIR) / "configs" / "bag_retrieval.yaml";
 
-using testing::hasEvent;
+using testing::ExpectedTransition;
+using testing::hasTransition;
+using P = TransitionPhase;
 
 RunSummary runBagRetrieval(const std::vector<std::string>& set) {
   return testing::runWithoutSnapshots(kConfig, set);
@@ -35,12 +37,13 @@ TEST(BagRetrieval, LeansOnTheTableAndLiftsTheBag) {
   EXPECT_GT(r.goals[0].value, 0.05);
   // Algorithm 1 went through every phase: the hand support made, the grasp, the lift-off and
   // the support removed again.
-  for (const char* e : {"make robot-environment LeftHand/table:Top at 4.5 s: done",
-                        "make robot-object RightGripper/bag:Handle at 7 s: done",
-                        "break object-environment bag:Bottom/table:Top at 7.5 s: done",
-                        "break robot-environment LeftHand/table:Top at 11 s: pause",
-                        "break robot-environment LeftHand/table:Top at 11 s: done"})
-    EXPECT_TRUE(hasEvent(r, e)) << "missing transition: " << e;
+  for (const ExpectedTransition& e : std::vector<ExpectedTransition>{
+           {"make robot-environment LeftHand/table:Top at 4.5 s", P::Done},
+           {"make robot-object RightGripper/bag:Handle at 7 s", P::Done},
+           {"break object-environment bag:Bottom/table:Top at 7.5 s", P::Done},
+           {"break robot-environment LeftHand/table:Top at 11 s", P::ShiftCom, "due"},
+           {"break robot-environment LeftHand/table:Top at 11 s", P::Done}})
+    EXPECT_TRUE(hasTransition(r, e)) << testing::describeMissing(r, e);
   // The hand support was used: while the bag was in the gripper the QP leaned on the table
   // with a real share of the robot's weight, and the simulated hand pressed on it too.
   ASSERT_TRUE(r.contactLoads.count("LeftHand/table"));

@@ -25,7 +25,9 @@ using ::testing::HasSubstr;
 
 const fs::path kConfig = fs::path(MRQP_SOURCE_DIR) / "configs" / "box_lift.yaml";
 
-using testing::hasEvent;
+using testing::ExpectedTransition;
+using testing::hasTransition;
+using P = TransitionPhase;
 
 RunSummary runBoxLift(const std::vector<std::string>& set) {
   return testing::runWithoutSnapshots(kConfig, set);
@@ -45,13 +47,14 @@ TEST_P(BoxLift, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   EXPECT_GT(r.simulatedTime, r.demoTime);
   // Algorithm 1 went through every phase: both grasps, the lift, the single stance, the
   // placement, the releases and the foot put down again.
-  for (const std::string& e : testing::boxLiftTransitionsToOneLeg())
-    EXPECT_TRUE(hasEvent(r, e)) << "missing transition: " << e;
-  for (const char* e : {"make object-environment box:Bottom/table:Top at 12 s",
-                        "break robot-object LeftHand/box:Left at 12.5 s: done",
-                        "break robot-object RightHand/box:Right at 12.5 s: done",
-                        "make robot-environment RightFoot/ground:Ground at 14.5 s: done"})
-    EXPECT_TRUE(hasEvent(r, e)) << "missing transition: " << e;
+  for (const ExpectedTransition& e : testing::boxLiftTransitionsToOneLeg())
+    EXPECT_TRUE(hasTransition(r, e)) << testing::describeMissing(r, e);
+  for (const ExpectedTransition& e : std::vector<ExpectedTransition>{
+           {"make object-environment box:Bottom/table:Top at 12 s"},
+           {"break robot-object LeftHand/box:Left at 12.5 s", P::Done},
+           {"break robot-object RightHand/box:Right at 12.5 s", P::Done},
+           {"make robot-environment RightFoot/ground:Ground at 14.5 s", P::Done}})
+    EXPECT_TRUE(hasTransition(r, e)) << testing::describeMissing(r, e);
   // While on one leg the free foot went back behind where it left the floor (Fig. 7).
   ASSERT_TRUE(r.freeExcursionX.count("RightFoot"));
   EXPECT_LT(r.freeExcursionX.at("RightFoot").first, -0.25);

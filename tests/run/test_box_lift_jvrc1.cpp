@@ -34,7 +34,9 @@ std::string skipReason() {
          "development machine has, not a user's clone";
 }
 
-using testing::hasEvent;
+using testing::ExpectedTransition;
+using testing::hasTransition;
+using P = TransitionPhase;
 
 RunSummary runJvrc1(const std::vector<std::string>& set) {
   return testing::runWithoutSnapshots(kConfig, set);
@@ -68,21 +70,27 @@ TEST(BoxLiftJvrc1, BoxEndsOnTheTableAndTheRobotNeverFalls) {
   // Measured: grasps done at 6.4 and 8.3 s, lift-off at 9.6 s, the right foot up at 15.7 s,
   // the box on the table at 19.2 s, the foot down at 23.1 s, the hands off the box at 23.2
   // and 23.9 s, the end at 27.9 s.
-  for (const std::string& e : testing::boxLiftTransitionsToOneLeg())
-    EXPECT_TRUE(testing::hasEvent(r, e)) << "missing transition: " << e;
-  for (const char* e : {"make object-environment box:Bottom/table:Top at 12 s: done",
-                        "make robot-environment RightFoot/ground:Ground at 14.5 s: done",
-                        "break robot-object LeftHand/box:Left at 14.6 s: pause, move the robot's "
-                        "CoM over {LeftFoot, RightFoot}",
-                        "break robot-object LeftHand/box:Left at 14.6 s: done",
-                        "break robot-object RightHand/box:Right at 14.6 s: done"})
-    EXPECT_TRUE(testing::hasEvent(r, e)) << "missing transition: " << e;
+  for (const ExpectedTransition& e : testing::boxLiftTransitionsToOneLeg())
+    EXPECT_TRUE(hasTransition(r, e)) << testing::describeMissing(r, e);
+  for (const ExpectedTransition& e : std::vector<ExpectedTransition>{
+           {"make object-environment box:Bottom/table:Top at 12 s", P::Done},
+           {"make robot-environment RightFoot/ground:Ground at 14.5 s", P::Done},
+           {"break robot-object LeftHand/box:Left at 14.6 s",
+            P::ShiftCom,
+            "due",
+            {"LeftFoot", "RightFoot"},
+            "robot"},
+           {"break robot-object LeftHand/box:Left at 14.6 s", P::Done},
+           {"break robot-object RightHand/box:Right at 14.6 s", P::Done}})
+    EXPECT_TRUE(hasTransition(r, e)) << testing::describeMissing(r, e);
   // On both feet the posture it lets go in needs 87 N m at the waist pitch at rest (the
   // FSM's static check; on the left foot alone, in the human's order, 120 and 137 N m at the
   // hip pitch, past its 100 N m).
-  EXPECT_TRUE(testing::hasEvent(r,
-                                "break robot-object RightHand/box:Right at 14.6 s: on "
-                                "{LeftFoot, RightFoot} alone, this posture needs"));
+  const ExpectedTransition statics{"break robot-object RightHand/box:Right at 14.6 s",
+                                   P::Release,
+                                   "statics",
+                                   {"LeftFoot", "RightFoot"}};
+  EXPECT_TRUE(hasTransition(r, statics)) << testing::describeMissing(r, statics);
   // The simulated robot stayed over its feet throughout (measured: at least 23 mm inside)
   // and on its planned base (at most 18 mm off).
   EXPECT_GT(r.minSupportMargin, 0.01);

@@ -23,7 +23,9 @@ using ::testing::HasSubstr;
 
 const fs::path kConfig = fs::path(MRQP_SOURCE_DIR) / "configs" / "door_open.yaml";
 
-using testing::hasEvent;
+using testing::ExpectedTransition;
+using testing::hasTransition;
+using P = TransitionPhase;
 
 RunSummary runDoor(const std::vector<std::string>& set) {
   return testing::runWithoutSnapshots(kConfig, set);
@@ -58,11 +60,12 @@ TEST_P(DoorOpen, TheDoorIsPulledOpenAndReleased) {
   // The whole demonstration was played (13 s, paused at the grasp and the release).
   EXPECT_GT(r.demoTime, 12.9);
   // Algorithm 1 made the grasp after the approach and broke it with a lift-off.
-  for (const char* e : {"make robot-object RightGripper/door:Handle at 4.5 s: pause, approach",
-                        "make robot-object RightGripper/door:Handle at 4.5 s: done",
-                        "break robot-object RightGripper/door:Handle at 9.5 s: contact removed",
-                        "break robot-object RightGripper/door:Handle at 9.5 s: done"})
-    EXPECT_TRUE(hasEvent(r, e)) << "missing transition: " << e;
+  for (const ExpectedTransition& e : std::vector<ExpectedTransition>{
+           {"make robot-object RightGripper/door:Handle at 4.5 s", P::Approach, "due"},
+           {"make robot-object RightGripper/door:Handle at 4.5 s", P::Done},
+           {"break robot-object RightGripper/door:Handle at 9.5 s", P::Retreat, "released"},
+           {"break robot-object RightGripper/door:Handle at 9.5 s", P::Done}})
+    EXPECT_TRUE(hasTransition(r, e)) << testing::describeMissing(r, e);
 }
 
 INSTANTIATE_TEST_SUITE_P(Stiffness, DoorOpen, ::testing::Values(0, 10, 100),

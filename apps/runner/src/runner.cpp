@@ -365,6 +365,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
   }
   std::vector<std::string> tickTransitions;
   std::size_t shownLines = 0;
+  std::vector<TransitionRecord> tickRecords;
   std::vector<std::unique_ptr<Data>> objectData(static_cast<std::size_t>(w.numEntities()));
   std::map<std::string, SE3> graspStart;  // a grasp's surface on the object at lift-off
   for (int k = 0; k < steps && !failed; ++k) {
@@ -393,7 +394,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       const Eigen::Vector3d ctrlCom = centerOfMass(rm, ctrlData, re0.q());
       fsm->setComError((simCom - ctrlCom).head<2>());
       fsm->update(dtc);
-      fsm->takeRecords();
+      tickRecords = fsm->takeRecords();
       for (; shownLines < fsm->timeline().size(); ++shownLines) {
         const std::string& tr = fsm->timeline()[shownLines];
         sum.events.push_back(tr);
@@ -416,6 +417,7 @@ RunSummary runScenario(Scenario& sc, const RunOptions& opt) {
       frame.demoTime = fsm ? fsm->demoTime() : 0.0;
       frame.fsmState = fsm ? fsm->state() : std::string();
       frame.transitions = tickTransitions;
+      frame.records = tickRecords;
       for (auto& sink : sinks) sink->publish(frame);
     }
     if (ok) {
@@ -790,6 +792,24 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   j["goals"] = goals;
   j["snapshots"] = s.snapshots;
   j["events"] = s.events;
+  json transitions = json::array();
+  for (const TransitionRecord& t : s.transitions)
+    transitions.push_back({{"time_s", t.time},
+                           {"demo_time_s", t.demoTime},
+                           {"event_id", t.eventId},
+                           {"event", t.eventId >= 0 ? t.eventText() : std::string()},
+                           {"kind", toString(t.kind)},
+                           {"phase", toString(t.phase)},
+                           {"pair", t.pair},
+                           {"contact", t.contact},
+                           {"event_time_s", t.eventTime},
+                           {"reason", t.reason},
+                           {"supports", t.supports},
+                           {"subject", t.subject},
+                           {"value", t.value},
+                           {"unit", t.unit},
+                           {"text", t.text}});
+  j["transitions"] = transitions;
   j["demo_time_s"] = s.demoTime;
   json phases = json::array();
   for (const auto& p : s.phases) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mrqp/fsm/transition_record.hpp"
 #include "mrqp/model/spatial.hpp"
 #include "mrqp/qp/qp_problem.hpp"
 
@@ -52,8 +53,9 @@ struct TelemetryFrame {
     Eigen::VectorXd error, errorSpeed;
   };
   std::vector<TaskState> tasks;
-  std::string fsmState;                  ///< e.g. "tracking", "adding LeftHand/box".
-  std::vector<std::string> transitions;  ///< FSM transitions during this tick.
+  std::string fsmState;                   ///< e.g. "tracking", "adding LeftHand/box".
+  std::vector<std::string> transitions;   ///< FSM transitions during this tick (prose).
+  std::vector<TransitionRecord> records;  ///< The same, structured.
   QpStatus solverStatus = QpStatus::Optimal;
   int solverIterations = 0;
   double solveSeconds = 0, tickSeconds = 0;

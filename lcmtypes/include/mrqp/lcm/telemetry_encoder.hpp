@@ -16,6 +16,7 @@
 #include <mrqp_lcm/run_info_t.hpp>
 #include <mrqp_lcm/solver_stats_t.hpp>
 #include <mrqp_lcm/task_errors_t.hpp>
+#include <mrqp_lcm/transition_t.hpp>
 
 #include "mrqp/control/telemetry.hpp"
 #include "mrqp/lcm/lcm_common.hpp"
@@ -50,6 +51,7 @@ class TelemetryEncoder {
   template <class Message>
   void send(const std::string& channel, const Message& msg, std::int64_t utime, LcmWriter& out);
   void sendContactEvents(const TelemetryFrame& frame, std::int64_t utime, LcmWriter& out);
+  void sendTransitions(const TelemetryFrame& frame, std::int64_t utime, LcmWriter& out);
 
   TelemetryChannels channels_;
   std::int64_t infoPeriodMicros_;
@@ -64,6 +66,7 @@ class TelemetryEncoder {
   mrqp_lcm::fsm_state_t fsm_;
   mrqp_lcm::solver_stats_t solver_;
   mrqp_lcm::contact_event_t event_;
+  mrqp_lcm::transition_t transition_;
   std::vector<std::string> previousContacts_;
   bool haveContacts_ = false;
   std::vector<std::uint8_t> buffer_;

@@ -16,6 +16,7 @@
 #include <mrqp_lcm/run_info_t.hpp>
 #include <mrqp_lcm/solver_stats_t.hpp>
 #include <mrqp_lcm/task_errors_t.hpp>
+#include <mrqp_lcm/transition_t.hpp>
 
 #include "mrqp/lcm/lcm_log.hpp"
 
@@ -46,6 +47,8 @@ class TelemetryLogVisitor {
   virtual void onSolverStats(const LcmLogEvent&, const mrqp_lcm::solver_stats_t&) {}
   /// A contact_event_t (a contact made or broken).
   virtual void onContactEvent(const LcmLogEvent&, const mrqp_lcm::contact_event_t&) {}
+  /// A transition_t (one step of a state machine transition).
+  virtual void onTransition(const LcmLogEvent&, const mrqp_lcm::transition_t&) {}
   /// A mocap_frame_t (a demonstration frame).
   virtual void onMocapFrame(const LcmLogEvent&, const mrqp_lcm::mocap_frame_t&) {}
 };
