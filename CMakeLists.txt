@@ -102,6 +102,9 @@ endif()
 if(MRQP_BUILD_LCM)
   add_subdirectory(lcmtypes)
 endif()
+if(MRQP_BUILD_SIM)
+  add_subdirectory(run)
+endif()
 add_subdirectory(apps)
 
 # Test support (random QP generators, model fixtures) is shared by tests and benchmarks.

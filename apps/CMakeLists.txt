@@ -1,17 +1,15 @@
 # The `mrqp` command: one executable, one source file per subcommand under mrqp/.
 find_package(nlohmann_json 3 REQUIRED)
 file(GLOB mrqp_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mrqp/*.cpp)
-if(TARGET mrqp_sim)
-  add_subdirectory(runner)
-else()
+if(NOT TARGET mrqp_run)
   # Without the simulator there is nothing to run or render.
-  list(FILTER mrqp_app_sources EXCLUDE REGEX "cmd_(run|render)\\.cpp$")
+  list(FILTER mrqp_app_sources EXCLUDE REGEX "cmd_(run|render|schema)\\.cpp$")
 endif()
 add_executable(mrqp ${mrqp_app_sources})
 target_link_libraries(mrqp PRIVATE mrqp_core mrqp_warnings CLI11::CLI11 nlohmann_json::nlohmann_json
                                    fmt::fmt)
-if(TARGET mrqp_sim)
-  target_link_libraries(mrqp PRIVATE mrqp_runner)
+if(TARGET mrqp_run)
+  target_link_libraries(mrqp PRIVATE mrqp_run)
 endif()
 # LCM: mocap-play, inspect and plot (cmd_*.cpp compile to nothing without MRQP_HAVE_LCM).
 if(TARGET mrqp_lcm)

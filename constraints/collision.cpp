@@ -51,11 +51,7 @@ struct CollisionConfig {
 };
 
 SchemaField listField(const char* key, const char* doc) {
-  SchemaField f;
-  f.key = key;
-  f.kind = ValueKind::Any;
-  f.spec = {.doc = doc, .required = true};
-  return f;
+  return anyField(key, {.doc = doc, .required = true});
 }
 
 const Binding<CollisionConfig>& binding() {

@@ -1,5 +1,6 @@
 add_subdirectory(mocap)
 add_subdirectory(event_detector)
+add_subdirectory(objects)
 if(MRQP_BUILD_LCM)
   add_subdirectory(telemetry)
   add_subdirectory(mocap_lcm)

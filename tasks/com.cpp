@@ -138,11 +138,11 @@ void readReference(const ConfigNode& ref, ComTaskConfig& c) {
   c.point = ref.as<Eigen::Vector3d>();
 }
 
-SchemaField anyField(std::string key, FieldSpec spec, ValueKind kind = ValueKind::Any) {
-  SchemaField f;
-  f.key = std::move(key);
-  f.kind = kind;
-  f.spec = std::move(spec);
+// `entity`: one entity, the same as `entities: [it]`.
+SchemaField entityField() {
+  SchemaField f = anyField(
+      "entity", {.doc = "entity whose CoM is driven (or use `entities`)", .format = "entity"});
+  f.kind = ValueKind::String;
   return f;
 }
 
@@ -151,11 +151,8 @@ const Binding<ComTaskConfig>& binding() {
   static const Binding<C> b = [] {
     Binding<C> s("com", "Centre of mass of one entity or of several (multi-robot CoM)");
     taskFields(s)
-        .custom(
-            anyField("entity",
-                     {.doc = "entity whose CoM is driven (or use `entities`)", .format = "entity"},
-                     ValueKind::String),
-            [](const ConfigNode& n, C& c) { c.entities = {n.as<std::string>()}; })
+        .custom(entityField(),
+                [](const ConfigNode& n, C& c) { c.entities = {n.as<std::string>()}; })
         .field("entities", &C::entities,
                {.doc = "entities whose combined CoM is driven (robot + carried object)",
                 .format = "entity"})

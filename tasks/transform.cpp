@@ -95,10 +95,8 @@ void readTarget(const ConfigNode& t, TransformTaskConfig& c) {
 const Binding<TransformTaskConfig>& binding() {
   using C = TransformTaskConfig;
   using Comp = C::Components;
-  SchemaField target;
-  target.key = "target";
-  target.kind = ValueKind::Any;
-  target.spec = {.doc = "{xyz: [m], rpy: [rad]} in the world", .defaultText = "the current pose"};
+  SchemaField target = anyField(
+      "target", {.doc = "{xyz: [m], rpy: [rad]} in the world", .defaultText = "the current pose"});
   static const Binding<C> b = [&] {
     Binding<C> s("transform", "Pose of a link frame or surface (end-effector task)");
     taskFields(s)

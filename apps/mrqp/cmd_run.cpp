@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "command.hpp"
-#include "mrqp/run/runner.hpp"
+#include "mrqp/run/run.hpp"
 
 namespace mrqp::app {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "mrqp/run/runner.hpp"
+#include "mrqp/run/run.hpp"
 
 namespace mrqp::testing {
 

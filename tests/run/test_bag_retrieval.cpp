@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "mrqp/run/runner.hpp"
+#include "mrqp/run/run.hpp"
 #include "scenario_runs.hpp"
 
 namespace fs = std::filesystem;

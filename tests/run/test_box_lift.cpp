@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "mrqp/error.hpp"
-#include "mrqp/run/runner.hpp"
+#include "mrqp/run/run.hpp"
 #include "scenario_runs.hpp"
 
 namespace fs = std::filesystem;

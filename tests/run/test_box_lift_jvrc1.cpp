@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "mrqp/run/runner.hpp"
+#include "mrqp/run/run.hpp"
 #include "scenario_runs.hpp"
 
 namespace fs = std::filesystem;

@@ -11,7 +11,7 @@
 #include <map>
 
 #include "mrqp/error.hpp"
-#include "mrqp/run/runner.hpp"
+#include "mrqp/run/run.hpp"
 #include "scenario_runs.hpp"
 
 namespace fs = std::filesystem;

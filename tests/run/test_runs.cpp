@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "mrqp/error.hpp"
-#include "mrqp/run/runner.hpp"
+#include "mrqp/run/run.hpp"
 
 namespace fs = std::filesystem;
 

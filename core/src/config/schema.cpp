@@ -197,6 +197,35 @@ void Schema::validate(const ConfigNode& node) const {
   }
 }
 
+SchemaField pluginField(std::string key, ValueKind kind, std::string plugin, FieldSpec spec,
+                        std::string discriminator) {
+  SchemaField f;
+  f.key = std::move(key);
+  f.kind = kind;
+  f.plugin = std::move(plugin);
+  f.discriminator = std::move(discriminator);
+  f.spec = std::move(spec);
+  return f;
+}
+
+SchemaField anyField(std::string key, FieldSpec spec) {
+  SchemaField f;
+  f.key = std::move(key);
+  f.kind = ValueKind::Any;
+  f.spec = std::move(spec);
+  return f;
+}
+
+SchemaField sectionField(std::string key, ValueKind kind, std::shared_ptr<const Schema> section,
+                         FieldSpec spec) {
+  SchemaField f;
+  f.key = std::move(key);
+  f.kind = kind;
+  f.section = std::move(section);
+  f.spec = std::move(spec);
+  return f;
+}
+
 std::string defaultText(double v) {
   return number(v);
 }
@@ -266,10 +295,10 @@ std::string cell(std::string s) {
 
 }  // namespace
 
-std::string markdownTable(const Schema& schema, const std::string& prefix) {
+std::string markdownTable(const Schema& schema, const std::string& prefix, bool nested) {
   std::string out =
       "| key | type | unit | default | bounds | description |\n|---|---|---|---|---|---|\n";
-  std::vector<const SchemaField*> nested;
+  std::vector<const SchemaField*> sections;
   for (const SchemaField& f : schema.fields()) {
     const std::string dflt = f.spec.required               ? "required"
                              : !f.spec.defaultText.empty() ? f.spec.defaultText
@@ -278,10 +307,10 @@ std::string markdownTable(const Schema& schema, const std::string& prefix) {
     out += fmt::format("| `{}{}` | {} | {} | {} | {} | {} |\n", prefix, f.key, cell(typeText(f)),
                        f.spec.unit.empty() ? "" : f.spec.unit, cell(dflt), cell(boundsText(f)),
                        cell(f.spec.doc));
-    if (f.section) nested.push_back(&f);
+    if (f.section && nested) sections.push_back(&f);
   }
   if (schema.exactlyOne()) out += fmt::format("\nExactly one of the keys above is given.\n");
-  for (const SchemaField* f : nested) {
+  for (const SchemaField* f : sections) {
     const std::string sub = prefix + f->key +
                             (f->kind == ValueKind::SectionList  ? "[]."
                              : f->kind == ValueKind::SectionMap ? ".<name>."

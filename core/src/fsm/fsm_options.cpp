@@ -91,15 +91,12 @@ Binding<FsmRemovalOptions> removalBinding() {
 
 Binding<FsmOptions> makeBinding() {
   using O = FsmOptions;
-  SchemaField source;
-  source.key = "source";
-  source.kind = ValueKind::Plugin;
-  source.plugin = "mocap-source";
-  source.spec = {.doc = "where the human motion comes from (a file, or LCM live)",
-                 .required = true};
+  SchemaField source = pluginField(
+      "source", ValueKind::Plugin, "mocap source",
+      {.doc = "where the human motion comes from (a file, or LCM live)", .required = true});
   return std::move(
       Binding<O>("demonstration", "a human demonstration retargeted by the contact-event FSM")
-          .custom(std::move(source), [](const ConfigNode&, O&) {})
+          .declare(std::move(source))
           .field("events", &O::events,
                  {.doc = "contact-event file (docs/mocap.md)", .required = true, .format = "path"})
           .field("retargeting", &O::retargeting,

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -141,9 +142,29 @@ class Binding {
   template <class E>
   Binding& choice(std::string key, E T::*member, std::vector<std::pair<std::string, E>> words,
                   FieldSpec spec);
+  /// A member of a base struct of T (a config extending a library's parameter struct).
+  template <class V, class B>
+  requires(std::is_base_of_v<B, T> &&
+           !std::is_same_v<B, T>) Binding& field(std::string key, V B::*member, FieldSpec spec) {
+    return field(std::move(key), static_cast<V T::*>(member), std::move(spec));
+  }
+  /// The same for choice().
+  template <class E, class B>
+  requires(std::is_base_of_v<B, T> && !std::is_same_v<B, T>) Binding& choice(
+      std::string key, E B::*member, std::vector<std::pair<std::string, E>> words, FieldSpec spec) {
+    return choice(std::move(key), static_cast<E T::*>(member), std::move(words), std::move(spec));
+  }
   /// A nested section read by `sub` into a member struct.
   template <class U>
   Binding& section(std::string key, U T::*member, const Binding<U>& sub, FieldSpec spec);
+  /// A nested section whose keys `sub` reads into this same struct (`camera: {eye, target}`
+  /// into the snapshot settings' own members).
+  Binding& inlineSection(std::string key, const Binding<T>& sub, FieldSpec spec);
+  /// A key that is checked and documented here but read by someone else (a plugin section
+  /// the registry creates, a list of them).
+  Binding& declare(SchemaField meta) {
+    return add(std::move(meta), [](const ConfigNode&, T&) {});
+  }
   /// Anything else: `meta` describes it (docs, checks), `read` assigns it.
   Binding& custom(SchemaField meta, std::function<void(const ConfigNode&, T&)> read);
 
@@ -168,6 +189,18 @@ class Binding {
   std::vector<std::pair<std::string, std::function<void(const ConfigNode&, T&)>>> readers_;
 };
 
+/// A key holding a plugin type's section (`solver: {type: ...}`, kind Plugin), a list of
+/// them (`tasks:`, PluginList) or a map of them (`objects:`, PluginMap), of plugin kind
+/// `plugin` ("solver", "task", "object kind", ...) named by `discriminator`.
+SchemaField pluginField(std::string key, ValueKind kind, std::string plugin, FieldSpec spec,
+                        std::string discriminator = "type");
+/// A key whose value is checked by its reader only (kind Any), documented by `spec`.
+SchemaField anyField(std::string key, FieldSpec spec);
+/// A section, a list of sections or a map of them (kind Section, SectionList, SectionMap)
+/// checked by `section`.
+SchemaField sectionField(std::string key, ValueKind kind, std::shared_ptr<const Schema> section,
+                         FieldSpec spec);
+
 /// YAML text of a default value, for docs and JSON Schema.
 std::string defaultText(double v);
 std::string defaultText(int v);
@@ -177,9 +210,9 @@ std::string defaultText(const Eigen::VectorXd& v);
 std::string defaultText(const std::vector<std::string>& v);
 
 /// A markdown table of `schema`'s keys (key, type, unit, default, bounds, description);
-/// nested sections follow as their own tables, their keys prefixed by `prefix` + the
-/// section's key (e.g. "demonstration.approach."). Plugin fields name their kind.
-std::string markdownTable(const Schema& schema, const std::string& prefix = "");
+/// with `nested`, the nested sections follow as their own tables, their keys prefixed by
+/// `prefix` + the section's key (e.g. "approach."). Plugin fields name their kind.
+std::string markdownTable(const Schema& schema, const std::string& prefix = "", bool nested = true);
 /// The bounds of a field as text ("> 0", ">= 0", "[0, 1]"), empty when none.
 std::string boundsText(const SchemaField& field);
 
@@ -282,6 +315,13 @@ Binding<T>& Binding<T>::section(std::string key, U T::*member, const Binding<U>&
   f.section = sub.schema();
   return add(std::move(f),
              [member, sub](const ConfigNode& n, T& out) { sub.read(n, out.*member); });
+}
+
+template <class T>
+Binding<T>& Binding<T>::inlineSection(std::string key, const Binding<T>& sub, FieldSpec spec) {
+  SchemaField f = detail::makeField(std::move(key), ValueKind::Section, std::move(spec), "");
+  f.section = sub.schema();
+  return add(std::move(f), [sub](const ConfigNode& n, T& out) { sub.read(n, out); });
 }
 
 template <class T>

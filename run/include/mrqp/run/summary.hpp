@@ -1,33 +1,20 @@
 #pragma once
 /// @file
-/// Running a scenario: the controller in closed loop with a physics simulator, checked for
-/// falls, dropped objects and QP failures, with snapshots and a summary.
+/// What a run reports: the outcome and its reason, the state machine's records, and the
+/// figures the observers measured (torques, loads, tracking, margins, goals), as text
+/// (printSummary) and as summary.json (writeSummary).
 
 #include <Eigen/Core>
 #include <filesystem>
 #include <iosfwd>
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "mrqp/fsm/transition_record.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
 
-#include "mrqp/run/scenario.hpp"
-
 namespace mrqp {
-
-/// How to run.
-struct RunOptions {
-  std::filesystem::path out;     ///< Output folder (snapshots, summary.json, logs); empty: none.
-  std::ostream* log = nullptr;   ///< Progress and summary text; null: silent.
-  std::optional<double> stopAt;  ///< Stop early at this simulated time (s).
-  bool snapshots = true;         ///< Render the configured snapshots.
-  std::vector<double> extraSnapshots;  ///< Additional snapshot times (s).
-  bool dumpQpOnFailure = true;         ///< Write the first failing QP to out/failed_qp.json.
-  std::optional<double> dumpQpAt;      ///< Also write the QP of the tick at this time.
-};
 
 /// Peak torque of one joint against its limit.
 struct TorquePeak {
@@ -108,10 +95,6 @@ struct RunSummary {
   };
   std::map<std::string, ContactLoad> contactLoads;
 };
-
-/// Runs `scenario` in its simulator. Never throws for a failing scenario (the summary says);
-/// throws Error for bad input found late (e.g. a snapshot that cannot be written).
-RunSummary runScenario(Scenario& scenario, const RunOptions& options);
 
 /// Writes `summary` as JSON.
 void writeSummary(const std::filesystem::path& file, const RunSummary& summary);

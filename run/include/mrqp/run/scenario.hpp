@@ -9,11 +9,32 @@
 #include <vector>
 
 #include "mrqp/config/config.hpp"
+#include "mrqp/config/schema.hpp"
 #include "mrqp/control/controller.hpp"
 #include "mrqp/control/world.hpp"
 #include "mrqp/plugin/registry.hpp"
 
 namespace mrqp {
+
+/// Position servos (YAML `sim.servo:`): kp = effort limit / saturation (the error at which a
+/// joint gives its full torque), kd critically damped on the joint's inertia; the same in
+/// both backends.
+struct ServoSettings {
+  double saturation = 0.004;  ///< rad (or m)
+  /// Per-joint saturation by glob pattern, in file order (the last match wins; e.g.
+  /// "*WRIST*": 0.05 for compliant wrists).
+  std::vector<std::pair<std::string, double>> joints;
+};
+
+/// Closed grippers (YAML `sim.grip:`): the simulators have no gripper mechanism, so a grasp
+/// contact the controller makes (a robot point-set surface on an object, which the QP lets
+/// pull) is held in the simulator by a spring-damper between the two bodies, latched where
+/// they are when it is made and let go when the contact is removed. A stiffness of 0 (the
+/// default) leaves grasps to the simulated geometry alone.
+struct GripSettings {
+  double stiffness = 0, damping = 0;                // N/m, N s/m
+  double angularStiffness = 0, angularDamping = 0;  // N m/rad, N m s/rad
+};
 
 /// Simulator settings (YAML `sim:`).
 struct SimSettings {
@@ -24,24 +45,15 @@ struct SimSettings {
   double contactPatchRadius = 0.0;
   bool feedforward = true;  ///< Send the QP's torques as feed-forward to the servos.
   int solverIterations = 50;
-  /// Position servos: kp = effort limit / saturation (the error at which a joint gives its
-  /// full torque), kd critically damped on the joint's inertia; the same in both backends.
-  double servoSaturation = 0.004;
-  /// Per-joint saturation by glob pattern (e.g. "*WRIST*": 0.05 for compliant wrists).
-  std::vector<std::pair<std::string, double>> servoJoints;
-  /// Closed grippers (YAML `sim.grip:`): the simulators have no gripper mechanism, so a
-  /// grasp contact the controller makes (a robot point-set surface on an object, which the
-  /// QP lets pull) is held in the simulator by a spring-damper between the two bodies,
-  /// latched where they are when it is made and let go when the contact is removed.
-  /// A stiffness of 0 (the default) leaves grasps to the simulated geometry alone.
-  double gripStiffness = 0, gripDamping = 0;                // N/m, N s/m
-  double gripAngularStiffness = 0, gripAngularDamping = 0;  // N m/rad, N m s/rad
+  ServoSettings servo;
+  GripSettings grip;
 };
 
 /// A force pushed on a body during the run (YAML `disturbances:`), to test falls.
 struct Disturbance {
   double time = 0, duration = 0;
-  std::string entity, body;
+  std::string entity;  ///< Empty in YAML: the robot.
+  std::string body;    ///< Empty in YAML: the entity's base link.
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
 };
 
@@ -64,6 +76,12 @@ struct Goal {
   double angle = 0;
   std::string joint;
   std::string text;  ///< For the summary.
+};
+
+/// Fall thresholds (YAML `checks:`).
+struct CheckSettings {
+  double fallDrop = 0.2;  ///< The base this far below the planned one is a fall (m).
+  double fallTilt = 0.6;  ///< The base this far from the planned attitude is a fall (rad).
 };
 
 /// Snapshot settings (YAML `snapshots:`).
@@ -102,8 +120,8 @@ class Scenario {
   /// Telemetry sink configurations (YAML `telemetry:`).
   const std::vector<ConfigNode>& telemetry() const { return telemetry_; }
   /// Fall thresholds: base drop (m) and tilt (rad).
-  double fallDrop() const { return fallDrop_; }
-  double fallTilt() const { return fallTilt_; }
+  double fallDrop() const { return checks_.fallDrop; }
+  double fallTilt() const { return checks_.fallTilt; }
 
  private:
   Scenario() = default;
@@ -111,6 +129,8 @@ class Scenario {
   void loadObject(const std::string& name, const ConfigNode& node);
   void addContact(const ConfigNode& node);
   void loadController(const ConfigNode& node);
+  void loadDisturbances(const ConfigNode& node);
+  void loadGoals(const ConfigNode& node);
 
   ConfigNode root_;
   std::string name_;
@@ -125,8 +145,14 @@ class Scenario {
   SnapshotSettings snapshots_;
   std::vector<int> held_;
   std::vector<ConfigNode> telemetry_;
-  double fallDrop_ = 0.2, fallTilt_ = 0.6;
+  CheckSettings checks_;
 };
+
+/// The schema of a scenario file: every section with its keys (plugin-typed ones — solver,
+/// tasks, constraints, objects, telemetry, the demonstration's source — name their plugin
+/// kind). Scenario::load checks a file against it; docs/scenarios.md's key tables and
+/// `mrqp schema` are generated from it.
+const Schema& scenarioSchema();
 
 /// Loads a scenario file with `key=value` overrides (each checked like the file);
 /// `pluginPaths` (relative to the working directory) are searched for plugins after the

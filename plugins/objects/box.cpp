@@ -1,0 +1,45 @@
+// kind: box — a free-floating box of uniform density, grasped by its Left and Right faces
+// (model/objects.hpp: makeBox).
+
+#include <cmath>
+
+#include "mrqp/model/objects.hpp"
+#include "object_fields.hpp"
+
+namespace {
+
+using mrqp::BoxParams;
+
+const mrqp::Binding<BoxParams>& binding() {
+  static const mrqp::Binding<BoxParams> b = [] {
+    mrqp::Binding<BoxParams> s("box", "a free-floating box of uniform density");
+    s.field("size", &BoxParams::size,
+            {.doc = "side lengths [x y z]",
+             .unit = "m",
+             .min = 0.0,
+             .exclusiveMin = true,
+             .expected = "three positive lengths (m)"})
+        .field("mass", &BoxParams::mass,
+               {.doc = "its mass", .unit = "kg", .min = 0.0, .exclusiveMin = true})
+        .field(
+            "grip_offset", &BoxParams::gripOffset,
+            {.doc = "where Left and Right are centred on their faces, along x and z", .unit = "m"});
+    return mrqp::objects::colorField(s);
+  }();
+  return b;
+}
+
+mrqp::ObjectDefinition make(const BoxParams& p, const mrqp::ConfigNode& n,
+                            const mrqp::ObjectContext& ctx) {
+  if (2 * std::abs(p.gripOffset.x()) >= p.size.x() || 2 * std::abs(p.gripOffset.y()) >= p.size.z())
+    n["grip_offset"].fail("expected [x, z] offsets (m) within the box's side faces");
+  return {std::make_shared<const mrqp::Model>(mrqp::makeBox(ctx.name, p)),
+          mrqp::EntityKind::Object,
+          {}};
+}
+
+}  // namespace
+
+MRQP_PLUGIN("object_box") {
+  mrqp::objects::registerObjectKind(registrar, binding(), make);
+}

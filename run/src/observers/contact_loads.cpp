@@ -1,0 +1,86 @@
+// Contact loads: for each robot contact, the normal force the QP planned and the one the
+// simulator measured between that surface's link and the other entity, over the run and over
+// the ticks in which the robot holds an object (a support the QP plans but leaves unloaded is
+// no support at all).
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "mrqp/sim/simulator.hpp"
+#include "observers.hpp"
+
+namespace mrqp::observers {
+namespace {
+
+class ContactLoads final : public RunObserver {
+ public:
+  void afterStep(Run& run) override {
+    const World& w = run.world();
+    const int robot = run.robot(), simRobot = run.simIndex(robot);
+    bool holding = false;
+    for (const Contact& c : w.contacts())
+      holding = holding || (c.entityA == robot && w.entity(c.entityB).kind() == EntityKind::Object);
+    const std::vector<ContactReport> reports = run.sim().contacts();
+    const Model& rm = run.robotModel();
+    for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci) {
+      const Contact& c = w.contact(ci);
+      if (c.entityA != robot) continue;
+      // The force on the robot along its surface's inward normal (−z of the surface frame).
+      const double planned = run.solved() ? -run.qp().contactWrench(ci).head<3>().dot(
+                                                w.contactKinematics(ci).frameA.rotation().col(2))
+                                          : 0.0;
+      const int body = rm.frame(rm.surface(c.surfaceA).frame).body;
+      const int simB = run.simIndex(c.entityB);
+      double measured = 0;
+      for (const ContactReport& r : reports)
+        if ((r.entityA == simRobot && r.linkA == body && r.entityB == simB) ||
+            (r.entityB == simRobot && r.linkB == body && r.entityA == simB))
+          measured += std::abs(r.force.dot(r.normal));
+      add(loads_[c.name], planned, measured, holding);
+    }
+  }
+
+  void end(Run& run, RunSummary& summary) override {
+    const double dt = run.dt();
+    for (const auto& [name, l] : loads_) {
+      RunSummary::ContactLoad& cl = summary.contactLoads[name];
+      cl.seconds = l.ticks * dt;
+      cl.plannedMean = l.planned / std::max(1, l.ticks);
+      cl.plannedMax = l.plannedMax;
+      cl.simMean = l.sim / std::max(1, l.ticks);
+      cl.simMax = l.simMax;
+      cl.heldSeconds = l.heldTicks * dt;
+      cl.plannedMeanHeld = l.plannedHeld / std::max(1, l.heldTicks);
+      cl.simMeanHeld = l.simHeld / std::max(1, l.heldTicks);
+    }
+  }
+
+ private:
+  struct Sums {
+    int ticks = 0, heldTicks = 0;
+    double planned = 0, plannedMax = 0, sim = 0, simMax = 0, plannedHeld = 0, simHeld = 0;
+  };
+
+  static void add(Sums& l, double planned, double measured, bool holding) {
+    ++l.ticks;
+    l.planned += planned;
+    l.plannedMax = std::max(l.plannedMax, planned);
+    l.sim += measured;
+    l.simMax = std::max(l.simMax, measured);
+    if (!holding) return;
+    ++l.heldTicks;
+    l.plannedHeld += planned;
+    l.simHeld += measured;
+  }
+
+  std::map<std::string, Sums> loads_;
+};
+
+}  // namespace
+
+std::unique_ptr<RunObserver> makeContactLoads() {
+  return std::make_unique<ContactLoads>();
+}
+
+}  // namespace mrqp::observers

@@ -1,0 +1,30 @@
+#pragma once
+// The standard observers of a run, one per file in this folder; addStandardObservers
+// (standard.cpp) registers them in the order their checks and reports must come.
+
+#include <memory>
+
+#include "mrqp/run/run.hpp"
+
+namespace mrqp::observers {
+
+std::unique_ptr<RunObserver> makePushes();         ///< disturbances: pushes on bodies
+std::unique_ptr<RunObserver> makeGrips();          ///< sim.grip spring-dampers
+std::unique_ptr<RunObserver> makeTelemetry();      ///< telemetry sinks, every tick
+std::unique_ptr<RunObserver> makeQpDumps();        ///< failed_qp.json, --dump-qp
+std::unique_ptr<RunObserver> makeTorquePeaks();    ///< peak torques (and while holding)
+std::unique_ptr<RunObserver> makeContactLoads();   ///< planned and simulated contact loads
+std::unique_ptr<RunObserver> makeTaskTracking();   ///< every task's error
+std::unique_ptr<RunObserver> makeFalls();          ///< support margin, tilt, falls
+std::unique_ptr<RunObserver> makeHeldObjects();    ///< objects that must not be dropped
+std::unique_ptr<RunObserver> makeGrasps();         ///< grasp slip and drops
+std::unique_ptr<RunObserver> makeSnapshots();      ///< PNG snapshots
+std::unique_ptr<RunObserver> makeProgress();       ///< a progress line every second
+std::unique_ptr<RunObserver> makeDemonstration();  ///< the demonstration's phases and end
+std::unique_ptr<RunObserver> makeGoals();          ///< goals, judged on the simulated state
+
+/// Distance from `p` to the nearest surface of the robot at configuration `q` (m).
+double distanceToRobot(const Model& robot, Data& data, const Eigen::VectorXd& q,
+                       const Eigen::Vector3d& p);
+
+}  // namespace mrqp::observers

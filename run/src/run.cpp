@@ -1,0 +1,273 @@
+#include "mrqp/run/run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ostream>
+
+#include "mrqp/control/support_polygon.hpp"
+#include "mrqp/error.hpp"
+#include "mrqp/fsm/retargeting_fsm.hpp"
+#include "mrqp/model/algorithms.hpp"
+#include "mrqp/sim/simulator.hpp"
+#include "sim_mirror.hpp"
+
+namespace mrqp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+SE3 basePose(const Eigen::VectorXd& q) {
+  return SE3(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix(), q.head<3>());
+}
+
+}  // namespace
+
+void RunObserver::begin(Run&) {}
+void RunObserver::beforeTick(Run&) {}
+void RunObserver::afterSolve(Run&) {}
+void RunObserver::beforePhysicsStep(Run&) {}
+void RunObserver::afterStep(Run&) {}
+void RunObserver::end(Run&, RunSummary&) {}
+
+Run::Run(Scenario& scenario, RunOptions options)
+    : scenario_(scenario),
+      options_(std::move(options)),
+      simData_(scenario.world().entity(scenario.robot()).model()) {
+  points_.reserve(256);
+  hull_.reserve(257);
+}
+
+Run::~Run() = default;
+
+void Run::add(std::unique_ptr<RunObserver> observer) {
+  observers_.push_back(std::move(observer));
+}
+
+Simulator& Run::sim() {
+  return *sim_;
+}
+
+const Model& Run::robotModel() const {
+  return scenario_.world().entity(scenario_.robot()).model();
+}
+
+void Run::stop(std::string reason, bool overriding) {
+  if (stopped_ && !overriding) return;
+  stopped_ = true;
+  summary_.reason = std::move(reason);
+}
+
+template <class Hook>
+void Run::notify(Hook hook) {
+  for (auto& o : observers_) ((*o).*hook)(*this);
+}
+
+bool Run::setUp() {
+  summary_.scenario = scenario_.name();
+  summary_.backend = scenario_.sim().backend;
+  if (!options_.out.empty()) std::filesystem::create_directories(options_.out);
+  try {
+    scenario_.runSetup(options_.log);
+  } catch (const Error& e) {
+    summary_.reason = e.what();
+    summary_.events.push_back(summary_.reason);
+    return false;
+  }
+  dt_ = qp().options().dt;
+  substeps_ = static_cast<int>(std::lround(dt_ / scenario_.sim().dt));
+  duration_ = scenario_.duration();
+  if (options_.stopAt) duration_ = std::min(duration_, *options_.stopAt);
+  steps_ = static_cast<int>(std::lround(duration_ / dt_));
+  solveTimes_.reserve(static_cast<std::size_t>(steps_));
+  tickTimes_.reserve(static_cast<std::size_t>(steps_));
+  return true;
+}
+
+void Run::startFsm() {
+  if (!scenario_.config().has("demonstration")) return;
+  fsm_ = loadRetargeting(scenario_.config()["demonstration"], world(), qp(), scenario_.registry(),
+                         robot());
+  fsm_->start();
+  // Before an object is set down, its pose is re-estimated from the simulator, carried over
+  // to the controller's frame through the robot's base (the controller's robot is its own
+  // integration, a few mm from the simulated one).
+  fsm_->setObjectEstimator([this](int e, Eigen::VectorXd& q, Eigen::VectorXd& v) {
+    const World& w = world();
+    if (w.entity(e).kind() != EntityKind::Object || !w.entity(e).model().hasFloatingBase())
+      return false;
+    Eigen::VectorXd qr, vr;
+    sim().state(simIndex(e), q, v);
+    sim().state(simIndex(robot()), qr, vr);
+    const SE3 est = basePose(w.entity(robot()).q()) * basePose(qr).inverse() * basePose(q);
+    const Eigen::Quaterniond r(est.rotation());
+    q.head<3>() = est.translation();
+    q.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
+    v.setZero();
+    return true;
+  });
+  // The touch sensor: the simulated normal force between two entities.
+  fsm_->setTouchSensor([this](int a, int b) {
+    const int sa = simIndex(a), sb = simIndex(b);
+    double force = 0;
+    for (const ContactReport& c : sim().contacts())
+      if ((c.entityA == sa && c.entityB == sb) || (c.entityA == sb && c.entityB == sa))
+        force += std::abs(c.force.dot(c.normal));
+    return force;
+  });
+}
+
+void Run::buildSimulator() {
+  SimMirror mirror = mrqp::buildSimulator(scenario_);
+  sim_ = std::move(mirror.sim);
+  mirror_ = std::move(mirror.index);
+  const int nj = robotModel().nv() - robotModel().firstActuatedDof();
+  targets_.resize(nj);
+  velocities_.resize(nj);
+  feedforward_.resize(nj);
+}
+
+void Run::sense() {
+  sim().state(simIndex(robot()), qs_, vs_);
+  simCom_ = centerOfMass(robotModel(), simData_, qs_);
+  supportPolygon(world(), robot(), points_, hull_);
+}
+
+// The FSM phase: the demonstration advances (or a transition runs); false when the run ends
+// here (the FSM failed or the demonstration finished).
+bool Run::runFsm() {
+  tickRecords_.clear();
+  tickLines_.clear();
+  if (!fsm_) return true;
+  // The simulated robot's CoM against the controller's own: the stabilizer's input.
+  Entity& r = world().entity(robot());
+  const Eigen::Vector3d ctrlCom = centerOfMass(r.model(), r.data(), r.q());
+  fsm_->setComError((simCom_ - ctrlCom).head<2>());
+  fsm_->update(dt_);
+  tickRecords_ = fsm_->takeRecords();
+  for (; shownLines_ < fsm_->timeline().size(); ++shownLines_) {
+    const std::string& line = fsm_->timeline()[shownLines_];
+    summary_.events.push_back(line);
+    tickLines_.push_back(line);
+    if (log()) *log() << "  " << line << "\n";
+  }
+  if (!fsm_->failure().empty()) {
+    stop(fsm_->failure());
+    return false;
+  }
+  return !fsm_->finished();
+}
+
+void Run::solve() {
+  const auto t0 = Clock::now();
+  report_ = &qp().tick();
+  solved_ = report_->status == QpStatus::Optimal;
+  notify(&RunObserver::afterSolve);
+  if (solved_) {
+    consecutiveFailures_ = 0;
+    qp().integrate(dt_);
+  } else {
+    ++summary_.qpFailures;
+    ++consecutiveFailures_;
+    if (summary_.firstFailure.empty()) {
+      summary_.firstFailure = report_->failure;
+      summary_.events.push_back(
+          fmt::format("t = {:.3f} s: {} (holding the last setpoints)", time(), report_->failure));
+    }
+    if (consecutiveFailures_ >= 20)
+      stop(fmt::format("QP failure: {} consecutive failed ticks from t = {:.3f} s: {}",
+                       consecutiveFailures_, time() - (consecutiveFailures_ - 1) * dt_,
+                       report_->failure));
+  }
+  tickTimes_.push_back(seconds(t0, Clock::now()));
+  solveTimes_.push_back(report_->solveSeconds);
+}
+
+// Setpoints: the controller's own integrated joint state (HRP-style position control), with
+// the QP torques as feed-forward.
+void Run::command() {
+  const Entity& re = world().entity(robot());
+  const Model& rm = re.model();
+  const int first = rm.firstActuatedDof();
+  for (int j = 0; j < targets_.size(); ++j) {
+    targets_[j] = re.q()[rm.body(rm.dofBody(first + j)).idxQ];
+    velocities_[j] = re.v()[first + j];
+    feedforward_[j] = scenario_.sim().feedforward && solved_ ? re.tau()[first + j] : 0.0;
+  }
+  sim().setJointTargets(simIndex(robot()), targets_, velocities_);
+  sim().setJointTorques(simIndex(robot()), feedforward_);
+}
+
+void Run::step() {
+  for (int s = 0; s < substeps_; ++s) {
+    notify(&RunObserver::beforePhysicsStep);
+    sim().step();
+  }
+}
+
+RunSummary Run::execute() {
+  const auto wall0 = Clock::now();
+  if (!setUp()) return summary_;
+  startFsm();
+  buildSimulator();
+  sense();
+  summary_.baseHeightStart = robotModel().hasFloatingBase() ? qs_[2] : 0;
+  notify(&RunObserver::begin);
+  for (tick_ = 0; tick_ < steps_ && !stopped_; ++tick_) {
+    world().setTime(time());
+    notify(&RunObserver::beforeTick);
+    if (!runFsm()) break;
+    solve();
+    command();
+    step();
+    sense();
+    notify(&RunObserver::afterStep);
+    summary_.simulatedTime = endTime();
+  }
+  finish();
+  summary_.wallSeconds = seconds(wall0, Clock::now());
+  return summary_;
+}
+
+void Run::finish() {
+  if (fsm_) {
+    summary_.demoTime = fsm_->demoTime();
+    summary_.live = fsm_->isLive();
+    summary_.liveStats = fsm_->liveStats();
+    summary_.liveWaitTicks = fsm_->liveWaitTicks();
+    summary_.transitions = fsm_->records();
+  }
+  summary_.solveP50 = percentile(solveTimes_, 0.5);
+  summary_.solveP90 = percentile(solveTimes_, 0.9);
+  summary_.solveP99 = percentile(solveTimes_, 0.99);
+  summary_.solveMax =
+      solveTimes_.empty() ? 0 : *std::max_element(solveTimes_.begin(), solveTimes_.end());
+  summary_.tickP50 = percentile(tickTimes_, 0.5);
+  summary_.tickP99 = percentile(tickTimes_, 0.99);
+  for (auto& o : observers_) o->end(*this, summary_);
+  if (stopped_) return;
+  bool goalsMet = true;
+  for (const RunSummary::GoalResult& g : summary_.goals) goalsMet = goalsMet && g.met;
+  summary_.success = goalsMet;
+  summary_.reason = goalsMet ? "completed" : "goals not met";
+}
+
+RunSummary runScenario(Scenario& scenario, const RunOptions& options) {
+  Run run(scenario, options);
+  addStandardObservers(run);
+  return run.execute();
+}
+
+}  // namespace mrqp

@@ -1,0 +1,266 @@
+#include "scenario_sections.hpp"
+
+#include <fmt/format.h>
+
+namespace mrqp {
+namespace {
+
+FieldSpec positive(const char* doc, const char* unit = "") {
+  return {.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
+}
+FieldSpec nonNegative(const char* doc, const char* unit = "") {
+  return {.doc = doc, .unit = unit, .min = 0.0};
+}
+
+SchemaField vectorField(const char* key, int size, FieldSpec spec) {
+  SchemaField f = anyField(key, std::move(spec));
+  f.kind = ValueKind::Vector;
+  f.spec.size = size;
+  return f;
+}
+
+// "entity/surface" references, checked by splitRef when read.
+FieldSpec reference(const char* doc, bool required = false) {
+  return {.doc = doc, .required = required, .format = "entity/surface"};
+}
+
+}  // namespace
+
+std::vector<SchemaField> poseFields() {
+  SchemaField yaw = anyField("yaw", {.doc = "heading about z, over rpy's", .unit = "rad"});
+  yaw.kind = ValueKind::Number;
+  return {vectorField("position", 0, {.doc = "[x, y] or [x, y, z]", .unit = "m"}),
+          vectorField("rpy", 3, {.doc = "roll, pitch, yaw", .unit = "rad"}), yaw};
+}
+
+SE3 poseFrom(const ConfigNode& n, const Eigen::Vector3d& defaultPosition) {
+  Eigen::Vector3d p = defaultPosition;
+  if (n.has("position")) {
+    const ConfigNode pn = n["position"];
+    const std::vector<double> v = pn.as<std::vector<double>>();
+    if (v.size() == 2)
+      p.head<2>() << v[0], v[1];
+    else if (v.size() == 3)
+      p << v[0], v[1], v[2];
+    else
+      pn.fail("expected [x, y] or [x, y, z] (m)");
+  }
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  if (n.has("rpy")) rpy = n.get<Eigen::Vector3d>("rpy");
+  if (n.has("yaw")) rpy.z() = n.get<double>("yaw");
+  return SE3::fromRpyXyz(rpy, p);
+}
+
+std::pair<std::string, std::string> splitRef(const ConfigNode& n) {
+  const std::string s = n.as<std::string>();
+  const auto slash = s.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == s.size())
+    n.fail(fmt::format("expected 'entity/surface', got '{}'", s));
+  return {s.substr(0, slash), s.substr(slash + 1)};
+}
+
+const Binding<RobotSection>& robotBinding() {
+  using R = RobotSection;
+  static const Binding<R> b = [] {
+    Binding<R> s("robot", "the robot: a robot module or a URDF, its posture and where it stands");
+    s.field("name", &R::name, {.doc = "entity name"})
+        .field("module", &R::module,
+               {.doc = "robot module YAML (URDF, surfaces, postures); or `urdf`", .format = "path"})
+        .field("urdf", &R::urdf, {.doc = "URDF file; or `module`", .format = "path"})
+        .field("surfaces", &R::surfaces, {.doc = "surfaces YAML for `urdf`", .format = "path"})
+        .field("package_paths", &R::packagePaths,
+               {.doc = "folders package:// URIs are found in", .format = "path"})
+        .field("posture", &R::posture,
+               {.doc = "a named posture of the model", .defaultText = "the module's default"})
+        .field("joints", &R::joints,
+               {.doc = "joint -> position, over the posture", .unit = "rad or m"});
+    addPoseFields(s)
+        .field("stance", &R::stance,
+               {.doc = "robot surfaces put on the ground, one contact each", .format = "surface"})
+        .field("friction", &R::friction, positive("friction of the stance contacts"));
+    return s;
+  }();
+  return b;
+}
+
+const Binding<ContactSection>& contactBinding() {
+  using C = ContactSection;
+  static const Binding<C> b = std::move(
+      Binding<C>("contact", "a contact holding at the start")
+          .field("a", &C::a, reference("first surface (its entity gets +force)", true))
+          .field("b", &C::b, reference("second surface", true))
+          .field("friction", &C::friction, positive("friction coefficient the QP assumes"))
+          .choice("kind", &C::kind,
+                  {{"auto", ContactKind::Auto},
+                   {"unilateral", ContactKind::Unilateral},
+                   {"grasp", ContactKind::Grasp}},
+                  {.doc = "unilateral (pushes only) or grasp (any force); auto: by the surfaces"})
+          .field("min_normal_force", &C::minNormalForce,
+                 nonNegative("least normal force the QP keeps", "N"))
+          .field("name", &C::name, {.doc = "contact name", .defaultText = "surfaceA/entityB"}));
+  return b;
+}
+
+const Binding<SimSettings>& simBinding() {
+  using S = SimSettings;
+  static const Binding<ServoSettings> servo = [] {
+    Binding<ServoSettings> s("servo", "the robot's position servos");
+    s.field("saturation", &ServoSettings::saturation,
+            positive("joint error at which a servo gives its full torque (kp = effort limit / "
+                     "saturation)",
+                     "rad or m"));
+    SchemaField joints =
+        anyField("joints", {.doc = "glob pattern -> saturation, in order (the last match wins)",
+                            .unit = "rad or m",
+                            .min = 0.0,
+                            .exclusiveMin = true});
+    joints.kind = ValueKind::NumberMap;
+    return std::move(s.custom(std::move(joints), [](const ConfigNode& n, ServoSettings& o) {
+      for (const std::string& pattern : n.keys())
+        o.joints.emplace_back(pattern, n[pattern].as<double>());
+    }));
+  }();
+  static const Binding<GripSettings> grip = std::move(
+      Binding<GripSettings>("grip", "opt-in simulated grippers: a spring-damper holds each grasp")
+          .field("stiffness", &GripSettings::stiffness, nonNegative("linear stiffness", "N/m"))
+          .field("damping", &GripSettings::damping, nonNegative("linear damping", "N s/m"))
+          .field("angular_stiffness", &GripSettings::angularStiffness,
+                 nonNegative("angular stiffness", "N m/rad"))
+          .field("angular_damping", &GripSettings::angularDamping,
+                 nonNegative("angular damping", "N m s/rad")));
+  static const Binding<S> b = std::move(
+      Binding<S>("sim", "the physics simulator")
+          .choice("backend", &S::backend,
+                  {{"bullet", std::string("bullet")}, {"ode", std::string("ode")}},
+                  {.doc = "the physics engine"})
+          .field("dt", &S::dt, positive("physics step; the controller period is a multiple", "s"))
+          .field("ground_friction", &S::groundFriction, positive("friction of the ground"))
+          .field("contact_patch_radius", &S::contactPatchRadius,
+                 nonNegative("torsional friction at every contact point, (2/3) mu a N", "m"))
+          .field("feedforward", &S::feedforward,
+                 {.doc = "send the QP's torques as feed-forward to the servos"})
+          .field("solver_iterations", &S::solverIterations,
+                 {.doc = "constraint solver iterations per step", .min = 1.0})
+          .section("servo", &S::servo, servo, {.doc = "position servos"})
+          .section("grip", &S::grip, grip, {.doc = "simulated grippers"}));
+  return b;
+}
+
+const Binding<SetupSection>& setupBinding() {
+  using S = SetupSection;
+  static const Binding<S> b = [] {
+    Binding<S> s("setup", "QP-only settling before physics starts (hands onto a box...)");
+    s.field("duration", &S::duration, positive("how long the settling runs", "s"))
+        .field("frozen", &S::frozen,
+               {.doc = "entities left out of the QP meanwhile", .format = "entity"})
+        .declare(pluginField("tasks", ValueKind::PluginList, "task",
+                             {.doc = "tasks that bring the world into place; removed after"}))
+        .declare(sectionField("contacts_after", ValueKind::SectionList, contactBinding().schema(),
+                              {.doc = "contacts added once settled"}))
+        .field("tolerance", &S::tolerance,
+               positive("each setup task must end this close to its target", "m"));
+    return s;
+  }();
+  return b;
+}
+
+const Binding<Disturbance>& disturbanceBinding() {
+  using D = Disturbance;
+  static const Binding<D> b = std::move(
+      Binding<D>("disturbance", "a push on a body")
+          .field("time", &D::time,
+                 {.doc = "when the push starts", .unit = "s", .min = 0.0, .required = true})
+          .field("duration", &D::duration,
+                 {.doc = "how long it lasts",
+                  .unit = "s",
+                  .min = 0.0,
+                  .exclusiveMin = true,
+                  .required = true})
+          .field("entity", &D::entity,
+                 {.doc = "pushed entity", .format = "entity", .defaultText = "the robot"})
+          .field("body", &D::body, {.doc = "pushed link", .defaultText = "the entity's base"})
+          .field("force", &D::force, {.doc = "force, world axes", .unit = "N"})
+          .field("moment", &D::moment, {.doc = "moment, world axes", .unit = "N m"}));
+  return b;
+}
+
+const Binding<SnapshotSettings>& snapshotsBinding() {
+  using S = SnapshotSettings;
+  static const Binding<S> camera =
+      std::move(Binding<S>("camera", "where the snapshots are seen from")
+                    .field("eye", &S::eye, {.doc = "camera position", .unit = "m"})
+                    .field("target", &S::target, {.doc = "point looked at", .unit = "m"})
+                    .field("fov", &S::fovY, positive("vertical field of view", "deg")));
+  static const Binding<S> b = [] {
+    Binding<S> s("snapshots", "PNG snapshots of the simulated scene");
+    SchemaField times = vectorField("times", 0, {.doc = "simulated times to render", .unit = "s"});
+    s.custom(std::move(times),
+             [](const ConfigNode& n, S& o) {
+               for (const ConfigNode& t : n.elements()) o.times.push_back(t.as<double>());
+             })
+        .inlineSection("camera", camera, {.doc = "the camera"})
+        .field("width", &S::width, {.doc = "image width", .unit = "px", .min = 16.0})
+        .field("height", &S::height, {.doc = "image height", .unit = "px", .min = 16.0})
+        .field("forces", &S::forces, {.doc = "draw contact forces as arrows"})
+        .field("com", &S::com, {.doc = "draw the CoM over its support polygon"});
+    return s;
+  }();
+  return b;
+}
+
+const Binding<CheckSettings>& checksBinding() {
+  using C = CheckSettings;
+  static const Binding<C> b = std::move(
+      Binding<C>("checks", "what counts as a fall")
+          .field("fall_drop", &C::fallDrop,
+                 positive("the simulated base this far below the planned one is a fall", "m"))
+          .field(
+              "fall_tilt", &C::fallTilt,
+              positive("the simulated base this far from the planned attitude is a fall", "rad")));
+  return b;
+}
+
+const Binding<ControllerOptions>& controllerBinding() {
+  using O = ControllerOptions;
+  static const Binding<O> regularization = std::move(
+      Binding<O>("regularization", "the QP's least-norm terms")
+          .field("accelerations", &O::accelerationRegularization,
+                 positive("weight of the accelerations' norm"))
+          .field("forces", &O::forceRegularization, positive("weight of the forces' norm")));
+  static const Binding<O> b = std::move(
+      Binding<O>("controller",
+                 "the multi-robot QP: formulation, period, solver, tasks, constraints")
+          .choice("mode", &O::mode,
+                  {{"multi-robot", ControllerMode::MultiRobot},
+                   {"single-robot", ControllerMode::SingleRobot}},
+                  {.doc = "the objects' dynamics in the QP, or left out (the paper's baseline)"})
+          .field("dt", &O::dt, positive("control period, a whole multiple of sim.dt", "s"))
+          .declare(pluginField("solver", ValueKind::Plugin, "solver",
+                               {.doc = "the QP solver", .defaultText = "{type: dense-active-set}"}))
+          .inlineSection("regularization", regularization, {.doc = "regularization"})
+          .declare(pluginField("tasks", ValueKind::PluginList, "task",
+                               {.doc = "the QP's tasks",
+                                .defaultText = "a com task (weight 1000, stiffness 50) and a "
+                                               "posture task (weight 1, stiffness 10)"}))
+          .declare(pluginField("constraints", ValueKind::PluginList, "constraint",
+                               {.doc = "the QP's constraints",
+                                .defaultText = "dynamics, torque_limits, contact, "
+                                               "friction_cone, joint_limits"})));
+  return b;
+}
+
+const Binding<ObjectSection>& objectBinding() {
+  using O = ObjectSection;
+  static const Binding<O> b = [] {
+    Binding<O> s("object", "an object: its kind and where it is");
+    s.field("kind", &O::kind,
+            {.doc = "box, bag, door, table, urdf, or a kind a plugin adds", .required = true});
+    addPoseFields(s)
+        .field("on", &O::on, reference("rest the object's Bottom on this surface"))
+        .field("friction", &O::friction, positive("friction of its contact with `on`"));
+    return s;
+  }();
+  return b;
+}
+
+}  // namespace mrqp
