@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "mrqp/error.hpp"
+#include "mrqp/model/objects.hpp"
 #include "mrqp/qp/qp_file.hpp"
 #include "scenes.hpp"
 
@@ -99,6 +101,29 @@ TEST(QpCore, InfeasibleTickNamesTheOffendingRowsAndLeavesNoGarbage) {
   EXPECT_LT(r.failure.size(), 2000u);
   EXPECT_EQ(s->world.entity(s->robot).qdd().norm(), 0.0);
   std::cout << r.failure << "\n";
+}
+
+}  // namespace
+}  // namespace mrqp
+
+namespace mrqp {
+namespace {
+
+// Two objects resting on the ground by their Bottom: the second default name, taken, gains
+// its entity ("crate:Bottom/ground"), so that a scenario can have both.
+TEST(WorldContacts, ASecondDefaultNameThatIsTakenNamesItsEntity) {
+  auto s = testing::standingScene(0.005);
+  for (const char* name : {"box", "crate"}) {
+    BoxParams p;
+    Entity e(name, std::make_shared<const Model>(makeBox(name, p)), EntityKind::Object);
+    s->world.addEntity(std::move(e));
+    s->world.addContact({name, "Bottom", "ground", "Ground", 0.8, 0.0, ""});
+  }
+  EXPECT_TRUE(s->world.findContact("Bottom/ground"));
+  EXPECT_TRUE(s->world.findContact("crate:Bottom/ground"));
+  // A name given twice is still an error.
+  EXPECT_THROW(s->world.addContact({"crate", "Top", "ground", "Ground", 0.8, 0.0, "Bottom/ground"}),
+               Error);
 }
 
 }  // namespace

@@ -103,8 +103,10 @@ endif()
 set(cwd ${scratch}/cwd)
 file(MAKE_DIRECTORY ${cwd})
 run(${clean_env} ${prefix}/bin/mrqp plugins WORKING_DIRECTORY ${cwd} OUTPUT plugins QUIET)
-if(NOT plugins MATCHES "hello" OR plugins MATCHES "${TREE_DIR}/")
-  message(FATAL_ERROR "mrqp plugins: the consumer's 'hello' missing, or a plugin from ${TREE_DIR}")
+if(NOT plugins MATCHES "hello" OR NOT plugins MATCHES "consumer_joint" OR
+   NOT plugins MATCHES "consumer_crate" OR plugins MATCHES "${TREE_DIR}/")
+  message(FATAL_ERROR "mrqp plugins: the consumer's hello, consumer_joint or consumer_crate "
+                      "missing, or a plugin from ${TREE_DIR}:\n${plugins}")
 endif()
 run(${clean_env} ${prefix}/bin/mrqp run stand --out ${cwd}/stand --set duration=0.5
     --no-snapshots --set "telemetry=[{type: lcm-log}]" WORKING_DIRECTORY ${cwd} OUTPUT ran)
@@ -120,7 +122,24 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "no_such_scenario.yaml"
   message(FATAL_ERROR "mrqp run no_such_scenario: exit ${rc}, expected 2 and the folders "
                       "searched (${prefix}/share/mrqp/configs, none under ${TREE_DIR}):\n${out}${err}")
 endif()
+# An installed scenario with a demonstration, by name, with the consumer's task type and
+# object kind added: cut at 6.6 s, after the first grasp (the run then reports that the
+# demonstration did not finish: exit 1), its log carries the transition records.
+execute_process(
+  COMMAND ${clean_env} ${prefix}/bin/mrqp run box_lift --out ${cwd}/box_lift --no-snapshots
+          --set duration=6.6 --set "telemetry=[{type: lcm-log}]"
+          --set "objects.crate={kind: consumer_crate, side: 0.15, mass: 0.5, on: ground/Ground, position: [0.2, 0.8]}"
+          --set "controller.tasks=[{type: posture, entity: robot, posture: half_sitting, weight: 1, stiffness: 10}, {type: consumer_joint, entity: robot, joint: NECK_P, target: 0.2, weight: 10}]"
+  WORKING_DIRECTORY ${cwd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${cwd}/box_lift/summary.json box_summary)
+if(NOT rc EQUAL 1 OR NOT box_summary MATCHES "did not finish" OR NOT box_summary MATCHES "\"consumer_joint\"")
+  message(FATAL_ERROR "mrqp run box_lift with the consumer's plugins: exit ${rc} (expected 1, "
+                      "cut before the end), or no consumer_joint task:\n${out}${err}")
+endif()
 if(HAVE_LCM)
+  run(${WORK_DIR}/build/consumer_transitions ${cwd}/box_lift/run.lcmlog
+      "LeftHand/box:Left" approach "LeftHand/box:Left" close "LeftHand/box:Left" done
+      "RightHand/box:Right" approach --entity crate --task consumer_joint)
   run(${WORK_DIR}/build/consumer_lcm_messages ${cwd}/stand/run.lcmlog)
   run(${WORK_DIR}/build/consumer_lcm_log ${cwd}/stand/run.lcmlog)
   # lcm-spy with the installed jar (not a build tree's), where the tools are present.

@@ -84,7 +84,11 @@ int World::addContact(const ContactSpec& spec) {
            : ma.surface(*sa).shape == Surface::Shape::Points ? ContactKind::Grasp
                                                              : ContactKind::Unilateral;
   c.bodyB = mb.frame(mb.surface(*sb).frame).body;
+  // Default name "surfaceA/entityB" ("LeftHand/box"); when that is taken (two objects on the
+  // ground both rest by their Bottom), "entityA:surfaceA/entityB".
   c.name = spec.name.empty() ? fmt::format("{}/{}", spec.surfaceA, spec.entityB) : spec.name;
+  if (spec.name.empty() && findContact(c.name))
+    c.name = fmt::format("{}:{}/{}", spec.entityA, spec.surfaceA, spec.entityB);
   if (findContact(c.name)) throw Error(fmt::format("a contact named '{}' already exists", c.name));
 
   // Latch the anchor from the current state: the contact holds A where it is now.

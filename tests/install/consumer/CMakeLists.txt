@@ -1,5 +1,6 @@
-# An out-of-tree project using an installed mrqp: one plugin, a program loading it, and, when
-# mrqp has LCM, two programs decoding mrqp's messages. The test builds it for baseline x86-64
+# An out-of-tree project using an installed mrqp: a solver, a task type and an object kind as
+# plugins, a program loading them, and, when mrqp has LCM, programs decoding mrqp's messages
+# (a run's transition records among them). The test builds it for baseline x86-64
 # (CMAKE_CXX_FLAGS=-march=x86-64), whatever -march the installed mrqp was built for.
 cmake_minimum_required(VERSION 3.25)
 project(mrqp_consumer LANGUAGES CXX)
@@ -20,6 +21,10 @@ target_compile_definitions(mrqp_plugin_consumer_uninstalled PRIVATE HELLO_NAME="
 set_target_properties(mrqp_plugin_consumer_uninstalled PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/uninstalled)
 
+# A new task type and a new object kind: one source file and one line each.
+mrqp_add_plugin(consumer_joint_task SOURCES joint_task.cpp)
+mrqp_add_plugin(consumer_crate_kind SOURCES crate_kind.cpp)
+
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE mrqp::core)
 
@@ -30,4 +35,7 @@ if(MRQP_HAVE_LCM)
   # mrqp's own log reader, from the static mrqp_lcm library.
   add_executable(consumer_lcm_log lcm_log.cpp)
   target_link_libraries(consumer_lcm_log PRIVATE mrqp::lcm)
+  # The state machine's transition records of a run's log.
+  add_executable(consumer_transitions transitions.cpp)
+  target_link_libraries(consumer_transitions PRIVATE mrqp::lcmtypes)
 endif()

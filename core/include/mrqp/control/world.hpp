@@ -25,7 +25,8 @@ class World {
   int entityId(std::string_view name) const;
 
   /// Adds a contact (names resolved now; throws Error naming what is unknown) with its
-  /// anchor latched from the current state; returns its index.
+  /// anchor latched from the current state; returns its index. Without a name it is called
+  /// "surfaceA/entityB", or "entityA:surfaceA/entityB" when that is taken.
   int addContact(const ContactSpec& spec);
   /// Removes a contact by index (later indices shift down).
   void removeContact(int index);
