@@ -1,0 +1,1 @@
+mrqp_add_test(test_function_length test_function_length.cpp)
