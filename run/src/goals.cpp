@@ -43,11 +43,13 @@ FieldSpec object(const char* doc) {
 const Binding<ReachGoal>& reachBinding() {
   using G = ReachGoal;
   static const Binding<G> b = std::move(
-      Binding<G>("reach", "a frame reaches a point")
-          .field("entity", &G::entity, {.format = "entity", .defaultText = "the robot"})
+      Binding<G>("reach", "a frame ends within tolerance of a point")
+          .field("entity", &G::entity,
+                 {.doc = "entity of the frame", .format = "entity", .defaultText = "the robot"})
           .field("frame", &G::frame,
                  {.doc = "link or surface", .required = true, .format = "frame"})
-          .field("target", &G::target, {.doc = "the point", .unit = "m", .required = true})
+          .field("target", &G::target,
+                 {.doc = "the point the frame's origin ends at", .unit = "m", .required = true})
           .field("tolerance", &G::tolerance, positive("how close", "m")));
   return b;
 }
@@ -64,7 +66,7 @@ const Binding<HoldingGoal>& holdingBinding() {
 const Binding<OnGoal>& onBinding() {
   using G = OnGoal;
   static const Binding<G> b = std::move(
-      Binding<G>("on", "an object ends at rest on a surface")
+      Binding<G>("on", "an object ends at rest on a surface (within its extent, under 0.1 m/s)")
           .field("object", &G::object, object("the object (its Bottom surface)"))
           .field("surface", &G::surface,
                  {.doc = "where it must rest", .required = true, .format = "entity/surface"})
@@ -204,11 +206,16 @@ Goal on(const ConfigNode& o, const World& world) {
 std::shared_ptr<const Schema> goalSchema() {
   static const std::shared_ptr<const Schema> s = [] {
     auto schema = std::make_shared<Schema>("goal", "one of reach, holding, on, lifted, opened");
-    schema->add(sectionField("reach", ValueKind::Section, reachBinding().schema(), {}));
-    schema->add(sectionField("holding", ValueKind::Section, holdingBinding().schema(), {}));
-    schema->add(sectionField("on", ValueKind::Section, onBinding().schema(), {}));
-    schema->add(sectionField("lifted", ValueKind::Section, liftedBinding().schema(), {}));
-    schema->add(sectionField("opened", ValueKind::Section, openedBinding().schema(), {}));
+    schema->add(sectionField("reach", ValueKind::Section, reachBinding().schema(),
+                             {.doc = reachBinding().schema()->doc()}));
+    schema->add(sectionField("holding", ValueKind::Section, holdingBinding().schema(),
+                             {.doc = holdingBinding().schema()->doc()}));
+    schema->add(sectionField("on", ValueKind::Section, onBinding().schema(),
+                             {.doc = onBinding().schema()->doc()}));
+    schema->add(sectionField("lifted", ValueKind::Section, liftedBinding().schema(),
+                             {.doc = liftedBinding().schema()->doc()}));
+    schema->add(sectionField("opened", ValueKind::Section, openedBinding().schema(),
+                             {.doc = openedBinding().schema()->doc()}));
     schema->setExactlyOne(true);
     return schema;
   }();

@@ -40,10 +40,16 @@ const Binding<RootSection>& rootBinding() {
   using K = ValueKind;
   static const Binding<R> b = [] {
     Binding<R> s("scenario", "a scenario file (configs/*.yaml)");
-    s.field("scenario", &R::scenario, {.doc = "name of the run", .defaultText = "the file's stem"})
-        .field("description", &R::description, {.doc = "what the scenario shows"})
+    s.field("scenario", &R::scenario,
+            {.doc = "name of the run (`mrqp run --out` defaults to out/<scenario>)",
+             .defaultText = "the file's stem"})
+        .field("description", &R::description,
+               {.doc = "what the scenario shows (free text, not read)"})
         .field("duration", &R::duration,
-               {.doc = "simulated time", .unit = "s", .min = 0.0, .exclusiveMin = true})
+               {.doc = "simulated time; with a demonstration, the time it must end by",
+                .unit = "s",
+                .min = 0.0,
+                .exclusiveMin = true})
         .declare(sectionField("robot", K::Section, robotBinding().schema(),
                               {.doc = "the robot", .required = true}))
         .declare(objectsField())
@@ -61,11 +67,12 @@ const Binding<RootSection>& rootBinding() {
         .declare(sectionField("snapshots", K::Section, snapshotsBinding().schema(),
                               {.doc = "PNG snapshots"}))
         .declare(pluginField("telemetry", K::PluginList, "telemetry sink",
-                             {.doc = "where every tick is published"}))
+                             {.doc = "where every tick is published (docs/lcm.md)"}))
         .declare(sectionField("checks", K::Section, checksBinding().schema(),
                               {.doc = "what counts as a fall"}))
         .field("plugin_paths", &R::pluginPaths,
-               {.doc = "more folders to load plugins from", .format = "path"})
+               {.doc = "more plugin folders, after the built-in ones and MRQP_PLUGIN_PATH",
+                .format = "path"})
         .declare(sectionField("demonstration", K::Section, fsmOptionsBinding().schema(),
                               {.doc = "a human demonstration to retarget (docs/retargeting.md)"}));
     return s;

@@ -27,10 +27,13 @@ FieldSpec reference(const char* doc, bool required = false) {
 }  // namespace
 
 std::vector<SchemaField> poseFields() {
-  SchemaField yaw = anyField("yaw", {.doc = "heading about z, over rpy's", .unit = "rad"});
+  SchemaField yaw = anyField(
+      "yaw", {.doc = "heading about z, over rpy's", .unit = "rad", .defaultText = "rpy's"});
   yaw.kind = ValueKind::Number;
-  return {vectorField("position", 0, {.doc = "[x, y] or [x, y, z]", .unit = "m"}),
-          vectorField("rpy", 3, {.doc = "roll, pitch, yaw", .unit = "rad"}), yaw};
+  SchemaField position = vectorField("position", 0, {.doc = "[x, y] or [x, y, z]", .unit = "m"});
+  SchemaField rpy = vectorField("rpy", 3, {.doc = "roll, pitch, yaw", .unit = "rad"});
+  position.defaultValue = rpy.defaultValue = "[0, 0, 0]";
+  return {position, rpy, yaw};
 }
 
 SE3 poseFrom(const ConfigNode& n, const Eigen::Vector3d& defaultPosition) {
@@ -63,20 +66,26 @@ const Binding<RobotSection>& robotBinding() {
   using R = RobotSection;
   static const Binding<R> b = [] {
     Binding<R> s("robot", "the robot: a robot module or a URDF, its posture and where it stands");
-    s.field("name", &R::name, {.doc = "entity name"})
+    s.field("name", &R::name, {.doc = "entity name the other keys refer to"})
         .field("module", &R::module,
-               {.doc = "robot module YAML (URDF, surfaces, postures); or `urdf`", .format = "path"})
-        .field("urdf", &R::urdf, {.doc = "URDF file; or `module`", .format = "path"})
-        .field("surfaces", &R::surfaces, {.doc = "surfaces YAML for `urdf`", .format = "path"})
+               {.doc = "robot module YAML (URDF, surfaces, postures); this or `urdf` is required",
+                .format = "path"})
+        .field("urdf", &R::urdf,
+               {.doc = "URDF file, loaded with a floating base; or `module`", .format = "path"})
+        .field(
+            "surfaces", &R::surfaces,
+            {.doc = "contact-surface YAML for `urdf` (a module names its own)", .format = "path"})
         .field("package_paths", &R::packagePaths,
                {.doc = "folders package:// URIs are found in", .format = "path"})
         .field("posture", &R::posture,
-               {.doc = "a named posture of the model", .defaultText = "the module's default"})
+               {.doc = "a named posture of the model",
+                .defaultText = "the module's default (`urdf`: the neutral configuration)"})
         .field("joints", &R::joints,
                {.doc = "joint -> position, over the posture", .unit = "rad or m"});
     addPoseFields(s)
         .field("stance", &R::stance,
-               {.doc = "robot surfaces put on the ground, one contact each", .format = "surface"})
+               {.doc = "robot surfaces put on the ground, one contact <surface>/ground each",
+                .format = "surface"})
         .field("friction", &R::friction, positive("friction of the stance contacts"));
     return s;
   }();
@@ -87,17 +96,19 @@ const Binding<ContactSection>& contactBinding() {
   using C = ContactSection;
   static const Binding<C> b = std::move(
       Binding<C>("contact", "a contact holding at the start")
-          .field("a", &C::a, reference("first surface (its entity gets +force)", true))
-          .field("b", &C::b, reference("second surface", true))
-          .field("friction", &C::friction, positive("friction coefficient the QP assumes"))
+          .field("a", &C::a, reference("side A: the forces act at its surface points", true))
+          .field("b", &C::b, reference("side B, which gets the opposite forces", true))
+          .field("friction", &C::friction,
+                 positive("friction coefficient of the QP's linearized cones"))
           .choice("kind", &C::kind,
                   {{"auto", ContactKind::Auto},
                    {"unilateral", ContactKind::Unilateral},
                    {"grasp", ContactKind::Grasp}},
-                  {.doc = "unilateral (pushes only) or grasp (any force); auto: by the surfaces"})
+                  {.doc = "unilateral (pushes only) or grasp (any force); auto: grasp if A is a "
+                          "point set"})
           .field("min_normal_force", &C::minNormalForce,
-                 nonNegative("least normal force the QP keeps", "N"))
-          .field("name", &C::name, {.doc = "contact name", .defaultText = "surfaceA/entityB"}));
+                 nonNegative("least total normal force the QP keeps (unilateral)", "N"))
+          .field("name", &C::name, {.doc = "contact name", .defaultText = "<surfaceA>/<entityB>"}));
   return b;
 }
 
@@ -109,11 +120,11 @@ const Binding<SimSettings>& simBinding() {
             positive("joint error at which a servo gives its full torque (kp = effort limit / "
                      "saturation)",
                      "rad or m"));
-    SchemaField joints =
-        anyField("joints", {.doc = "glob pattern -> saturation, in order (the last match wins)",
-                            .unit = "rad or m",
-                            .min = 0.0,
-                            .exclusiveMin = true});
+    SchemaField joints = anyField(
+        "joints", {.doc = "fnmatch pattern on joint names -> saturation (the last match wins)",
+                   .unit = "rad or m",
+                   .min = 0.0,
+                   .exclusiveMin = true});
     joints.kind = ValueKind::NumberMap;
     return std::move(s.custom(std::move(joints), [](const ConfigNode& n, ServoSettings& o) {
       for (const std::string& pattern : n.keys())
@@ -122,7 +133,8 @@ const Binding<SimSettings>& simBinding() {
   }();
   static const Binding<GripSettings> grip = std::move(
       Binding<GripSettings>("grip", "opt-in simulated grippers: a spring-damper holds each grasp")
-          .field("stiffness", &GripSettings::stiffness, nonNegative("linear stiffness", "N/m"))
+          .field("stiffness", &GripSettings::stiffness,
+                 nonNegative("linear stiffness (0: no spring)", "N/m"))
           .field("damping", &GripSettings::damping, nonNegative("linear damping", "N s/m"))
           .field("angular_stiffness", &GripSettings::angularStiffness,
                  nonNegative("angular stiffness", "N m/rad"))
@@ -134,9 +146,12 @@ const Binding<SimSettings>& simBinding() {
                   {{"bullet", std::string("bullet")}, {"ode", std::string("ode")}},
                   {.doc = "the physics engine"})
           .field("dt", &S::dt, positive("physics step; the controller period is a multiple", "s"))
-          .field("ground_friction", &S::groundFriction, positive("friction of the ground"))
-          .field("contact_patch_radius", &S::contactPatchRadius,
-                 nonNegative("torsional friction at every contact point, (2/3) mu a N", "m"))
+          .field("ground_friction", &S::groundFriction, positive("friction of the ground plane"))
+          .field(
+              "contact_patch_radius", &S::contactPatchRadius,
+              nonNegative(
+                  "patch radius a per contact point: twists resisted up to (2/3) mu a N; 0: none",
+                  "m"))
           .field("feedforward", &S::feedforward,
                  {.doc = "send the QP's torques as feed-forward to the servos"})
           .field("solver_iterations", &S::solverIterations,
@@ -153,12 +168,14 @@ const Binding<SetupSection>& setupBinding() {
     s.field("duration", &S::duration, positive("how long the settling runs", "s"))
         .field("frozen", &S::frozen,
                {.doc = "entities left out of the QP meanwhile", .format = "entity"})
-        .declare(pluginField("tasks", ValueKind::PluginList, "task",
-                             {.doc = "tasks that bring the world into place; removed after"}))
+        .declare(pluginField(
+            "tasks", ValueKind::PluginList, "task",
+            {.doc = "tasks that bring the world into place (as controller.tasks); removed after"}))
         .declare(sectionField("contacts_after", ValueKind::SectionList, contactBinding().schema(),
                               {.doc = "contacts added once settled"}))
         .field("tolerance", &S::tolerance,
-               positive("each setup task must end this close to its target", "m"));
+               positive("each setup task must end this close to its target (first 3 error terms)",
+                        "m"));
     return s;
   }();
   return b;
@@ -178,9 +195,11 @@ const Binding<Disturbance>& disturbanceBinding() {
                   .required = true})
           .field("entity", &D::entity,
                  {.doc = "pushed entity", .format = "entity", .defaultText = "the robot"})
-          .field("body", &D::body, {.doc = "pushed link", .defaultText = "the entity's base"})
+          .field("body", &D::body,
+                 {.doc = "pushed link", .format = "link", .defaultText = "the entity's root link"})
           .field("force", &D::force, {.doc = "force, world axes", .unit = "N"})
-          .field("moment", &D::moment, {.doc = "moment, world axes", .unit = "N m"}));
+          .field("moment", &D::moment,
+                 {.doc = "moment about the body origin, world axes", .unit = "N m"}));
   return b;
 }
 
@@ -193,7 +212,8 @@ const Binding<SnapshotSettings>& snapshotsBinding() {
                     .field("fov", &S::fovY, positive("vertical field of view", "deg")));
   static const Binding<S> b = [] {
     Binding<S> s("snapshots", "PNG snapshots of the simulated scene");
-    SchemaField times = vectorField("times", 0, {.doc = "simulated times to render", .unit = "s"});
+    SchemaField times = vectorField(
+        "times", 0, {.doc = "simulated times to render (snapshot_<t>s.png)", .unit = "s"});
     s.custom(std::move(times),
              [](const ConfigNode& n, S& o) {
                for (const ConfigNode& t : n.elements()) o.times.push_back(t.as<double>());
@@ -201,8 +221,8 @@ const Binding<SnapshotSettings>& snapshotsBinding() {
         .inlineSection("camera", camera, {.doc = "the camera"})
         .field("width", &S::width, {.doc = "image width", .unit = "px", .min = 16.0})
         .field("height", &S::height, {.doc = "image height", .unit = "px", .min = 16.0})
-        .field("forces", &S::forces, {.doc = "draw contact forces as arrows"})
-        .field("com", &S::com, {.doc = "draw the CoM over its support polygon"});
+        .field("forces", &S::forces, {.doc = "draw contact forces above 1 N as arrows (2 mm/N)"})
+        .field("com", &S::com, {.doc = "draw the robot's CoM over its support polygon"});
     return s;
   }();
   return b;
@@ -222,11 +242,12 @@ const Binding<CheckSettings>& checksBinding() {
 
 const Binding<ControllerOptions>& controllerBinding() {
   using O = ControllerOptions;
-  static const Binding<O> regularization = std::move(
-      Binding<O>("regularization", "the QP's least-norm terms")
-          .field("accelerations", &O::accelerationRegularization,
-                 positive("weight of the accelerations' norm"))
-          .field("forces", &O::forceRegularization, positive("weight of the forces' norm")));
+  static const Binding<O> regularization =
+      std::move(Binding<O>("regularization", "the QP's least-norm terms")
+                    .field("accelerations", &O::accelerationRegularization,
+                           positive("Hessian diagonal on the acceleration variables"))
+                    .field("forces", &O::forceRegularization,
+                           positive("Hessian diagonal on the contact-force variables")));
   static const Binding<O> b = std::move(
       Binding<O>("controller",
                  "the multi-robot QP: formulation, period, solver, tasks, constraints")
@@ -236,14 +257,15 @@ const Binding<ControllerOptions>& controllerBinding() {
                   {.doc = "the objects' dynamics in the QP, or left out (the paper's baseline)"})
           .field("dt", &O::dt, positive("control period, a whole multiple of sim.dt", "s"))
           .declare(pluginField("solver", ValueKind::Plugin, "solver",
-                               {.doc = "the QP solver", .defaultText = "{type: dense-active-set}"}))
+                               {.doc = "the QP solver (docs/solvers.md)",
+                                .defaultText = "{type: dense-active-set}"}))
           .inlineSection("regularization", regularization, {.doc = "regularization"})
           .declare(pluginField("tasks", ValueKind::PluginList, "task",
-                               {.doc = "the QP's tasks",
+                               {.doc = "the QP's tasks (replace the default list)",
                                 .defaultText = "a com task (weight 1000, stiffness 50) and a "
                                                "posture task (weight 1, stiffness 10)"}))
           .declare(pluginField("constraints", ValueKind::PluginList, "constraint",
-                               {.doc = "the QP's constraints",
+                               {.doc = "the QP's constraints (replace the default list)",
                                 .defaultText = "dynamics, torque_limits, contact, "
                                                "friction_cone, joint_limits"})));
   return b;
@@ -256,7 +278,8 @@ const Binding<ObjectSection>& objectBinding() {
     s.field("kind", &O::kind,
             {.doc = "box, bag, door, table, urdf, or a kind a plugin adds", .required = true});
     addPoseFields(s)
-        .field("on", &O::on, reference("rest the object's Bottom on this surface"))
+        .field("on", &O::on,
+               reference("free objects: rest the object's Bottom on this surface's centre"))
         .field("friction", &O::friction, positive("friction of its contact with `on`"));
     return s;
   }();

@@ -17,11 +17,12 @@ Binding<FsmComOptions> comBinding() {
           .field("weight", &C::weight, nonNegative("weight of the CoM task"))
           .field("stiffness", &C::stiffness, nonNegative("kappa of eq. (7)", "1/s^2"))
           .field("filter_time", &C::filterTime,
-                 nonNegative("low-pass time constant of the CoM reference", "s"))
-          .field("feedback", &C::feedback,
-                 nonNegative("gain on the measured (simulated) CoM error; 0: open loop"))
+                 nonNegative("first-order low-pass time constant of the CoM reference", "s"))
+          .field(
+              "feedback", &C::feedback,
+              nonNegative("stabilizer gain on the simulated minus planned CoM error; 0: open loop"))
           .field("vertical_weight", &C::verticalWeight,
-                 nonNegative("weight of the CoM height relative to x y"))
+                 nonNegative("weight of the CoM height relative to the horizontal"))
           .field("approach_vertical_weight", &C::approachVerticalWeight,
                  nonNegative("the same while a contact is being added"))
           .field("height_from_human", &C::heightFromHuman,
@@ -35,9 +36,10 @@ Binding<FsmTrackingOptions> trackingBinding() {
           .field("weight", &T::weight, nonNegative("weight of each tracking task"))
           .field("stiffness", &T::stiffness, nonNegative("kappa of eq. (7)", "1/s^2"))
           .field("orientation_weight", &T::orientationWeight,
-                 nonNegative("weight of the orientation relative to the position"))
-          .field("weights", &T::weights,
-                 nonNegative("robot surface -> weight, overriding `weight`"))
+                 nonNegative("relative weight of their orientation (position: 1)"))
+          .field(
+              "weights", &T::weights,
+              nonNegative("robot surface -> weight, overriding `weight` (e.g. {RightFoot: 100})"))
           .field(
               "clearance", &T::clearance,
               nonNegative("a lifted link stays this high above where it left its support", "m")));
@@ -50,39 +52,53 @@ Binding<FsmApproachOptions> approachBinding() {
           .field("weight", &A::weight, nonNegative("weight of the approach tasks"))
           .field("stiffness", &A::stiffness, nonNegative("kappa of the approach", "1/s^2"))
           .field("environment_stiffness", &A::environmentStiffness,
-                 {.doc = "kappa of a robot link's approach to the environment; < 0: `stiffness`",
+                 {.doc = "kappa of a robot link coming down on the environment (a foot); < 0: "
+                         "`stiffness`",
                   .unit = "1/s^2"})
-          .field("tolerance", &A::tolerance, positive("gap that makes the contact", "m"))
+          .field("tolerance", &A::tolerance,
+                 positive("gap along the normal below which the contact is made", "m"))
           .field("slide_tolerance", &A::slideTolerance,
                  positive("offset within the surface that still makes it", "m"))
           .field("angle_tolerance", &A::angleTolerance,
                  positive("tilt between the normals that still makes it", "rad"))
-          .field("timeout", &A::timeout, positive("an approach longer than this fails", "s"))
+          .field(
+              "timeout", &A::timeout,
+              positive(
+                  "an approach longer than this fails the run, naming the joints at their limits",
+                  "s"))
           .field("standoff", &A::standoff,
                  nonNegative("pre-contact stop (and retreat) distance along the normal", "m"))
           .field("touch_force", &A::touchForce,
-                 positive("sensed force that completes a closing set-down", "N"))
-          .field("hold_weight", &A::holdWeight,
-                 nonNegative("weight holding a link's x y while it is put on the environment"))
+                 positive("sensed force that completes an object's set-down", "N"))
+          .field(
+              "hold_weight", &A::holdWeight,
+              nonNegative("weight holding a link's world x y while it is put on the environment"))
           .choice("placement", &A::placement,
                   {{"whole", Placement::Whole}, {"centre", Placement::Centre}},
                   {.doc = "a set-down object lies wholly on the surface, or its centre the "
                           "margin inside it"})
           .field("placement_margin", &A::placementMargin,
-                 nonNegative("`centre` placement: how far inside the edges", "m")));
+                 nonNegative(
+                     "`centre` placement: how far inside the target's edges the centre must be",
+                     "m")));
 }
 
 Binding<FsmRemovalOptions> removalBinding() {
   using R = FsmRemovalOptions;
   return std::move(
       Binding<R>("removal", "contact removals: a foot lifted, a grasp let go of, a lift-off")
-          .field("margin", &R::margin,
-                 nonNegative("the capture point this far inside the next support polygon", "m"))
-          .field("speed", &R::speed, positive("CoM speed below which it counts as at rest", "m/s"))
-          .field("timeout", &R::timeout, positive("a removal longer than this fails", "s"))
+          .field(
+              "margin", &R::margin,
+              nonNegative("the CoM (or its capture point) this far inside the next support polygon",
+                          "m"))
+          .field("speed", &R::speed,
+                 positive("CoM speed below which it has settled (or its capture point is inside)",
+                          "m/s"))
+          .field("timeout", &R::timeout,
+                 positive("a CoM shift before a removal longer than this fails", "s"))
           .field("unload_torque", &R::unloadTorque,
                  nonNegative("a sprung object is eased back until its spring torque is below "
-                             "this before it is let go of",
+                             "this before it is let go of (inf: at once)",
                              "N m"))
           .field("unload_weight", &R::unloadWeight, nonNegative("weight of the easing task"))
           .field("unload_stiffness", &R::unloadStiffness,
@@ -93,14 +109,18 @@ Binding<FsmOptions> makeBinding() {
   using O = FsmOptions;
   SchemaField source = pluginField(
       "source", ValueKind::Plugin, "mocap source",
-      {.doc = "where the human motion comes from (a file, or LCM live)", .required = true});
+      {.doc = "mocap source: bvh, mvnx, synthetic, or lcm live (`mrqp run --live` sets it)",
+       .required = true});
   return std::move(
       Binding<O>("demonstration", "a human demonstration retargeted by the contact-event FSM")
           .declare(std::move(source))
           .field("events", &O::events,
-                 {.doc = "contact-event file (docs/mocap.md)", .required = true, .format = "path"})
+                 {.doc = "contact-event file (demos/*.events.yaml, docs/mocap.md)",
+                  .required = true,
+                  .format = "path"})
           .field("retargeting", &O::retargeting,
-                 {.doc = "retargeting map of the robot (docs/retargeting.md)",
+                 {.doc = "retargeting map of the robot (models/<robot>/retarget.yaml, "
+                         "docs/retargeting.md)",
                   .required = true,
                   .format = "path"})
           .field("speed", &O::speed, positive("demonstration playback speed"))
@@ -112,16 +132,21 @@ Binding<FsmOptions> makeBinding() {
           .section("tracking", &O::tracking, trackingBinding(), {.doc = "link tracking"})
           .section("approach", &O::approach, approachBinding(), {.doc = "contact additions"})
           .section("removal", &O::removal, removalBinding(), {.doc = "contact removals"})
-          .field("friction", &O::friction,
-                 positive("friction the QP assumes for the contacts it makes"))
+          .field(
+              "friction", &O::friction,
+              positive(
+                  "friction the QP assumes for the contacts it makes (keep below the simulator's)"))
           .field("grip_force", &O::gripForce,
                  nonNegative("least normal force of each hand holding an object", "N"))
-          .field("grip_depth", &O::gripDepth,
-                 nonNegative("how far inside the object a palm's contact anchor sits", "m"))
+          .field(
+              "grip_depth", &O::gripDepth,
+              nonNegative("how far inside the object a palm's contact anchor sits (servos squeeze)",
+                          "m"))
           .field("settle_time", &O::settleTime,
                  nonNegative("after the last frame, keep tracking it this long", "s"))
-          .field("live_timeout", &O::liveTimeout,
-                 positive("live sources: longest wait for a frame", "s")));
+          .field(
+              "live_timeout", &O::liveTimeout,
+              positive("live sources: longest wait for the first frame, and between frames", "s")));
 }
 
 }  // namespace
