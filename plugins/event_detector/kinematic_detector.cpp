@@ -572,7 +572,8 @@ const mrqp::Binding<Params>& binding() {
                             "holding them")
           .field("height", &Params::height,
                  positive("a contact makes within this distance of a surface", "m"))
-          .field("speed", &Params::speed, positive("... while the link is slower than this", "m/s"))
+          .field("speed", &Params::speed,
+                 positive("a contact makes only while the link is slower than this", "m/s"))
           .field("min_duration", &Params::minDuration,
                  nonNegative("a make or break must hold this long to count", "s"))
           .field("hysteresis", &Params::hysteresis,

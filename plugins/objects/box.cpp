@@ -14,16 +14,16 @@ const mrqp::Binding<BoxParams>& binding() {
   static const mrqp::Binding<BoxParams> b = [] {
     mrqp::Binding<BoxParams> s("box", "a free-floating box of uniform density");
     s.field("size", &BoxParams::size,
-            {.doc = "side lengths [x y z]",
+            {.doc = "full side lengths [x y z]",
              .unit = "m",
              .min = 0.0,
              .exclusiveMin = true,
              .expected = "three positive lengths (m)"})
         .field("mass", &BoxParams::mass,
                {.doc = "its mass", .unit = "kg", .min = 0.0, .exclusiveMin = true})
-        .field(
-            "grip_offset", &BoxParams::gripOffset,
-            {.doc = "where Left and Right are centred on their faces, along x and z", .unit = "m"});
+        .field("grip_offset", &BoxParams::gripOffset,
+               {.doc = "[x, z] offset of Left and Right from their faces' centres (shrunk to fit)",
+                .unit = "m"});
     return mrqp::objects::colorField(s);
   }();
   return b;

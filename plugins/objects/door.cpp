@@ -29,11 +29,12 @@ const mrqp::Binding<DoorConfig>& binding() {
         .choice("hinge", &P::hingeOnLeft, {{"left", true}, {"right", false}},
                 {.doc = "the hinge's side, seen from -x"})
         .choice("handle_side", &P::gripFromFreeEdge, {{"hinge", false}, {"free_edge", true}},
-                {.doc = "which side of the handle bar its Handle surface faces"})
+                {.doc = "the bar's side its Handle surface is on, normal pointing that way"})
         .field("max_opening", &P::maxOpening, positive("hinge range [0, max_opening]", "rad"))
         .field("stiffness", &D::stiffness, {.doc = "hinge spring", .unit = "N m/rad", .min = 0.0})
         .field("damping", &D::damping, {.doc = "hinge damping", .unit = "N m s/rad", .min = 0.0})
-        .field("rest", &D::rest, {.doc = "angle the spring pulls to", .unit = "rad"});
+        .field("rest", &D::rest,
+               {.doc = "angle the spring pulls to, and the initial angle", .unit = "rad"});
     return mrqp::objects::colorField(s);
   }();
   return b;

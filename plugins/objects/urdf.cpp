@@ -25,8 +25,9 @@ const mrqp::Binding<UrdfConfig>& binding() {
           .field("surfaces", &U::surfaces, {.doc = "its contact surfaces (YAML)", .format = "path"})
           .field("package_paths", &U::packagePaths,
                  {.doc = "folders package:// URIs are found in", .format = "path"})
-          .choice("base", &U::floating, {{"floating", true}, {"fixed", false}},
-                  {.doc = "free-floating, or fixed to the world where `position` puts it"}));
+          .choice(
+              "base", &U::floating, {{"floating", true}, {"fixed", false}},
+              {.doc = "free-floating, or fixed where `position` puts it (static if no joints)"}));
   return b;
 }
 

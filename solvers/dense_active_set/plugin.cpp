@@ -16,12 +16,15 @@ const mrqp::Binding<Options>& binding() {
       mrqp::Binding<Options>(
           "dense-active-set",
           "Dense dual active-set QP solver (Goldfarb-Idnani); needs H positive definite")
-          .field("max_iterations", &Options::maxIterations,
-                 {.doc = "cap on active-set changes per solve; 0 = 10*(n + me + mi)", .min = 0.0})
+          .field(
+              "max_iterations", &Options::maxIterations,
+              {.doc =
+                   "cap on active-set changes per solve (then MaxIterations); 0 = 10*(n + me + mi)",
+               .min = 0.0})
           .field("warm_start", &Options::warmStart,
                  {.doc = "start from the previous active set when the QP sizes are unchanged"})
           .field("feasibility_tolerance", &Options::feasibilityTolerance,
-                 {.doc = "accepted constraint violation, relative to 1 + |row value|",
+                 {.doc = "accepted violation of a side, relative to 1 + max(|row value|, |bound|)",
                   .min = 0.0,
                   .exclusiveMin = true}));
   return b;

@@ -486,9 +486,12 @@ const Binding<SparseQpSolver::Options>& SparseQpSolver::Options::binding() {
   static const Binding<O> b = std::move(
       Binding<O>("sparse",
                  "ADMM (OSQP-style) on a sparse LDLT with polishing, for large block-sparse QPs")
-          .field("max_iterations", &O::maxIterations, {.doc = "ADMM iteration limit", .min = 1.0})
-          .field("eps_abs", &O::epsAbs, {.doc = "absolute residual tolerance", .min = 0.0})
-          .field("eps_rel", &O::epsRel, {.doc = "relative residual tolerance", .min = 0.0})
+          .field("max_iterations", &O::maxIterations,
+                 {.doc = "ADMM iteration limit (then MaxIterations)", .min = 1.0})
+          .field("eps_abs", &O::epsAbs,
+                 {.doc = "absolute tolerance of the ADMM residuals", .min = 0.0})
+          .field("eps_rel", &O::epsRel,
+                 {.doc = "relative tolerance of the ADMM residuals (not both 0)", .min = 0.0})
           .field("rho", &O::rho,
                  positive("ADMM penalty of cold starts (a converged run's, when more than 10x "
                           "away, replaces it)"))
@@ -499,8 +502,11 @@ const Binding<SparseQpSolver::Options>& SparseQpSolver::Options::binding() {
                   .max = 2.0,
                   .exclusiveMin = true,
                   .exclusiveMax = true})
-          .field("polish", &O::polish, {.doc = "refine to an exact active-set solution"})
-          .field("warm_start", &O::warmStart, {.doc = "start from the previous solution"})
+          .field(
+              "polish", &O::polish,
+              {.doc = "refine to an exact active-set solution (and the interior-point fallback)"})
+          .field("warm_start", &O::warmStart,
+                 {.doc = "start from the previous solution when the sizes are unchanged"})
           .field("adaptive_rho", &O::adaptiveRho, {.doc = "adapt rho from the residual ratio"})
           .field("reuse_factorization", &O::reuseFactorization,
                  {.doc = "warm starts first try the previous polishing factorization"})
