@@ -5,6 +5,7 @@ mrqp_add_test(test_box_lift test_box_lift.cpp LIBS mrqp_run)
 mrqp_add_test(test_bag_retrieval test_bag_retrieval.cpp LIBS mrqp_run)
 mrqp_add_test(test_door_open test_door_open.cpp LIBS mrqp_run)
 mrqp_add_test(test_box_lift_jvrc1 test_box_lift_jvrc1.cpp LIBS mrqp_run)
+mrqp_add_test(test_docs test_docs.cpp LIBS mrqp_run)
 # The command line: runs the mrqp binary; --plugin-path is tried with a test plugin's folder.
 mrqp_add_test(test_cli test_cli.cpp)
 if(TARGET mrqp_plugin_test_good)
