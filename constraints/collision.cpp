@@ -56,9 +56,6 @@ SchemaField listField(const char* key, const char* doc) {
 
 const Binding<CollisionConfig>& binding() {
   using C = CollisionConfig;
-  auto positive = [](const char* doc, const char* unit) {
-    return FieldSpec{.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
-  };
   static const Binding<C> b = std::move(
       Binding<C>("collision",
                  "Collision avoidance between convex shapes on entities' bodies (velocity damper "

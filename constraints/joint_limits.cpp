@@ -21,10 +21,6 @@ struct JointLimitsConfig {
   double velocityScale = 1.0, maxDeceleration = 200.0;
 };
 
-FieldSpec positive(const char* doc, const char* unit) {
-  return {.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
-}
-
 const Binding<JointLimitsConfig>& binding() {
   using C = JointLimitsConfig;
   static const Binding<C> b = std::move(

@@ -559,31 +559,26 @@ namespace {
 
 const mrqp::Binding<Params>& binding() {
   using mrqp::FieldSpec;
-  auto positive = [](const char* doc, const char* unit) {
-    return FieldSpec{.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
-  };
-  auto nonNegative = [](const char* doc, const char* unit) {
-    return FieldSpec{.doc = doc, .unit = unit, .min = 0.0};
-  };
   static const mrqp::Binding<Params> b = std::move(
       mrqp::Binding<Params>("kinematic",
                             "Contact events from the height and speed of soles, palms and grips "
                             "over the scene's surfaces, objects tracked through the hands "
                             "holding them")
           .field("height", &Params::height,
-                 positive("a contact makes within this distance of a surface", "m"))
+                 mrqp::positive("a contact makes within this distance of a surface", "m"))
           .field("speed", &Params::speed,
-                 positive("a contact makes only while the link is slower than this", "m/s"))
+                 mrqp::positive("a contact makes only while the link is slower than this", "m/s"))
           .field("min_duration", &Params::minDuration,
-                 nonNegative("a make or break must hold this long to count", "s"))
+                 mrqp::nonNegative("a make or break must hold this long to count", "s"))
           .field("hysteresis", &Params::hysteresis,
                  {.doc = "a contact breaks beyond hysteresis * height or hysteresis * speed",
                   .min = 1.0,
                   .expected = "a factor >= 1 (a contact must not break before it makes)"})
-          .field("onset_speed", &Params::onsetSpeed,
-                 nonNegative("makes are dated when the link comes to rest (slower than this), "
-                             "breaks when it last was",
-                             "m/s"))
+          .field(
+              "onset_speed", &Params::onsetSpeed,
+              mrqp::nonNegative("makes are dated when the link comes to rest (slower than this), "
+                                "breaks when it last was",
+                                "m/s"))
           .field("max_tilt", &Params::maxTilt,
                  {.doc = "largest angle between a sole or palm and the surface it lies on",
                   .unit = "rad",
@@ -592,9 +587,9 @@ const mrqp::Binding<Params>& binding() {
                   .exclusiveMin = true,
                   .exclusiveMax = true})
           .field("grip_width", &Params::gripWidth,
-                 nonNegative("surfaces narrower than this are grasped by grippers, others by "
-                             "palms",
-                             "m")));
+                 mrqp::nonNegative("surfaces narrower than this are grasped by grippers, others by "
+                                   "palms",
+                                   "m")));
   return b;
 }
 

@@ -15,22 +15,20 @@ struct DoorConfig : mrqp::DoorParams {
 const mrqp::Binding<DoorConfig>& binding() {
   using D = DoorConfig;
   using P = mrqp::DoorParams;
-  auto positive = [](const char* doc, const char* unit) {
-    return mrqp::FieldSpec{.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
-  };
   static const mrqp::Binding<D> b = [&] {
     mrqp::Binding<D> s("door", "a door: a leaf on a vertical hinge, sprung, with a handle bar");
-    s.field("width", &P::width, positive("leaf width", "m"))
-        .field("height", &P::height, positive("leaf height", "m"))
-        .field("thickness", &P::thickness, positive("leaf thickness", "m"))
-        .field("mass", &P::mass, positive("leaf mass", "kg"))
-        .field("handle_height", &P::handleHeight, positive("handle above the floor", "m"))
-        .field("handle_inset", &P::handleInset, positive("handle from the leaf's free edge", "m"))
+    s.field("width", &P::width, mrqp::positive("leaf width", "m"))
+        .field("height", &P::height, mrqp::positive("leaf height", "m"))
+        .field("thickness", &P::thickness, mrqp::positive("leaf thickness", "m"))
+        .field("mass", &P::mass, mrqp::positive("leaf mass", "kg"))
+        .field("handle_height", &P::handleHeight, mrqp::positive("handle above the floor", "m"))
+        .field("handle_inset", &P::handleInset,
+               mrqp::positive("handle from the leaf's free edge", "m"))
         .choice("hinge", &P::hingeOnLeft, {{"left", true}, {"right", false}},
                 {.doc = "the hinge's side, seen from -x"})
         .choice("handle_side", &P::gripFromFreeEdge, {{"hinge", false}, {"free_edge", true}},
                 {.doc = "the bar's side its Handle surface is on, normal pointing that way"})
-        .field("max_opening", &P::maxOpening, positive("hinge range [0, max_opening]", "rad"))
+        .field("max_opening", &P::maxOpening, mrqp::positive("hinge range [0, max_opening]", "rad"))
         .field("stiffness", &D::stiffness, {.doc = "hinge spring", .unit = "N m/rad", .min = 0.0})
         .field("damping", &D::damping, {.doc = "hinge damping", .unit = "N m s/rad", .min = 0.0})
         .field("rest", &D::rest,

@@ -33,9 +33,6 @@ struct OpenedGoal {
   double angle = 0;
 };
 
-FieldSpec positive(const char* doc, const char* unit) {
-  return {.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
-}
 FieldSpec object(const char* doc) {
   return {.doc = doc, .required = true, .format = "entity"};
 }

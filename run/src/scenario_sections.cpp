@@ -5,13 +5,6 @@
 namespace mrqp {
 namespace {
 
-FieldSpec positive(const char* doc, const char* unit = "") {
-  return {.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
-}
-FieldSpec nonNegative(const char* doc, const char* unit = "") {
-  return {.doc = doc, .unit = unit, .min = 0.0};
-}
-
 SchemaField vectorField(const char* key, int size, FieldSpec spec) {
   SchemaField f = anyField(key, std::move(spec));
   f.kind = ValueKind::Vector;

@@ -480,9 +480,6 @@ const SparseQpSolver::Stats& SparseQpSolver::stats() const {
 
 const Binding<SparseQpSolver::Options>& SparseQpSolver::Options::binding() {
   using O = Options;
-  auto positive = [](const char* doc) {
-    return FieldSpec{.doc = doc, .min = 0.0, .exclusiveMin = true};
-  };
   static const Binding<O> b = std::move(
       Binding<O>("sparse",
                  "ADMM (OSQP-style) on a sparse LDLT with polishing, for large block-sparse QPs")

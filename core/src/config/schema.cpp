@@ -197,6 +197,14 @@ void Schema::validate(const ConfigNode& node) const {
   }
 }
 
+FieldSpec positive(std::string doc, std::string unit) {
+  return {.doc = std::move(doc), .unit = std::move(unit), .min = 0.0, .exclusiveMin = true};
+}
+
+FieldSpec nonNegative(std::string doc, std::string unit) {
+  return {.doc = std::move(doc), .unit = std::move(unit), .min = 0.0};
+}
+
 SchemaField pluginField(std::string key, ValueKind kind, std::string plugin, FieldSpec spec,
                         std::string discriminator) {
   SchemaField f;

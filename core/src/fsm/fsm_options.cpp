@@ -3,13 +3,6 @@
 namespace mrqp {
 namespace {
 
-FieldSpec nonNegative(const char* doc, const char* unit = "") {
-  return {.doc = doc, .unit = unit, .min = 0.0};
-}
-FieldSpec positive(const char* doc, const char* unit = "") {
-  return {.doc = doc, .unit = unit, .min = 0.0, .exclusiveMin = true};
-}
-
 Binding<FsmComOptions> comBinding() {
   using C = FsmComOptions;
   return std::move(

@@ -65,6 +65,11 @@ struct FieldSpec {
   std::string expected;
 };
 
+/// A FieldSpec for a positive number (> 0), documented by `doc` in `unit`.
+FieldSpec positive(std::string doc, std::string unit = "");
+/// The same for a non-negative number (>= 0).
+FieldSpec nonNegative(std::string doc, std::string unit = "");
+
 /// One key of a schema.
 struct SchemaField {
   std::string key;
