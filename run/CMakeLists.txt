@@ -12,6 +12,7 @@ add_library(mrqp_run SHARED
   src/goals.cpp
   src/summary.cpp
   src/schema_docs.cpp
+  src/sweep.cpp
   src/observers/standard.cpp
   src/observers/pushes.cpp
   src/observers/grips.cpp

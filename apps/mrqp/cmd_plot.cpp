@@ -21,6 +21,7 @@
 #include "command.hpp"
 #include "mrqp/error.hpp"
 #include "mrqp/lcm/telemetry_log.hpp"
+#include "processes.hpp"
 
 namespace mrqp::app {
 namespace {
@@ -309,66 +310,6 @@ std::vector<Series> readSignals(const std::string& file, std::vector<Signal>& si
   return reader.take();
 }
 
-// Runs argv, returning its exit status (127 when it cannot be started).
-int runProcess(const std::vector<std::string>& args, bool quiet) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) return 127;
-  if (pid == 0) {
-    if (quiet) {
-      if (FILE* f = std::freopen("/dev/null", "w", stderr)) (void)f;
-      if (FILE* f = std::freopen("/dev/null", "w", stdout)) (void)f;
-    }
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return 127;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
-// A python3 that can import matplotlib: MRQP_PYTHON, python3 on PATH, then the system's
-// (a pyenv or venv python3 first on PATH often lacks Debian's python3-matplotlib).
-std::string findPython() {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("MRQP_PYTHON"); env && *env) candidates.emplace_back(env);
-  candidates.emplace_back("python3");
-  candidates.emplace_back("/usr/bin/python3");
-  std::string tried;
-  for (const auto& py : candidates) {
-    const int rc = runProcess({py, "-c", "import matplotlib"}, true);
-    if (rc == 0) return py;
-    tried += fmt::format("{}{} ({})", tried.empty() ? "" : ", ", py,
-                         rc == 127 ? "not found" : "no matplotlib");
-  }
-  throw Error(
-      fmt::format("mrqp plot needs python3 with matplotlib (Debian: apt-get install "
-                  "python3-matplotlib, which scripts/deps installs); tried {}",
-                  tried));
-}
-
-fs::path findScript() {
-  std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("MRQP_PLOT_SCRIPT"); env && *env) candidates.emplace_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    candidates.push_back(exe.parent_path().parent_path() /
-                         "share/mrqp/plot_signals.py");  // installed
-    candidates.push_back(exe.parent_path().parent_path().parent_path() /
-                         "scripts/plot_signals.py");  // build/x/bin
-  }
-  candidates.push_back(fs::path(MRQP_SCRIPTS_DIR) / "plot_signals.py");
-  for (const auto& c : candidates)
-    if (fs::is_regular_file(c, ec)) return c;
-  std::string tried;
-  for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c.string();
-  throw Error(fmt::format(
-      "mrqp plot: cannot find plot_signals.py (set MRQP_PLOT_SCRIPT); looked at {}", tried));
-}
-
 int run(const PlotOptions& o) {
   std::vector<std::string> logs{o.file};
   logs.insert(logs.end(), o.logs.begin(), o.logs.end());
@@ -388,8 +329,8 @@ int run(const PlotOptions& o) {
   }
   if (signals.empty()) throw ConfigError("--signal: no signal given");
 
-  const std::string python = findPython();
-  const fs::path script = findScript();
+  const std::string python = findPython("mrqp plot");
+  const fs::path script = findScript("plot_signals.py", "MRQP_PLOT_SCRIPT");
   std::mt19937_64 rng(std::random_device{}());
   const fs::path dir = fs::temp_directory_path() / fmt::format("mrqp-plot-{:016x}", rng());
   fs::create_directories(dir);

@@ -34,7 +34,8 @@ std::string code(const std::string& line) {
 }
 
 bool startsFunction(const std::string& line) {
-  static const std::regex signature(R"(\)\s*(const)?\s*(noexcept)?\s*(override|final)?\s*(->[^{]*)?\{\s*$)");
+  static const std::regex signature(
+      R"(\)\s*(const)?\s*(noexcept)?\s*(override|final)?\s*(->[^{]*)?\{\s*$)");
   static const std::regex control(R"(^\s*(\}|if|for|while|switch|else|catch|do|try|return)\b)");
   return std::regex_search(line, signature) && !std::regex_search(line, control) &&
          line.find('=') == std::string::npos;

@@ -160,3 +160,21 @@ TEST(ConfigNode, WithoutHidesKeysFromEveryLookup) {
 
 }  // namespace
 }  // namespace mrqp
+
+namespace mrqp {
+namespace {
+
+TEST(ConfigNodeSet, AnIndexSetsOneElementOfAList) {
+  ConfigNode n =
+      ConfigNode::loadString("box: {position: [0.42, 0.0], poses: [{x: 1}]}\n", "s.yaml");
+  n.set("box.position[1]", "0.03");
+  n.set("box.poses[0].x", "2");
+  EXPECT_EQ(n["box"]["position"].as<Eigen::Vector2d>(), Eigen::Vector2d(0.42, 0.03));
+  EXPECT_EQ(n["box"]["poses"][0]["x"].as<double>(), 2.0);
+  EXPECT_THROW(n.set("box.position[2]", "1"), ConfigError);  // no such element
+  EXPECT_THROW(n.set("box.position[x]", "1"), ConfigError);
+  EXPECT_THROW(n.set("box.size[0]", "1"), ConfigError);  // no list there
+}
+
+}  // namespace
+}  // namespace mrqp

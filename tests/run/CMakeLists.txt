@@ -17,3 +17,6 @@ endif()
 target_compile_definitions(test_cli PRIVATE MRQP_BIN="$<TARGET_FILE:mrqp>"
                                             TEST_PLUGIN_GOOD_DIR="${test_plugin_good_dir}")
 add_dependencies(test_cli mrqp)
+mrqp_add_test(test_sweep test_sweep.cpp LIBS mrqp_run)
+target_compile_definitions(test_sweep PRIVATE MRQP_BIN="$<TARGET_FILE:mrqp>")
+add_dependencies(test_sweep mrqp)

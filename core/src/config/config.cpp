@@ -275,6 +275,22 @@ void ConfigNode::fail(const std::string& message) const {
       fmt::format("{}: {}: {}", location(), path_.empty() ? "<root>" : path_, message));
 }
 
+namespace {
+
+// "position[1]" as ("position", 1); an index of -1 when the segment has none. Throws
+// ConfigError for a malformed index.
+std::pair<std::string, int> indexedKey(const std::string& segment, std::string_view path) {
+  const auto open = segment.find('[');
+  if (open == std::string::npos) return {segment, -1};
+  const std::string digits = segment.substr(open + 1, segment.size() - open - 2);
+  if (segment.back() != ']' || open == 0 || digits.empty() ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    throw ConfigError(fmt::format("--set {}: '{}': expected key[index]", path, segment));
+  return {segment.substr(0, open), std::stoi(digits)};
+}
+
+}  // namespace
+
 void ConfigNode::set(std::string_view dottedPath, const std::string& value) {
   YAML::Node parsed;
   try {
@@ -289,11 +305,28 @@ void ConfigNode::set(std::string_view dottedPath, const std::string& value) {
   std::size_t start = 0;
   while (true) {
     std::size_t dot = dottedPath.find('.', start);
-    std::string key(dottedPath.substr(start, dot == std::string_view::npos ? dot : dot - start));
-    if (key.empty()) throw ConfigError(fmt::format("--set {}: empty key in path", dottedPath));
+    std::string segment(
+        dottedPath.substr(start, dot == std::string_view::npos ? dot : dot - start));
+    if (segment.empty()) throw ConfigError(fmt::format("--set {}: empty key in path", dottedPath));
+    const auto [key, index] = indexedKey(segment, dottedPath);
     if (!cur.IsMap())
       throw ConfigError(fmt::format("--set {}: '{}' is not a map", dottedPath, walked));
     walked += (walked.empty() ? "" : ".") + key;
+    if (index >= 0) {
+      // An element of a list that is there ("objects.box.position[0]=0.4").
+      YAML::Node list = cur[key];
+      if (!list.IsSequence() || index >= static_cast<int>(list.size()))
+        throw ConfigError(fmt::format("--set {}: '{}' is not a list with an element {}", dottedPath,
+                                      walked, index));
+      walked += fmt::format("[{}]", index);
+      if (dot == std::string_view::npos) {
+        list[static_cast<std::size_t>(index)] = parsed;
+        return;
+      }
+      cur.reset(list[static_cast<std::size_t>(index)]);
+      start = dot + 1;
+      continue;
+    }
     if (dot == std::string_view::npos) {
       cur[key] = parsed;
       return;

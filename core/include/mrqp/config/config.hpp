@@ -105,7 +105,9 @@ class ConfigNode {
   [[noreturn]] void fail(const std::string& message) const;
 
   /// Sets `dotted.key.path` to `value` (parsed as YAML), creating maps as needed; used by
-  /// `--set key=value`. Throws ConfigError when the path crosses a non-map value.
+  /// `--set key=value`. A segment `key[i]` is element i of a list that exists
+  /// (`objects.box.position[0]`). Throws ConfigError when the path crosses a non-map value
+  /// or names an element a list does not have.
   void set(std::string_view dottedPath, const std::string& value);
 
   /// The underlying YAML node (for writers and dumps).

@@ -1,0 +1,105 @@
+// mrqp sweep: the plan (grid combinations, random draws, shards) and real sweeps of the
+// stand scenario, whole and in shards merged, giving the same table.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "mrqp/error.hpp"
+#include "mrqp/run/sweep.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+TEST(SweepPlan, GridsCombineAndDrawsAreReproducible) {
+  SweepSpec spec;
+  spec.grids = {"objects.box.mass=0.35,3,8", "sim.backend=bullet,ode"};
+  spec.ranges = {"sim.ground_friction=0.5:1.0"};
+  spec.random = 2;
+  spec.seed = 7;
+  const SweepPlan plan = planSweep(spec);
+  EXPECT_EQ(plan.keys,
+            (std::vector<std::string>{"objects.box.mass", "sim.backend", "sim.ground_friction"}));
+  ASSERT_EQ(plan.runs.size(), 12u);  // 3 x 2 combinations x 2 draws
+  std::set<std::pair<std::string, std::string>> combos;
+  for (const SweepRun& r : plan.runs) {
+    ASSERT_EQ(r.values.size(), 3u);
+    combos.emplace(r.values[0].second, r.values[1].second);
+    const double mu = std::stod(r.values[2].second);
+    EXPECT_GE(mu, 0.5);
+    EXPECT_LE(mu, 1.0);
+  }
+  EXPECT_EQ(combos.size(), 6u);
+  // The same seed, the same draws.
+  const SweepPlan again = planSweep(spec);
+  for (std::size_t i = 0; i < plan.runs.size(); ++i)
+    EXPECT_EQ(again.runs[i].values, plan.runs[i].values);
+}
+
+TEST(SweepPlan, ShardsAreDisjointAndTheirUnionIsTheSweep) {
+  SweepSpec spec;
+  spec.grids = {"a=1,2,3,4,5,6,7"};
+  const SweepPlan plan = planSweep(spec);
+  std::multiset<int> seen;
+  for (int k = 0; k < 3; ++k)
+    for (const SweepRun& r : shardOf(plan.runs, k, 3)) seen.insert(r.index);
+  EXPECT_EQ(seen.size(), plan.runs.size());
+  for (const SweepRun& r : plan.runs) EXPECT_EQ(seen.count(r.index), 1u);
+}
+
+TEST(SweepPlan, BadSpecsAreNamed) {
+  auto error = [](SweepSpec s) {
+    try {
+      planSweep(s);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_THAT(error({.grids = {"mass"}}), ::testing::HasSubstr("--grid 'mass': expected KEY="));
+  EXPECT_THAT(error({.ranges = {"mu=1:0"}, .random = 3}), ::testing::HasSubstr("LO is above HI"));
+  EXPECT_THAT(error({.ranges = {"mu=0:1"}}), ::testing::HasSubstr("--random"));
+  EXPECT_THAT(error({.grids = {"a=1,2"}, .ranges = {"a=0:1"}, .random = 1}),
+              ::testing::HasSubstr("swept twice"));
+  EXPECT_THROW(parseShard("3/3"), Error);
+  EXPECT_THROW(parseShard("1/0"), Error);
+  EXPECT_EQ(parseShard("2/5"), (std::pair<int, int>{2, 5}));
+}
+
+// A real sweep: 4 runs of the stand scenario, whole and as 2 shards then merged.
+TEST(SweepCommand, ShardsMergedGiveTheWholeSweepsTable) {
+  const fs::path tmp = fs::temp_directory_path() / "mrqp_sweep_test";
+  fs::remove_all(tmp);
+  const std::string common = std::string(MRQP_BIN) + " sweep " + MRQP_SOURCE_DIR +
+                             "/configs/stand.yaml --quiet --set duration=0.2 --set "
+                             "'snapshots={times: []}' --grid sim.backend=bullet,ode --random 2 "
+                             "--seed 3 --range sim.ground_friction=0.6:1.0 ";
+  ASSERT_EQ(std::system((common + "-j 2 --out " + (tmp / "whole").string()).c_str()), 0);
+  for (const char* shard : {"0/2", "1/2"})
+    ASSERT_EQ(
+        std::system((common + "--shard " + shard + " --out " + (tmp / "shards").string()).c_str()),
+        0);
+  ASSERT_EQ(std::system((common + "--merge --out " + (tmp / "shards").string()).c_str()), 0);
+  const auto whole = readCsv(tmp / "whole" / "sweep.csv");
+  const auto merged = readCsv(tmp / "shards" / "sweep.csv");
+  ASSERT_EQ(whole.size(), 5u);  // header + 4 runs
+  ASSERT_EQ(merged.size(), whole.size());
+  const auto& header = whole.front();
+  const auto wall = std::find(header.begin(), header.end(), "wall_time_s") - header.begin();
+  for (std::size_t r = 0; r < whole.size(); ++r)
+    for (std::size_t c = 0; c < header.size(); ++c)
+      if (static_cast<long>(c) != wall)
+        EXPECT_EQ(merged[r][c], whole[r][c]) << r << " " << header[c];
+  const auto outcome = std::find(header.begin(), header.end(), "outcome") - header.begin();
+  for (std::size_t r = 1; r < whole.size(); ++r) EXPECT_EQ(whole[r][outcome], "success") << r;
+  fs::remove_all(tmp);
+}
+
+}  // namespace
+}  // namespace mrqp
