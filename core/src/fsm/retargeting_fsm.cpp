@@ -120,6 +120,7 @@ void RetargetingFsm::play(double dt) {
   if (!ctx_.tracking.phases.empty()) ctx_.tracking.phases.back().end = ctx_.time;
   TransitionRecord rec;
   rec.kind = TransitionKind::Finish;
+  rec.phase = TransitionPhase::Done;
   rec.reason = "completed";
   rec.supports = ctx_.e1;
   rec.text = "demonstration finished";

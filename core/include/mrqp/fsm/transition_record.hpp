@@ -23,7 +23,7 @@ const char* toString(TransitionKind kind);
 
 /// The step of a transition a record reports.
 enum class TransitionPhase {
-  Started,   ///< Start and Finish records.
+  Started,   ///< The Start record (the Finish record is Done).
   Approach,  ///< Make / set-down: the demonstration pauses, the surface approaches its standoff.
   Close,     ///< Make / set-down: aligned at the standoff, closing in along the normal.
   Contact,   ///< Make / set-down: the contact is made before the gap closed (touch, settled).
