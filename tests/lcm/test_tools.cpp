@@ -131,7 +131,7 @@ TEST(MrqpInspect, CountsChannelsRatesFailuresAndTheFsmTimeline) {
 // LCM reads a file shorter than one event as an empty log: inspect must not call it one.
 TEST(MrqpInspect, AFileTooShortToBeALogIsAnErrorNamingIt) {
   TempDir tmp;
-  for (const std::string bytes : {std::string("abc"), std::string()}) {
+  for (const std::string& bytes : {std::string("abc"), std::string()}) {
     const auto file = tmp / fmt::format("short{}.lcmlog", bytes.size());
     { std::ofstream(file, std::ios::binary) << bytes; }
     const auto r = testing::runCommand({kMrqp, "inspect", file.string()}, 30);

@@ -93,9 +93,10 @@ TEST(SweepCommand, ShardsMergedGiveTheWholeSweepsTable) {
   const auto& header = whole.front();
   const auto wall = std::find(header.begin(), header.end(), "wall_time_s") - header.begin();
   for (std::size_t r = 0; r < whole.size(); ++r)
-    for (std::size_t c = 0; c < header.size(); ++c)
-      if (static_cast<long>(c) != wall)
-        EXPECT_EQ(merged[r][c], whole[r][c]) << r << " " << header[c];
+    for (std::size_t c = 0; c < header.size(); ++c) {
+      if (static_cast<long>(c) == wall) continue;
+      EXPECT_EQ(merged[r][c], whole[r][c]) << r << " " << header[c];
+    }
   const auto outcome = std::find(header.begin(), header.end(), "outcome") - header.begin();
   for (std::size_t r = 1; r < whole.size(); ++r) EXPECT_EQ(whole[r][outcome], "success") << r;
   fs::remove_all(tmp);

@@ -99,7 +99,7 @@ bool SetDownTransition::judgeTouch(FsmContext& ctx, double force) {
                fmt::format("touch sensed ({:.0f} N) {:.1f} mm before the planned contact", force,
                            1000 * gap));
     r.value = force;
-    r.unit = "N";
+    r.unit = std::string("N");  // (a literal assigned here trips GCC 12's false -Wrestrict)
     phase_ = TransitionPhase::Contact;
     ctx.record(std::move(r));
     makeContact(ctx);
