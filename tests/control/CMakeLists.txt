@@ -1,1 +1,2 @@
 mrqp_add_test(test_support_polygon test_support_polygon.cpp)
+mrqp_add_test(test_contact_anchor test_contact_anchor.cpp)

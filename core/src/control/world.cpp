@@ -137,13 +137,16 @@ std::optional<int> World::findContact(std::string_view name) const {
 
 void World::shiftContactAnchor(int i, const Eigen::Vector3d& offset) {
   Contact& c = contacts_[static_cast<std::size_t>(i)];
-  c.anchor = c.anchor * SE3(Eigen::Matrix3d::Identity(), offset);
+  const SE3 shift(Eigen::Matrix3d::Identity(), offset);
+  c.anchor = c.anchor * shift;
+  c.anchorOffset = c.anchorOffset * shift;
 }
 
 void World::relatchContact(int i) {
   Contact& c = contacts_[static_cast<std::size_t>(i)];
   Entity& A = entity(c.entityA);
-  c.anchor = latchedAnchor(A, A.model().surface(c.surfaceA).frame, entity(c.entityB), c.bodyB);
+  c.anchor = latchedAnchor(A, A.model().surface(c.surfaceA).frame, entity(c.entityB), c.bodyB) *
+             c.anchorOffset;
 }
 
 void World::setContactMinNormalForce(int i, double force) {

@@ -160,9 +160,7 @@ std::optional<double> FsmContext::reestimateObject(int object) {
   for (int i = 0; i < static_cast<int>(world.contacts().size()); ++i) {
     const Contact& c = world.contact(i);
     if (c.entityB != object || c.entityA != robot) continue;
-    world.relatchContact(i);
-    if (options.gripDepth > 0 && c.kind == ContactKind::Unilateral && c.minNormalForce > 0)
-      world.shiftContactAnchor(i, Eigen::Vector3d(0, 0, options.gripDepth));
+    world.relatchContact(i);  // keeps the grip depth it was given
   }
   world.updateDynamics();
   return moved;

@@ -39,6 +39,9 @@ struct Contact {
   /// A's surface frame in the frame of the B body it touches, latched when the contact was
   /// made: the no-slip constraint holds it there.
   SE3 anchor;
+  /// Where the anchor was moved from the latched pose (World::shiftContactAnchor), kept when
+  /// the contact is latched again: a squeeze's few mm into the object survive re-sensing.
+  SE3 anchorOffset;
   int bodyB = 0;                               ///< B's body carrying surfaceB.
   ContactKind kind = ContactKind::Unilateral;  ///< Resolved: Unilateral or Grasp.
   int points = 0;

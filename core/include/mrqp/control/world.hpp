@@ -40,7 +40,8 @@ class World {
   /// controlled hands squeeze it).
   void shiftContactAnchor(int i, const Eigen::Vector3d& offset);
   /// Latches the anchor of contact `i` again from the current states (after an entity's
-  /// state was re-estimated: the contact then holds A where it now is).
+  /// state was re-estimated or sensed: the contact then holds A where it now is), keeping
+  /// the shift shiftContactAnchor gave it.
   void relatchContact(int i);
   /// Changes the least normal force of contact `i` (a topology change: rows may appear).
   void setContactMinNormalForce(int i, double force);
