@@ -112,17 +112,22 @@ Signal parseSignal(const std::string& text) {
   if (head == "contact") {  // contact:LeftFoot/ground.fz
     auto d = tail.rfind('.');
     if (d == std::string::npos)
-      throw ConfigError(fmt::format("--signal {}: expected contact:NAME.fx|fy|fz|tx|ty|tz", text));
+      throw ConfigError(fmt::format(
+          "--signal {}: expected contact:NAME.fx|fy|fz|tx|ty|tz|sensed_fx|sensed_fy|sensed_fz",
+          text));
     s.kind = Signal::Kind::Contact;
     s.name = tail.substr(0, d);
     const std::string c = tail.substr(d + 1);
-    static const std::vector<std::string> comps{"fx", "fy", "fz", "tx", "ty", "tz"};
+    static const std::vector<std::string> comps{"fx", "fy",        "fz",        "tx",       "ty",
+                                                "tz", "sensed_fx", "sensed_fy", "sensed_fz"};
     auto it = std::find(comps.begin(), comps.end(), c);
     if (it == comps.end())
       throw ConfigError(fmt::format(
-          "--signal {}: expected fx, fy, fz, tx, ty or tz after the contact name", text));
+          "--signal {}: expected fx, fy, fz, tx, ty, tz, sensed_fx, sensed_fy or sensed_fz after "
+          "the contact name",
+          text));
     s.component = static_cast<int>(it - comps.begin());
-    s.unit = s.component < 3 ? "N" : "N m";
+    s.unit = s.component >= 3 && s.component < 6 ? "N m" : "N";
     return s;
   }
   if (head == "command" || head == "command_velocity" || head == "command_torque") {
@@ -224,7 +229,9 @@ class SignalReader final : public TelemetryLogVisitor {
       double value = 0;
       for (const auto& c : contacts.contacts)
         if (c.name == s.name)
-          value = s.component < 3 ? c.force[s.component] : c.torque[s.component - 3];
+          value = s.component < 3   ? c.force[s.component]
+                  : s.component < 6 ? c.torque[s.component - 3]
+                                    : c.sensed_force[s.component - 6];
       add(i, contacts.time, value);
     }
   }

@@ -157,7 +157,9 @@ void TelemetryEncoder::publish(const TelemetryFrame& f, std::int64_t utime, LcmW
       m.force[k] = s.wrench[k];
       m.torque[k] = s.wrench[3 + k];
       m.point[k] = s.point[k];
+      m.sensed_force[k] = s.sensedForce[k];
     }
+    m.sensed = s.sensed;
   }
   send(channels_.contacts, contacts_, utime, out);
 

@@ -191,6 +191,11 @@ TEST(LcmLiveSink, MemqDeliversEveryChannelWithTheFramesValues) {
     f.fsmState = "tracking";
     f.jointTorques = s->world.entity(s->robot).tau().tail(s->world.entity(s->robot).nv() - 6);
     if (k == 20) f.contacts.pop_back();  // as if a contact broke: an event
+    // As a run's telemetry observer would from the simulator's reports.
+    for (std::size_t i = 0; i < f.contacts.size(); ++i) {
+      f.contacts[i].sensed = true;
+      f.contacts[i].sensedForce = Eigen::Vector3d(k, static_cast<double>(i), -1.5);
+    }
     sink.publish(f);
     frames.push_back(f);
     sink.flush();  // the background thread has handed everything to LCM
@@ -231,7 +236,10 @@ TEST(LcmLiveSink, MemqDeliversEveryChannelWithTheFramesValues) {
     EXPECT_EQ(w.contacts[3].force[i], fk.contacts[3].wrench[i]);
     EXPECT_EQ(w.contacts[3].torque[i], fk.contacts[3].wrench[3 + i]);
     EXPECT_EQ(w.contacts[3].point[i], fk.contacts[3].point[i]);
+    EXPECT_EQ(w.contacts[3].sensed_force[i], fk.contacts[3].sensedForce[i]);
   }
+  EXPECT_TRUE(w.contacts[3].sensed);
+  EXPECT_EQ(w.contacts[3].sensed_force[0], 11.0);
   const auto com = decodeAs<mrqp_lcm::com_t>(c.messages["X_COM"][k]);
   EXPECT_EQ(com.multi_com[2], fk.multiCom.z());
   EXPECT_EQ(com.com_reference[0], fk.comReference.x());

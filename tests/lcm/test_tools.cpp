@@ -158,15 +158,15 @@ TEST(MrqpPlot, WritesAPngOfTwoRunsOverlaid) {
   const auto png = tmp / "plots" / "torques.png";
   auto r = testing::runCommand(
       {kMrqp, "plot", (tmp / "a.lcmlog").string(), "--log", (tmp / "b.lcmlog").string(), "--signal",
-       "R_KNEE_P,com.x", "--signal", "contact:LeftFoot/ground.fz", "--label", "still", "--label",
-       "pushed", "--out", png.string(), "--title", "standing"},
+       "R_KNEE_P,com.x", "--signal", "contact:LeftFoot/ground.fz,contact:LeftFoot/ground.sensed_fz",
+       "--label", "still", "--label", "pushed", "--out", png.string(), "--title", "standing"},
       60);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   ASSERT_TRUE(std::filesystem::exists(png));
   const std::string bytes = testing::readFile(png);
   EXPECT_GT(bytes.size(), 5000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
-  EXPECT_NE(r.out.find("3 signals x 2 logs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("4 signals x 2 logs"), std::string::npos) << r.out;
 
   r = testing::runCommand({kMrqp, "plot", (tmp / "a.lcmlog").string(), "--signal", "NO_SUCH_JOINT",
                            "--out", (tmp / "x.png").string()},

@@ -28,6 +28,12 @@ class Telemetry final : public RunObserver {
   void afterSolve(Run& run) override {
     if (sinks_.empty()) return;
     captureTelemetry(run.qp(), run.robot(), run.tick(), frame_);
+    // What the simulator measured in the last step, next to what the QP plans now.
+    reports_ = run.sim().contacts();
+    for (std::size_t c = 0; c < frame_.contacts.size(); ++c) {
+      frame_.contacts[c].sensed = true;
+      frame_.contacts[c].sensedForce = sensedContactForce(run, static_cast<int>(c), reports_);
+    }
     const RetargetingFsm* fsm = run.fsm();
     frame_.demoTime = fsm ? fsm->demoTime() : 0.0;
     frame_.fsmState = fsm ? fsm->state() : std::string();
@@ -43,6 +49,7 @@ class Telemetry final : public RunObserver {
  private:
   std::vector<std::unique_ptr<TelemetrySink>> sinks_;
   TelemetryFrame frame_;
+  std::vector<ContactReport> reports_;
 };
 
 }  // namespace

@@ -42,6 +42,10 @@ struct TelemetryFrame {
     std::string name;
     Vector6d wrench = Vector6d::Zero();  ///< On A, world axes, about A's surface origin.
     Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    /// The force on A's link from entity B that the simulator measured in the last step
+    /// (world axes), when `sensed`: planned and sensed side by side, every tick.
+    bool sensed = false;
+    Eigen::Vector3d sensedForce = Eigen::Vector3d::Zero();
   };
   std::vector<ContactState> contacts;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< Robot CoM.
