@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(mrqp_run SHARED
   src/run.cpp
   src/sim_mirror.cpp
+  src/sim_state_source.cpp
   src/scenario.cpp
   src/scenario_sections.cpp
   src/objects.cpp
@@ -14,6 +15,7 @@ add_library(mrqp_run SHARED
   src/schema_docs.cpp
   src/sweep.cpp
   src/observers/standard.cpp
+  src/observers/object_tracking.cpp
   src/observers/pushes.cpp
   src/observers/grips.cpp
   src/observers/telemetry.cpp

@@ -11,6 +11,7 @@
 #include "mrqp/error.hpp"
 #include "mrqp/fsm/retargeting_fsm.hpp"
 #include "mrqp/model/algorithms.hpp"
+#include "mrqp/run/state_source.hpp"
 #include "mrqp/sim/simulator.hpp"
 #include "sim_mirror.hpp"
 
@@ -133,6 +134,8 @@ void Run::buildSimulator() {
   SimMirror mirror = mrqp::buildSimulator(scenario_);
   sim_ = std::move(mirror.sim);
   mirror_ = std::move(mirror.index);
+  if (qp().options().objectState == ObjectState::Sensed)
+    stateSource_ = std::make_unique<SimStateSource>(world(), *sim_, mirror_, robot());
   const int nj = robotModel().nv() - robotModel().firstActuatedDof();
   targets_.resize(nj);
   velocities_.resize(nj);
@@ -143,6 +146,37 @@ void Run::sense() {
   sim().state(simIndex(robot()), qs_, vs_);
   simCom_ = centerOfMass(robotModel(), simData_, qs_);
   supportPolygon(world(), robot(), points_, hull_);
+  senseObjects();
+}
+
+// The closed loop on the objects: each starts the tick where it is sensed, so the plan
+// cannot drift from the world (the robot stays on its own integration: it is position
+// controlled, and the stabilizer closes its loop through the CoM). An object resting on the
+// environment rests where it is now: its contacts there are latched again. Its grasps are
+// not: their drift is the slip the hands must answer.
+void Run::senseObjects() {
+  if (!stateSource_) return;
+  World& w = world();
+  for (int e = 0; e < w.numEntities(); ++e) {
+    Entity& entity = w.entity(e);
+    // Only what the QP plans: an object it leaves out is carried by the hands that hold it,
+    // and a released door stays where it was let go of (the retreat's target is there).
+    if (e == robot() || entity.nv() == 0 || !entity.inQp() || !stateSource_->read(e, qo_, vo_))
+      continue;
+    if (qo_.size() != entity.nq() || vo_.size() != entity.nv() || !qo_.allFinite() ||
+        !vo_.allFinite()) {
+      if (unsensed_++ == 0)
+        summary_.events.push_back(fmt::format(
+            "t = {:.3f} s: the sensed state of {} is not finite; its plan carries on open loop "
+            "until it is",
+            time(), entity.name()));
+      continue;
+    }
+    entity.assignState(qo_, vo_);
+    for (int i = 0; i < static_cast<int>(w.contacts().size()); ++i)
+      if (w.contact(i).entityA == e && w.entity(w.contact(i).entityB).nv() == 0)
+        w.relatchContact(i);
+  }
 }
 
 // The FSM phase: the demonstration advances (or a transition runs); false when the run ends

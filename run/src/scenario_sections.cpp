@@ -248,6 +248,11 @@ const Binding<ControllerOptions>& controllerBinding() {
                   {{"multi-robot", ControllerMode::MultiRobot},
                    {"single-robot", ControllerMode::SingleRobot}},
                   {.doc = "the objects' dynamics in the QP, or left out (the paper's baseline)"})
+          .choice("object_state", &O::objectState,
+                  {{"planned", ObjectState::Planned}, {"sensed", ObjectState::Sensed}},
+                  {.doc = "planned: the objects follow the QP's own integration of its plan; "
+                          "sensed: each tick they start from the simulated world (the closed "
+                          "loop, docs/closed_loop.md)"})
           .field("dt", &O::dt, positive("control period, a whole multiple of sim.dt", "s"))
           .declare(pluginField("solver", ValueKind::Plugin, "solver",
                                {.doc = "the QP solver (docs/solvers.md)",

@@ -96,8 +96,17 @@ void addStreamsAndLoads(json& j, const RunSummary& s) {
                    {"sim_max_N", l.simMax},
                    {"held_seconds", l.heldSeconds},
                    {"planned_mean_held_N", l.plannedMeanHeld},
-                   {"sim_mean_held_N", l.simMeanHeld}};
+                   {"sim_mean_held_N", l.simMeanHeld},
+                   {"error_mean_held_N", l.errorMeanHeld}};
   j["contact_loads"] = loads;
+  json objects = json::object();
+  for (const auto& [name, t] : s.objectTracking)
+    objects[name] = {{"planned_seconds", t.seconds},
+                     {"max_position_error_m", t.maxPositionError},
+                     {"max_angle_error_rad", t.maxAngleError},
+                     {"max_joint_error", t.maxJointError},
+                     {"max_joint_error_time_s", t.maxJointErrorTime}};
+  j["object_tracking"] = objects;
 }
 
 }  // namespace
@@ -207,11 +216,17 @@ void printSummary(std::ostream& out, const RunSummary& s) {
       out << fmt::format("    {:<18} {:6.2f} s  mean {:6.1f} / {:6.1f}  max {:6.1f} / {:6.1f}",
                          name, l.seconds, l.plannedMean, l.simMean, l.plannedMax, l.simMax);
       if (l.heldSeconds > 0)
-        out << fmt::format("  holding an object {:.2f} s: mean {:.1f} / {:.1f}", l.heldSeconds,
-                           l.plannedMeanHeld, l.simMeanHeld);
+        out << fmt::format("  holding an object {:.2f} s: mean {:.1f} / {:.1f} (error {:.1f})",
+                           l.heldSeconds, l.plannedMeanHeld, l.simMeanHeld, l.errorMeanHeld);
       out << "\n";
     }
   }
+  for (const auto& [name, t] : s.objectTracking)
+    out << fmt::format(
+        "  plan of {} against the simulated one over {:.2f} s: position {:.1f} mm, attitude "
+        "{:.3f} rad, joints {:.3f} (at t = {:.2f} s)\n",
+        name, t.seconds, 1000 * t.maxPositionError, t.maxAngleError, t.maxJointError,
+        t.maxJointErrorTime);
   for (const auto& e : s.events) out << "  event: " << e << "\n";
   for (const auto& f : s.snapshots) out << "  snapshot: " << f << "\n";
 }

@@ -4,6 +4,8 @@ add_dependencies(test_runs mrqp)
 mrqp_add_test(test_box_lift test_box_lift.cpp LIBS mrqp_run)
 mrqp_add_test(test_bag_retrieval test_bag_retrieval.cpp LIBS mrqp_run)
 mrqp_add_test(test_door_open test_door_open.cpp LIBS mrqp_run)
+mrqp_add_test(test_closed_loop test_closed_loop.cpp LIBS mrqp_run mrqp_lcm)
+add_dependencies(test_closed_loop mrqp_plugin_telemetry_lcm)
 mrqp_add_test(test_box_lift_jvrc1 test_box_lift_jvrc1.cpp LIBS mrqp_run)
 mrqp_add_test(test_docs test_docs.cpp LIBS mrqp_run)
 # The command line: runs the mrqp binary; --plugin-path is tried with a test plugin's folder.

@@ -100,6 +100,30 @@ TEST(DoorOpenAdapts, AStifferDoorTakesMoreEffortFromThePullingArm) {
   }
 }
 
+// The closed loop (controller.object_state: sensed): the plan's hinge angle starts each tick
+// from the simulated one and stays within 0.02 rad of it; the door opens at least 0.6 rad
+// (the human: 0.70). The open-loop ablation's plan of a spring-loaded door drifts by tenths
+// of a radian (the planned leaf swings freely; the simulated one is held back by its spring
+// and the hand's compliance). k = 100 in closed loop is not tested: the robot falls (see
+// docs/closed_loop.md).
+TEST(DoorClosedLoop, ThePlannedHingeFollowsTheSimulatedOne) {
+  for (int k : {0, 10}) {
+    const RunSummary r =
+        runDoor({"objects.door.stiffness=" + std::to_string(k), "controller.object_state=sensed"});
+    ASSERT_TRUE(r.success) << "k = " << k << ": " << r.reason;
+    ASSERT_EQ(r.objectTracking.count("door"), 1u);
+    const RunSummary::ObjectTracking& t = r.objectTracking.at("door");
+    std::cout << "door k = " << k << ", sensed: opened " << r.goals[0].value << " rad; plan within "
+              << t.maxJointError << " rad of the simulated hinge over " << t.seconds << " s\n";
+    EXPECT_GT(t.seconds, 4.0);
+    EXPECT_LT(t.maxJointError, 0.02) << "k = " << k;
+    EXPECT_GE(r.goals[0].value, 0.6) << "k = " << k;
+  }
+  const RunSummary& open = runAt(100);
+  ASSERT_EQ(open.objectTracking.count("door"), 1u);
+  EXPECT_GT(open.objectTracking.at("door").maxJointError, 0.2);
+}
+
 TEST(DoorOpenConfig, BadGoalsAreNamed) {
   try {
     runDoor({"goals=[{opened: {object: door, angel: 0.3}}]"});

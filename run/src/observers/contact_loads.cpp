@@ -11,6 +11,23 @@
 #include "observers.hpp"
 
 namespace mrqp::observers {
+
+Eigen::Vector3d sensedContactForce(Run& run, int contact,
+                                   const std::vector<ContactReport>& reports) {
+  const Contact& c = run.world().contact(contact);
+  const Model& ma = run.world().entity(c.entityA).model();
+  const int body = ma.frame(ma.surface(c.surfaceA).frame).body;
+  const int simA = run.simIndex(c.entityA), simB = run.simIndex(c.entityB);
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  // A report's force is on its own A; the ground is entity -1 in both indexings.
+  for (const ContactReport& r : reports)
+    if (r.entityA == simA && r.linkA == body && r.entityB == simB)
+      force += r.force;
+    else if (r.entityB == simA && r.linkB == body && r.entityA == simB)
+      force -= r.force;
+  return force;
+}
+
 namespace {
 
 class ContactLoads final : public RunObserver {
@@ -53,13 +70,15 @@ class ContactLoads final : public RunObserver {
       cl.heldSeconds = l.heldTicks * dt;
       cl.plannedMeanHeld = l.plannedHeld / std::max(1, l.heldTicks);
       cl.simMeanHeld = l.simHeld / std::max(1, l.heldTicks);
+      cl.errorMeanHeld = l.errorHeld / std::max(1, l.heldTicks);
     }
   }
 
  private:
   struct Sums {
     int ticks = 0, heldTicks = 0;
-    double planned = 0, plannedMax = 0, sim = 0, simMax = 0, plannedHeld = 0, simHeld = 0;
+    double planned = 0, plannedMax = 0, sim = 0, simMax = 0, plannedHeld = 0, simHeld = 0,
+           errorHeld = 0;
   };
 
   static void add(Sums& l, double planned, double measured, bool holding) {
@@ -72,6 +91,7 @@ class ContactLoads final : public RunObserver {
     ++l.heldTicks;
     l.plannedHeld += planned;
     l.simHeld += measured;
+    l.errorHeld += std::abs(planned - measured);
   }
 
   std::map<std::string, Sums> loads_;

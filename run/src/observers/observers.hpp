@@ -5,23 +5,30 @@
 #include <memory>
 
 #include "mrqp/run/run.hpp"
+#include "mrqp/sim/simulator.hpp"
 
 namespace mrqp::observers {
 
-std::unique_ptr<RunObserver> makePushes();         ///< disturbances: pushes on bodies
-std::unique_ptr<RunObserver> makeGrips();          ///< sim.grip spring-dampers
-std::unique_ptr<RunObserver> makeTelemetry();      ///< telemetry sinks, every tick
-std::unique_ptr<RunObserver> makeQpDumps();        ///< failed_qp.json, --dump-qp
-std::unique_ptr<RunObserver> makeTorquePeaks();    ///< peak torques (and while holding)
-std::unique_ptr<RunObserver> makeContactLoads();   ///< planned and simulated contact loads
-std::unique_ptr<RunObserver> makeTaskTracking();   ///< every task's error
-std::unique_ptr<RunObserver> makeFalls();          ///< support margin, tilt, falls
-std::unique_ptr<RunObserver> makeHeldObjects();    ///< objects that must not be dropped
-std::unique_ptr<RunObserver> makeGrasps();         ///< grasp slip and drops
-std::unique_ptr<RunObserver> makeSnapshots();      ///< PNG snapshots
-std::unique_ptr<RunObserver> makeProgress();       ///< a progress line every second
-std::unique_ptr<RunObserver> makeDemonstration();  ///< the demonstration's phases and end
-std::unique_ptr<RunObserver> makeGoals();          ///< goals, judged on the simulated state
+std::unique_ptr<RunObserver> makePushes();          ///< disturbances: pushes on bodies
+std::unique_ptr<RunObserver> makeGrips();           ///< sim.grip spring-dampers
+std::unique_ptr<RunObserver> makeTelemetry();       ///< telemetry sinks, every tick
+std::unique_ptr<RunObserver> makeQpDumps();         ///< failed_qp.json, --dump-qp
+std::unique_ptr<RunObserver> makeTorquePeaks();     ///< peak torques (and while holding)
+std::unique_ptr<RunObserver> makeContactLoads();    ///< planned and simulated contact loads
+std::unique_ptr<RunObserver> makeObjectTracking();  ///< plan of each object vs sensed
+std::unique_ptr<RunObserver> makeTaskTracking();    ///< every task's error
+std::unique_ptr<RunObserver> makeFalls();           ///< support margin, tilt, falls
+std::unique_ptr<RunObserver> makeHeldObjects();     ///< objects that must not be dropped
+std::unique_ptr<RunObserver> makeGrasps();          ///< grasp slip and drops
+std::unique_ptr<RunObserver> makeSnapshots();       ///< PNG snapshots
+std::unique_ptr<RunObserver> makeProgress();        ///< a progress line every second
+std::unique_ptr<RunObserver> makeDemonstration();   ///< the demonstration's phases and end
+std::unique_ptr<RunObserver> makeGoals();           ///< goals, judged on the simulated state
+
+/// The force on world contact `contact`'s A link from its entity B, as the simulator measured
+/// it in `reports` (world axes; zero when they do not touch).
+Eigen::Vector3d sensedContactForce(Run& run, int contact,
+                                   const std::vector<ContactReport>& reports);
 
 /// Distance from `p` to the nearest surface of the robot at configuration `q` (m).
 double distanceToRobot(const Model& robot, Data& data, const Eigen::VectorXd& q,

@@ -19,10 +19,15 @@ namespace mrqp {
 /// The paper's two formulations: the objects' dynamics in the QP, or left out.
 enum class ControllerMode { MultiRobot, SingleRobot };
 
+/// Where the objects' state comes from at the start of each tick: the QP's own integration
+/// of its plan (open loop), or the sensed world (the closed loop; the run loop reads it).
+enum class ObjectState { Planned, Sensed };
+
 /// Controller settings (YAML `controller:`).
 struct ControllerOptions {
   double dt = 0.005;  ///< Control period (s).
   ControllerMode mode = ControllerMode::MultiRobot;
+  ObjectState objectState = ObjectState::Planned;
   double accelerationRegularization = 1e-7;
   double forceRegularization = 1e-6;
 };

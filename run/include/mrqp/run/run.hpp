@@ -23,6 +23,7 @@
 namespace mrqp {
 
 class RetargetingFsm;
+class StateSource;
 class Simulator;
 
 /// How to run.
@@ -81,6 +82,8 @@ class Run {
   Simulator& sim();
   /// The simulator's index of world entity `entity` (-1 for the ground).
   int simIndex(int entity) const { return mirror_[static_cast<std::size_t>(entity)]; }
+  /// The simulator's index of every world entity (-1 for the ground).
+  const std::vector<int>& simIndices() const { return mirror_; }
   int robot() const { return scenario_.robot(); }
   const Model& robotModel() const;
   const RunOptions& options() const { return options_; }
@@ -124,6 +127,7 @@ class Run {
   void startFsm();
   void buildSimulator();
   void sense();
+  void senseObjects();
   bool runFsm();
   void solve();
   void command();
@@ -137,6 +141,7 @@ class Run {
   std::vector<std::unique_ptr<RunObserver>> observers_;
   std::unique_ptr<RetargetingFsm> fsm_;
   std::unique_ptr<Simulator> sim_;
+  std::unique_ptr<StateSource> stateSource_;
   std::vector<int> mirror_;  // world entity -> simulator entity (-1 for the ground)
   RunSummary summary_;
   double dt_ = 0, duration_ = 0;
@@ -144,11 +149,12 @@ class Run {
   const TickReport* report_ = nullptr;
   bool solved_ = false, stopped_ = false;
   int consecutiveFailures_ = 0;
+  long unsensed_ = 0;  // ticks an object's sensed state was unusable
   std::vector<double> solveTimes_, tickTimes_;
   std::vector<TransitionRecord> tickRecords_;
   std::vector<std::string> tickLines_;
   std::size_t shownLines_ = 0;
-  Eigen::VectorXd qs_, vs_, targets_, velocities_, feedforward_;
+  Eigen::VectorXd qs_, vs_, qo_, vo_, targets_, velocities_, feedforward_;
   Data simData_;
   Eigen::Vector3d simCom_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector2d> points_, hull_;

@@ -92,8 +92,21 @@ struct RunSummary {
     double simMean = 0, simMax = 0;               ///< Simulated normal force on the link (N).
     double heldSeconds = 0;                       ///< Of `seconds`, while holding an object.
     double plannedMeanHeld = 0, simMeanHeld = 0;  ///< Means over those ticks (N).
+    /// Mean of |planned - simulated| over those ticks (N): a grasp or support that does not
+    /// carry the load the QP planned for it shows here, tick by tick, not only on average.
+    double errorMeanHeld = 0;
   };
   std::map<std::string, ContactLoad> contactLoads;
+  /// How far the controller's plan of each object was from the simulated object at the end
+  /// of a tick, over the ticks the QP planned it (run/src/observers/object_tracking.cpp).
+  struct ObjectTracking {
+    double seconds = 0;            ///< Time the QP planned the object (s).
+    double maxPositionError = 0;   ///< Floating objects: of the base (m).
+    double maxAngleError = 0;      ///< Floating objects: of the base attitude (rad).
+    double maxJointError = 0;      ///< Articulated objects: largest joint error (rad or m).
+    double maxJointErrorTime = 0;  ///< When it was largest (s).
+  };
+  std::map<std::string, ObjectTracking> objectTracking;  ///< by object name
 };
 
 /// Writes `summary` as JSON.
