@@ -244,11 +244,19 @@ void Run::command() {
   sim().setJointTorques(simIndex(robot()), feedforward_);
 }
 
-void Run::step() {
-  for (int s = 0; s < substeps_; ++s) {
-    notify(&RunObserver::beforePhysicsStep);
-    sim().step();
+// False when the simulator failed (it diverged): the run stops with its message.
+bool Run::step() {
+  try {
+    for (int s = 0; s < substeps_; ++s) {
+      notify(&RunObserver::beforePhysicsStep);
+      sim().step();
+    }
+  } catch (const Error& e) {
+    stop(fmt::format("the simulator failed at t = {:.3f} s: {}", sim().time(), e.what()), true);
+    summary_.events.push_back(summary_.reason);
+    return false;
   }
+  return true;
 }
 
 RunSummary Run::execute() {
@@ -265,7 +273,7 @@ RunSummary Run::execute() {
     if (!runFsm()) break;
     solve();
     command();
-    step();
+    if (!step()) break;
     sense();
     notify(&RunObserver::afterStep);
     summary_.simulatedTime = endTime();

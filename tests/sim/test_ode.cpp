@@ -13,6 +13,7 @@
 #include <numbers>
 #include <vector>
 
+#include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/objects.hpp"
 #include "mrqp/sim/simulator.hpp"
@@ -584,6 +585,40 @@ TEST(Ode, IdenticalRunsGiveBitIdenticalStates) {
   }
   // The scene did something: the box fell onto the ground.
   EXPECT_LT(a.qBox[2], 0.2);
+}
+
+// ODE reports a broken invariant (here: a body spun so fast that its attitude cannot be
+// normalized after the step) through its debug handler, which would abort the process: the
+// step throws a named Error instead, the simulator refuses to step again, and it is
+// destroyed without tripping ODE's checks. A second simulator then works as usual.
+TEST(Ode, ADivergedStepThrowsANamedErrorAndTheProcessCarriesOn) {
+  {
+    auto sim = makeOdeSimulator({});
+    BoxParams params;
+    auto box = std::make_shared<const Model>(makeBox("box", params));
+    VectorXd q0(7), v0(6);
+    q0 << 0, 0, 1.0, 0, 0, 0, 1;
+    v0 << 0, 0, 0, 1e308, 1e308, 1e308;
+    sim->addEntity("box", box, q0, v0, {});
+    try {
+      for (int i = 0; i < 10; ++i) sim->step();
+      ADD_FAILURE() << "no error from a diverged step";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("ODE internal error"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(sim->step(), Error);
+  }
+  auto sim = makeOdeSimulator({});
+  auto box = std::make_shared<const Model>(makeBox("box", {}));
+  VectorXd q0(7);
+  q0 << 0, 0, 1.0, 0, 0, 0, 1;
+  const int e = sim->addEntity("box", box, q0, VectorXd::Zero(6), {});
+  for (int i = 0; i < 100; ++i) sim->step();
+  VectorXd q, v;
+  sim->state(e, q, v);
+  EXPECT_TRUE(q.allFinite());
+  EXPECT_LT(q[2], 1.0);  // falling
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 #include "ode_handles.hpp"
 
+#include <cstdarg>
+#include <cstdio>
 #include <mutex>
+
+#include "mrqp/error.hpp"
 
 namespace mrqp::ode {
 
@@ -17,14 +21,34 @@ int& libraryCount() {
   return count;
 }
 
+// ODE reports a broken invariant (a body's attitude that can no longer be normalized: the
+// step diverged) through dDebug / dError, which abort the process once the handler returns.
+// The handler throws instead: the step unwinds to the caller, which stops the run with the
+// message (the simulator is not stepped again).
+[[noreturn]] void throwOdeError(int code, const char* message, va_list args) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, message, args);
+  throw Error("simulator: ODE internal error " + std::to_string(code) + ": " + text +
+              " (the simulation diverged)");
+}
+
 }  // namespace
 
 LibraryRef::LibraryRef() {
   std::lock_guard<std::mutex> lock(libraryMutex());
-  if (libraryCount()++ == 0) dInitODE2(0);
+  if (libraryCount()++ == 0) {
+    dInitODE2(0);
+    dSetDebugHandler(&throwOdeError);
+    dSetErrorHandler(&throwOdeError);
+  }
   // Per-thread data must exist on every thread that steps or collides; allocating again on
   // a thread that already has it is a no-op.
   dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+void LibraryRef::keepOpen() {
+  std::lock_guard<std::mutex> lock(libraryMutex());
+  ++libraryCount();
 }
 
 LibraryRef::~LibraryRef() {

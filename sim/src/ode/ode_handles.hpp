@@ -16,6 +16,9 @@ class LibraryRef {
   ~LibraryRef();
   LibraryRef(const LibraryRef&) = delete;
   LibraryRef& operator=(const LibraryRef&) = delete;
+  /// Keeps the library open for the rest of the process: a world that diverged mid-step
+  /// cannot be destroyed (ODE's checks would abort), so it is leaked, and so is the library.
+  static void keepOpen();
 };
 
 /// Destroys a world (and with it its bodies and non-group joints).

@@ -150,6 +150,15 @@ class OdeSimulator final : public Simulator {
     dWorldSetContactMaxCorrectingVel(world_.get(), kMaxCorrectingVelocity);
     if (options.ground) groundGeom_ = dCreatePlane(space_.get(), 0, 0, 1, 0);
   }
+  // A world left mid-step by a divergence cannot be destroyed (see ode_handles.cpp): it is
+  // leaked with its space and joints, and the library stays open.
+  ~OdeSimulator() override {
+    if (!diverged_) return;
+    (void)world_.release();
+    (void)contactGroup_.release();
+    (void)space_.release();
+    ode::LibraryRef::keepOpen();
+  }
 
   int addEntity(const std::string& name, std::shared_ptr<const Model> model, const VectorXd& q0In,
                 const VectorXd& v0In, const SimEntityOptions& options) override;
@@ -196,6 +205,7 @@ class OdeSimulator final : public Simulator {
   std::vector<dJointFeedback> contactFeedback_;
   std::vector<ContactReport> reports_;
   long long steps_ = 0;
+  bool diverged_ = false;  // a step threw (ODE internal error): never stepped again
 };
 
 const Entity& OdeSimulator::get(int entity) const {
@@ -646,7 +656,13 @@ void OdeSimulator::step() {
     if (!e->options.isStatic) applyControls(*e);
   }
 
-  dWorldStep(world_.get(), options_.timeStep);
+  if (diverged_) throw Error("simulator: ODE was stepped again after it diverged");
+  try {
+    dWorldStep(world_.get(), options_.timeStep);
+  } catch (const Error&) {
+    diverged_ = true;  // the world is left mid-step: it is not stepped again
+    throw;
+  }
   ++steps_;
 
   for (auto& e : entities_) {

@@ -131,7 +131,7 @@ class Run {
   bool runFsm();
   void solve();
   void command();
-  void step();
+  bool step();
   void finish();
   template <class Hook>
   void notify(Hook hook);
