@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <vector>
 
 namespace mrqp {
 namespace {
@@ -38,10 +40,41 @@ ConfigNode ConfigNode::loadFile(const std::filesystem::path& file) {
   return loadString(text.str(), file.string());
 }
 
+namespace {
+
+// yaml-cpp keeps both entries of a map key given twice, and lookups see the first: the user's
+// second value would be silently ignored. Walked with an explicit stack (deep nesting).
+void rejectDuplicateKeys(const YAML::Node& root, const std::string& sourceName) {
+  std::vector<YAML::Node> stack{root};
+  std::map<std::string, YAML::Mark> seen;
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back();
+    stack.pop_back();
+    if (node.IsSequence())
+      for (const YAML::Node& item : node) stack.push_back(item);
+    if (!node.IsMap()) continue;
+    seen.clear();
+    for (const auto& kv : node) {
+      stack.push_back(kv.second);
+      if (!kv.first.IsScalar()) continue;
+      const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark());
+      if (!fresh)
+        throw ConfigError(fmt::format(
+            "{}: key '{}' is given twice (first at line {}, column {}); remove one of them",
+            markString(sourceName, kv.first.Mark()), kv.first.Scalar(), it->second.line + 1,
+            it->second.column + 1));
+    }
+  }
+}
+
+}  // namespace
+
 ConfigNode ConfigNode::loadString(const std::string& text, const std::string& sourceName) {
   auto name = std::make_shared<const std::string>(sourceName);
   try {
-    return ConfigNode(YAML::Load(text), name, "");
+    YAML::Node root = YAML::Load(text);
+    rejectDuplicateKeys(root, sourceName);
+    return ConfigNode(std::move(root), name, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(
         fmt::format("{}: YAML syntax error: {}", markString(sourceName, e.mark), e.msg));
