@@ -197,6 +197,8 @@ bool Run::runFsm() {
     tickLines_.push_back(line);
     if (log()) *log() << "  " << line << "\n";
   }
+  // Each line as it comes, also when the output is a file or a pipe.
+  if (log() && !tickLines_.empty()) log()->flush();
   if (!fsm_->failure().empty()) {
     stop(fsm_->failure());
     return false;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -59,6 +60,23 @@ Result mrqp(const std::string& args, const fs::path& errFile, const fs::path& cw
   err << std::ifstream(errFile).rdbuf();
   r.err = err.str();
   return r;
+}
+
+// With its output redirected to a file, a run's lines are there as they are printed, not only
+// at exit: the run is killed (no flushing at exit) after a few seconds of a longer scenario.
+TEST(CliProgress, LinesReachAFileWhileTheRunGoesOn) {
+  TempFolder tmp("mrqp_cli_progress");
+  const fs::path log = tmp.path / "run.txt";
+  const std::string cmd = "timeout -s KILL 5 " + std::string(MRQP_BIN) + " run '" +
+                          (kConfigs / "box_lift.yaml").string() + "' --no-snapshots --out '" +
+                          (tmp.path / "out").string() + "' > '" + log.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + 9) << "the box lift ended within 5 s";
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  EXPECT_THAT(text.str(), HasSubstr("running 'box_lift'"));
+  EXPECT_THAT(text.str(), HasSubstr("/ 40.00 s   base")) << "a progress line: " << text.str();
 }
 
 TEST(CliQuiet, RunPrintsNothingOnSuccessAndOnlyTheReasonOnFailure) {

@@ -26,7 +26,11 @@ Data::Data(const Model& model) {
   qdd_.setZero(nv);
   rhs_.setZero(nv);
   zeroV_.setZero(nv);
+  // Eigen::LLT(n) only reserves: its status stays unset until a compute(), and copying a Data
+  // (or reading info()) before the first forward dynamics read it (UBSan). A factorization of
+  // the identity gives it a status and keeps the storage.
   llt_ = Eigen::LLT<Eigen::MatrixXd>(nv);
+  llt_.compute(Eigen::MatrixXd::Identity(nv, nv));
   com_.setZero();
   vcom_.setZero();
   acom_.setZero();
