@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -73,6 +75,26 @@ Model load(const ModelOptions& o, std::string* label) {
   return loadUrdf(file, opt);
 }
 
+// A number, all of `text`, finite: what a configuration is made of.
+double finiteNumber(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') throw ConfigError(fmt::format("{} is not a number", what));
+  if (!std::isfinite(v)) throw ConfigError(fmt::format("{} is not a finite number", what));
+  return v;
+}
+
+// A joint's value within its limits (the free flyer's coordinates have none).
+void checkInRange(const Model& m, int body, const Eigen::VectorXd& q, const std::string& what) {
+  const Body& b = m.body(body);
+  if (b.jointType == JointType::FreeFlyer || b.jointType == JointType::Universe) return;
+  const double lo = m.lowerPositionLimit()[b.idxQ], hi = m.upperPositionLimit()[b.idxQ];
+  const double v = q[b.idxQ];
+  if (v < lo || v > hi)
+    throw ConfigError(fmt::format("{}: {} is outside the range of joint '{}', [{}, {}]", what, v,
+                                  b.jointName, lo, hi));
+}
+
 Eigen::VectorXd configuration(const Model& m, const ModelOptions& o, std::string& label) {
   Eigen::VectorXd q = m.neutralConfiguration();
   if (!o.posture.empty()) {
@@ -90,13 +112,10 @@ Eigen::VectorXd configuration(const Model& m, const ModelOptions& o, std::string
       throw ConfigError(fmt::format(
           "--q: expected {} numbers (nq) or NAME=VALUE pairs, got {} values", m.nq(), o.q.size()));
     for (int i = 0; i < m.nq(); ++i) {
-      try {
-        q[i] = std::stod(o.q[static_cast<std::size_t>(i)]);
-      } catch (const std::exception&) {
-        throw ConfigError(
-            fmt::format("--q: value {} '{}' is not a number", i, o.q[static_cast<std::size_t>(i)]));
-      }
+      const std::string& text = o.q[static_cast<std::size_t>(i)];
+      q[i] = finiteNumber(text, fmt::format("--q: value {} '{}'", i, text));
     }
+    for (int body = 1; body < m.numBodies(); ++body) checkInRange(m, body, q, "--q");
     normalize(m, q);
     label = "--q";
     return q;
@@ -105,11 +124,8 @@ Eigen::VectorXd configuration(const Model& m, const ModelOptions& o, std::string
     auto eq = kv.find('=');
     if (eq == std::string::npos) throw ConfigError(fmt::format("--q: '{}' is not NAME=VALUE", kv));
     const int body = m.jointId(kv.substr(0, eq));
-    try {
-      q[m.body(body).idxQ] = std::stod(kv.substr(eq + 1));
-    } catch (const std::invalid_argument&) {
-      throw ConfigError(fmt::format("--q: '{}': value is not a number", kv));
-    }
+    q[m.body(body).idxQ] = finiteNumber(kv.substr(eq + 1), fmt::format("--q: '{}': value", kv));
+    checkInRange(m, body, q, fmt::format("--q: '{}'", kv));
   }
   label += " with --q";
   return q;

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "mrqp/error.hpp"
 #include "mrqp/run/run.hpp"
 
 namespace mrqp::app {
@@ -39,6 +40,11 @@ int run(const RunCommandOptions& o) {
   auto scenario = loadScenario(o.config, set, {o.pluginPaths.begin(), o.pluginPaths.end()});
   const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario->name()
                                                   : std::filesystem::path(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out))
+    throw ConfigError(fmt::format("--out {}: cannot create the output folder there ({})",
+                                  out.string(), ec ? ec.message() : "a file is in the way"));
   RunOptions ro;
   ro.out = out;
   ro.log = o.quiet ? nullptr : &std::cout;

@@ -79,8 +79,14 @@ void Run::notify(Hook hook) {
 bool Run::setUp() {
   summary_.scenario = scenario_.name();
   summary_.backend = scenario_.sim().backend;
-  if (!options_.out.empty()) std::filesystem::create_directories(options_.out);
   try {
+    if (!options_.out.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(options_.out, ec);
+      if (ec)
+        throw Error(fmt::format("cannot create the output folder {}: {}", options_.out.string(),
+                                ec.message()));
+    }
     scenario_.runSetup(options_.log);
   } catch (const Error& e) {
     summary_.reason = e.what();

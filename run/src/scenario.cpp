@@ -20,6 +20,10 @@ namespace fs = std::filesystem;
 namespace mrqp {
 namespace {
 
+// A day of simulated time: far beyond any scenario, and small enough that the run's tick
+// counts (duration / dt at dt >= 1 µs) stay exact integers.
+constexpr double kMaxDuration = 86400.0;
+
 // The keys of the file's root that are read here; the sections have bindings of their own.
 struct RootSection {
   std::string scenario, description;
@@ -49,6 +53,7 @@ const Binding<RootSection>& rootBinding() {
                {.doc = "simulated time; with a demonstration, the time it must end by",
                 .unit = "s",
                 .min = 0.0,
+                .max = kMaxDuration,
                 .exclusiveMin = true})
         .declare(sectionField("robot", K::Section, robotBinding().schema(),
                               {.doc = "the robot", .required = true}))
@@ -165,6 +170,11 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   for (const ConfigNode& c : root["contacts"].elements()) s->addContact(c);
   s->sim_ = simBinding().load(root["sim"]);
   s->loadController(root["controller"]);
+  if (s->controller_->options().dt > s->duration())
+    root["controller"]["dt"].fail(
+        fmt::format("the controller period ({} s) is longer than the scenario's duration ({} s): "
+                    "not one tick would run",
+                    s->controller_->options().dt, s->duration()));
   const double ratio = s->controller_->options().dt / s->sim_.dt;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1)
     root["controller"]["dt"].fail(

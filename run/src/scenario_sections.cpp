@@ -138,7 +138,11 @@ const Binding<SimSettings>& simBinding() {
           .choice("backend", &S::backend,
                   {{"bullet", std::string("bullet")}, {"ode", std::string("ode")}},
                   {.doc = "the physics engine"})
-          .field("dt", &S::dt, positive("physics step; the controller period is a multiple", "s"))
+          .field("dt", &S::dt,
+                 {.doc = "physics step; the controller period is a multiple",
+                  .unit = "s",
+                  .min = 1e-6,
+                  .max = 0.1})
           .field("ground_friction", &S::groundFriction, positive("friction of the ground plane"))
           .field(
               "contact_patch_radius", &S::contactPatchRadius,
@@ -253,7 +257,11 @@ const Binding<ControllerOptions>& controllerBinding() {
                   {.doc = "planned: the objects follow the QP's own integration of its plan; "
                           "sensed: each tick they start from the simulated world (the closed "
                           "loop, docs/closed_loop.md)"})
-          .field("dt", &O::dt, positive("control period, a whole multiple of sim.dt", "s"))
+          .field("dt", &O::dt,
+                 {.doc = "control period, a whole multiple of sim.dt",
+                  .unit = "s",
+                  .min = 1e-6,
+                  .max = 1.0})
           .declare(pluginField("solver", ValueKind::Plugin, "solver",
                                {.doc = "the QP solver (docs/solvers.md)",
                                 .defaultText = "{type: dense-active-set}"}))

@@ -79,6 +79,56 @@ TEST(CliProgress, LinesReachAFileWhileTheRunGoesOn) {
   EXPECT_THAT(text.str(), HasSubstr("/ 40.00 s   base")) << "a progress line: " << text.str();
 }
 
+// Durations and periods no run can have, and output folders that cannot be made, are input
+// errors naming the key or the folder (exit 2), not a run that "succeeds" in 0 s or an
+// internal error.
+TEST(CliBadRuns, ImpossibleDurationsAndOutputFoldersAreNamed) {
+  TempFolder tmp("mrqp_cli_bad_runs");
+  const std::string stand = "run " + (kConfigs / "stand.yaml").string() + " --no-snapshots";
+  const std::string out = " --out " + (tmp.path / "out").string();
+  for (const auto& [set, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"duration=.inf", "duration: expected a number in (0, 86400], got .inf"},
+           {"duration=1e300", "duration: expected a number in (0, 86400], got 1e+300"},
+           {"sim.dt=1e-300", "sim.dt: expected a number in [1e-06, 0.1], got 1e-300"},
+           {"duration=0.001",
+            "the controller period (0.005 s) is longer than the scenario's "
+            "duration (0.001 s)"}}) {
+    const Result r = mrqp(stand + out + " --set " + set, tmp.path / "err");
+    EXPECT_EQ(r.status, 2) << set << ": " << r.out << r.err;
+    EXPECT_THAT(r.err, HasSubstr(expected)) << set;
+    EXPECT_THAT(r.err, Not(HasSubstr("internal error"))) << set;
+  }
+  { std::ofstream(tmp.path / "a_file") << "x"; }
+  for (const fs::path& bad : {tmp.path / "a_file", tmp.path / "a_file" / "under"}) {
+    const Result r = mrqp(stand + " --set duration=0.1 --out " + bad.string(), tmp.path / "err");
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out << r.err;
+    EXPECT_THAT(r.err, HasSubstr("--out " + bad.string() + ": cannot create the output folder"));
+    EXPECT_THAT(r.err, Not(HasSubstr("internal error")));
+  }
+}
+
+// mrqp model --q: a value that is not a finite number, or outside the joint's range, is an
+// input error naming it (it used to print a NaN CoM, or a configuration the robot cannot take).
+TEST(CliModel, QValuesAreFiniteAndWithinTheJointsRange) {
+  TempFolder tmp("mrqp_cli_model");
+  const std::string robot =
+      "model " + (fs::path(MRQP_SOURCE_DIR) / "models/mrqp_humanoid/robot.yaml").string();
+  const Result ok = mrqp(robot + " --q R_KNEE_P=1", tmp.path / "err");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_THAT(ok.out, HasSubstr("with --q"));
+  EXPECT_THAT(ok.out, Not(HasSubstr("nan")));
+  for (const auto& [q, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"R_KNEE_P=nan", "--q: 'R_KNEE_P=nan': value is not a finite number"},
+           {"R_KNEE_P=inf", "--q: 'R_KNEE_P=inf': value is not a finite number"},
+           {"R_KNEE_P=1x", "--q: 'R_KNEE_P=1x': value is not a number"},
+           {"R_KNEE_P=9",
+            "--q: 'R_KNEE_P=9': 9 is outside the range of joint 'R_KNEE_P', [0, 2.6]"}}) {
+    const Result r = mrqp(robot + " --q " + q, tmp.path / "err");
+    EXPECT_EQ(r.status, 2) << q << ": " << r.out;
+    EXPECT_THAT(r.err, HasSubstr(expected)) << q;
+  }
+}
+
 TEST(CliQuiet, RunPrintsNothingOnSuccessAndOnlyTheReasonOnFailure) {
   TempFolder tmp("mrqp_cli_quiet");
   const std::string stand = (kConfigs / "stand.yaml").string();

@@ -137,9 +137,12 @@ Binding<FsmOptions> makeBinding() {
                           "m"))
           .field("settle_time", &O::settleTime,
                  nonNegative("after the last frame, keep tracking it this long", "s"))
-          .field(
-              "live_timeout", &O::liveTimeout,
-              positive("live sources: longest wait for the first frame, and between frames", "s")));
+          .field("live_timeout", &O::liveTimeout,
+                 {.doc = "live sources: longest wait for the first frame, and between frames",
+                  .unit = "s",
+                  .min = 0.0,
+                  .max = 3600.0,
+                  .exclusiveMin = true}));
 }
 
 }  // namespace
