@@ -191,6 +191,22 @@ TEST_F(BadUrdf, NonPositiveMassNamesTheLink) {
                               HasSubstr("mass must be positive")));
 }
 
+// NaN and inf are not masses or moments of inertia: named with the text written, where it is.
+TEST_F(BadUrdf, NonFiniteMassOrInertiaNamesTheTextAndLine) {
+  const std::string joint =
+      "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n";
+  for (const std::string mass : {"nan", "inf", "-inf", "1e999"}) {
+    fs::path p = write("mass_" + mass + ".urdf", robot(link("arm", mass) + joint));
+    EXPECT_THAT(error(p), AllOf(HasSubstr(p.filename().string() + ":7"), HasSubstr("link 'arm'"),
+                                HasSubstr("<mass value=\"" + mass + "\"> is not a finite number")))
+        << mass;
+  }
+  fs::path p = write("inertia_nan.urdf",
+                     robot(link("arm", "1", "ixx=\"0.1\" iyy=\"nan\" izz=\"0.1\"") + joint));
+  EXPECT_THAT(error(p), AllOf(HasSubstr("inertia_nan.urdf:7"), HasSubstr("link 'arm'"),
+                              HasSubstr("<inertia iyy=\"nan\"> is not a finite number")));
+}
+
 TEST_F(BadUrdf, InertiaViolatingTriangleInequalityNamesTheLink) {
   fs::path p = write("tri.urdf", robot(link("arm", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.5\"") +
                                        "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"

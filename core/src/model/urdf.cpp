@@ -7,6 +7,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -65,6 +67,27 @@ std::string attr(const TiXmlElement* e, const char* name) {
   return v ? v : "";
 }
 
+// urdfdom reads "nan" and "inf" as numbers (or as 0, depending on the field): a link's mass and
+// inertia must be finite numbers, said with the text that was written.
+void checkInertial(const fs::path& file, const TiXmlElement* link) {
+  const TiXmlElement* inertial = link->FirstChildElement("inertial");
+  if (!inertial) return;
+  auto check = [&](const TiXmlElement* e, const char* key) {
+    const char* text = e ? e->Attribute(key) : nullptr;
+    if (!text) return;
+    char* end = nullptr;
+    const double v = std::strtod(text, &end);
+    while (end && std::isspace(static_cast<unsigned char>(*end))) ++end;
+    if (end == text || (end && *end) || !std::isfinite(v))
+      throw ModelError(fmt::format("{}:{}: link '{}': <{} {}=\"{}\"> is not a finite number",
+                                   file.string(), e->Row(), attr(link, "name"), e->Value(), key,
+                                   text));
+  };
+  check(inertial->FirstChildElement("mass"), "value");
+  for (const char* key : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"})
+    check(inertial->FirstChildElement("inertia"), key);
+}
+
 XmlIndex checkXml(const fs::path& file, const std::string& text) {
   TiXmlDocument doc;
   doc.Parse(text.c_str());
@@ -77,8 +100,10 @@ XmlIndex checkXml(const fs::path& file, const std::string& text) {
         fmt::format("{}: not a URDF: the root element must be <robot>", file.string()));
   XmlIndex idx;
   for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
-       e = e->NextSiblingElement("link"))
+       e = e->NextSiblingElement("link")) {
     idx.linkRow[attr(e, "name")] = e->Row();
+    checkInertial(file, e);
+  }
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
        e = e->NextSiblingElement("joint")) {
     const std::string name = attr(e, "name"), type = attr(e, "type");
