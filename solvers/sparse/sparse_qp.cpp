@@ -324,6 +324,12 @@ void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
   stats.warmStarted = warm;
 
   auto finish = [&](QpStatus status) {
+    // Never optimal with a non-finite answer (e.g. a bound or right-hand side so large that
+    // the scaled iterates overflow): that is a numerical failure.
+    if (status == QpStatus::Optimal &&
+        !(std::isfinite(sol.objective) && sol.x.allFinite() && sol.yEq.allFinite() &&
+          sol.yIneq.allFinite() && sol.yBound.allFinite()))
+      status = QpStatus::NumericalFailure;
     sol.status = status;
     stats.rho = rhoBar;
     stats.solves = admmKkt.solves() + polishKkt.solves() - solvesBefore;

@@ -571,3 +571,30 @@ TEST(SparseQp, IterationLimitIsReported) {
 
 }  // namespace
 }  // namespace mrqp
+
+namespace mrqp {
+namespace {
+
+// A right-hand side so large that the solution overflows: whatever the solver reaches, it
+// never reports it as optimal (it used to say optimal with objective -nan).
+TEST(SparseQp, NeverOptimalWithANonFiniteAnswer) {
+  for (double huge : {1e200, 1e300, 1.7e308}) {
+    QpProblem qp;
+    qp.resize(2, 1, 0);
+    qp.H.setIdentity();
+    qp.g.setZero();
+    qp.A << 1, 1;
+    qp.b << huge;
+    SparseQpSolver solver;
+    QpSolution sol;
+    solver.solve(qp, sol);
+    if (sol.status == QpStatus::Optimal) {
+      EXPECT_TRUE(std::isfinite(sol.objective)) << huge;
+      EXPECT_TRUE(sol.x.allFinite()) << huge;
+      EXPECT_LE(kkt(qp, sol), 1e-6 * huge) << huge;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mrqp
