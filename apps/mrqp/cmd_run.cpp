@@ -1,8 +1,14 @@
 // `mrqp run CONFIG`: a scenario in closed loop with a physics simulator, with progress, a
 // summary, snapshots and summary.json in --out. Exit 0 on success, 1 on failure, 2 on bad input.
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <csignal>
+#include <fstream>
 #include <iostream>
 
 #include "command.hpp"
@@ -23,6 +29,46 @@ struct RunCommandOptions {
   bool live = false;
   std::string liveUrl, liveChannel = "MRQP_MOCAP";
 };
+
+// SIGINT / SIGTERM: the run stops at the next tick and writes its outputs, marked interrupted.
+// A second signal does what it does by default (SA_RESETHAND), for a run that must die now.
+std::atomic<bool> gInterrupted{false};
+
+void onSignal(int) {
+  gInterrupted.store(true);
+}
+
+void catchInterruptions() {
+  struct sigaction sa {};
+  sa.sa_handler = &onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// One run per output folder at a time: an flock on <out>/.mrqp-run.lock, released by the
+// kernel however the run ends (no stale lock). Returns the descriptor, held until exit.
+int lockOutput(const std::filesystem::path& out) {
+  const std::filesystem::path file = out / ".mrqp-run.lock";
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw ConfigError(fmt::format("--out {}: cannot create {}", out.string(), file.string()));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    std::string pid;
+    std::ifstream(file) >> pid;
+    ::close(fd);
+    throw ConfigError(fmt::format(
+        "--out {}: another mrqp run is writing there (pid {}); choose another folder or wait",
+        out.string(), pid.empty() ? "unknown" : pid));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) == 0) {
+    const ssize_t written = ::write(fd, pid.data(), pid.size());
+    (void)written;  // the pid is only a hint for the message above
+  }
+  return fd;
+}
 
 int run(const RunCommandOptions& o) {
   std::vector<std::string> set = o.set;
@@ -45,8 +91,12 @@ int run(const RunCommandOptions& o) {
   if (ec || !std::filesystem::is_directory(out))
     throw ConfigError(fmt::format("--out {}: cannot create the output folder there ({})",
                                   out.string(), ec ? ec.message() : "a file is in the way"));
+  const int lock = lockOutput(out);
+  (void)lock;  // held until the process exits
+  catchInterruptions();
   RunOptions ro;
   ro.out = out;
+  ro.interrupt = &gInterrupted;
   ro.log = o.quiet ? nullptr : &std::cout;
   ro.snapshots = !o.noSnapshots;
   if (o.dumpQpAt >= 0) ro.dumpQpAt = o.dumpQpAt;
@@ -64,6 +114,7 @@ int run(const RunCommandOptions& o) {
   } else if (!summary.success) {
     std::cerr << "mrqp run: " << summary.reason << "\n";  // quiet: only why it failed
   }
+  if (summary.reason == "interrupted") return kExitInterrupted;
   return summary.success ? kExitSuccess : kExitFailure;
 }
 

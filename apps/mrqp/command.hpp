@@ -17,9 +17,10 @@ using Action = std::function<int()>;
 
 /// Exit statuses shared by every subcommand.
 enum ExitStatus : int {
-  kExitSuccess = 0,   ///< Done, or the scenario succeeded.
-  kExitFailure = 1,   ///< The scenario failed (fell, dropped, QP failure) or a check failed.
-  kExitBadInput = 2,  ///< Bad input: configuration, model, files, command line.
+  kExitSuccess = 0,        ///< Done, or the scenario succeeded.
+  kExitFailure = 1,        ///< The scenario failed (fell, dropped, QP failure) or a check failed.
+  kExitBadInput = 2,       ///< Bad input: configuration, model, files, command line.
+  kExitInterrupted = 130,  ///< Stopped by SIGINT or SIGTERM (outputs written, marked so).
 };
 
 /// Adds one subcommand to `app`; its callback stores what to run in `action`.

@@ -276,6 +276,11 @@ RunSummary Run::execute() {
   summary_.baseHeightStart = robotModel().hasFloatingBase() ? qs_[2] : 0;
   notify(&RunObserver::begin);
   for (tick_ = 0; tick_ < steps_ && !stopped_; ++tick_) {
+    if (options_.interrupt && options_.interrupt->load(std::memory_order_relaxed)) {
+      stop("interrupted", true);
+      summary_.events.push_back(fmt::format("t = {:.3f} s: interrupted", time()));
+      break;
+    }
     world().setTime(time());
     notify(&RunObserver::beforeTick);
     if (!runFsm()) break;

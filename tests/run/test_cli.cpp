@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -127,6 +128,50 @@ TEST(CliModel, QValuesAreFiniteAndWithinTheJointsRange) {
     EXPECT_EQ(r.status, 2) << q << ": " << r.out;
     EXPECT_THAT(r.err, HasSubstr(expected)) << q;
   }
+}
+
+// SIGINT during `mrqp run`: the run stops at the next tick, writes summary.json marked
+// interrupted (never one that looks complete) and a readable LCM log, and exits 130. While it
+// runs, a second run into the same --out is refused (a lock), not interleaved with it.
+TEST(CliInterrupt, SigintLeavesMarkedOutputsAndTheFolderIsLockedMeanwhile) {
+  TempFolder tmp("mrqp_cli_interrupt");
+  const fs::path out = tmp.path / "out";
+  const std::string config = (kConfigs / "box_lift.yaml").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (!std::freopen("/dev/null", "w", stdout)) std::_Exit(126);
+    ::execl(MRQP_BIN, MRQP_BIN, "run", config.c_str(), "--no-snapshots", "--out", out.c_str(),
+            "--set", "telemetry=[{type: lcm-log}]", static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  // Running once its log exists (the observers began), and a second more.
+  for (int i = 0; i < 300 && !fs::exists(out / "run.lcmlog"); ++i) ::usleep(100000);
+  ASSERT_TRUE(fs::exists(out / "run.lcmlog"));
+  ::usleep(1000000);
+  const Result second = mrqp("run " + (kConfigs / "stand.yaml").string() +
+                                 " --no-snapshots --set duration=0.1 --out " + out.string(),
+                             tmp.path / "err");
+  EXPECT_EQ(second.status, 2) << second.out << second.err;
+  EXPECT_THAT(second.err,
+              HasSubstr("another mrqp run is writing there (pid " + std::to_string(pid) + ")"));
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::stringstream summary;
+  summary << std::ifstream(out / "summary.json").rdbuf();
+  EXPECT_THAT(summary.str(), HasSubstr("\"reason\": \"interrupted\""));
+  EXPECT_THAT(summary.str(), HasSubstr("\"success\": false"));
+  const Result inspect = mrqp("inspect " + (out / "run.lcmlog").string(), tmp.path / "err");
+  EXPECT_EQ(inspect.status, 0) << inspect.err;
+  EXPECT_THAT(inspect.out, Not(HasSubstr("truncated")));
+  // Once it ended, the folder is free again.
+  const Result after = mrqp("run " + (kConfigs / "stand.yaml").string() +
+                                " --no-snapshots --quiet --set duration=0.1 --out " + out.string(),
+                            tmp.path / "err");
+  EXPECT_EQ(after.status, 0) << after.err;
 }
 
 TEST(CliQuiet, RunPrintsNothingOnSuccessAndOnlyTheReasonOnFailure) {

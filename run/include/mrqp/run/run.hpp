@@ -7,6 +7,7 @@
 /// snapshots, telemetry, progress) as observers registered on it.
 
 #include <Eigen/Core>
+#include <atomic>
 #include <filesystem>
 #include <iosfwd>
 #include <memory>
@@ -35,6 +36,9 @@ struct RunOptions {
   std::vector<double> extraSnapshots;  ///< Additional snapshot times (s).
   bool dumpQpOnFailure = true;         ///< Write the first failing QP to out/failed_qp.json.
   std::optional<double> dumpQpAt;      ///< Also write the QP of the tick at this time.
+  /// Checked every tick: once true the run stops with reason "interrupted" (observers end,
+  /// sinks flush). A signal handler may set it.
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 class Run;
