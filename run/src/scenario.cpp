@@ -122,6 +122,19 @@ std::shared_ptr<const Model> robotModel(const ConfigNode& n, const RobotSection&
   }
 }
 
+// A camera that looks somewhere: not from its target, not straight along the up axis (z),
+// where the view has no orientation (both rendered a blank image).
+void checkCamera(const ConfigNode& snapshots, const SnapshotSettings& s) {
+  const Eigen::Vector3d view = s.target - s.eye;
+  if (view.norm() < 1e-6)
+    snapshots["camera"]["eye"].fail(
+        "the camera's eye is at its target: it looks nowhere (move eye or target)");
+  if (view.normalized().cross(Eigen::Vector3d::UnitZ()).norm() < 1e-6)
+    snapshots["camera"]["eye"].fail(
+        "the camera looks straight along the vertical: its image has no up; move eye or target "
+        "sideways a little");
+}
+
 }  // namespace
 
 const Schema& scenarioSchema() {
@@ -183,6 +196,7 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   s->loadDisturbances(root["disturbances"]);
   s->loadGoals(root["goals"]);
   s->snapshots_ = snapshotsBinding().load(root["snapshots"]);
+  checkCamera(root["snapshots"], s->snapshots_);
   for (const ConfigNode& t : root["telemetry"].elements()) s->telemetry_.push_back(t);
   s->checks_ = checksBinding().load(root["checks"]);
   return s;

@@ -206,11 +206,18 @@ const Binding<SnapshotSettings>& snapshotsBinding() {
       std::move(Binding<S>("camera", "where the snapshots are seen from")
                     .field("eye", &S::eye, {.doc = "camera position", .unit = "m"})
                     .field("target", &S::target, {.doc = "point looked at", .unit = "m"})
-                    .field("fov", &S::fovY, positive("vertical field of view", "deg")));
+                    .field("fov", &S::fovY,
+                           {.doc = "vertical field of view",
+                            .unit = "deg",
+                            .min = 0.0,
+                            .max = 180.0,
+                            .exclusiveMin = true,
+                            .exclusiveMax = true}));
   static const Binding<S> b = [] {
     Binding<S> s("snapshots", "PNG snapshots of the simulated scene");
     SchemaField times = vectorField(
-        "times", 0, {.doc = "simulated times to render (snapshot_<t>s.png)", .unit = "s"});
+        "times", 0,
+        {.doc = "simulated times to render (snapshot_<t>s.png)", .unit = "s", .min = 0.0});
     s.custom(std::move(times),
              [](const ConfigNode& n, S& o) {
                for (const ConfigNode& t : n.elements()) o.times.push_back(t.as<double>());

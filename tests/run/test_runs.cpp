@@ -158,6 +158,38 @@ TEST(Runs, BoxGripOffsetMovesTheSideSurfacesWithinTheirFaces) {
   }
 }
 
+// A camera that cannot see (eye at its target, or looking straight down the vertical) is an
+// error naming the key; snapshot times the run never reaches are said in the summary.
+TEST(Snapshots, ABlindCameraIsNamedAndUnreachedTimesAreSaid) {
+  for (const auto& [set, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"snapshots.camera.eye=[0.0, 0.0, 0.7]",
+            "snapshots.camera.eye: the camera's eye is at "
+            "its target"},
+           {"snapshots.camera.eye=[0.0, 0.0, 3.0]",
+            "snapshots.camera.eye: the camera looks "
+            "straight along the vertical"},
+           {"snapshots.times=[-1]", "snapshots.times[0]: expected a non-negative number"}}) {
+    try {
+      loadScenario(kConfigs / "stand.yaml", {set});
+      ADD_FAILURE() << set << ": no error";
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(expected)) << set;
+    }
+  }
+  const fs::path out = fs::temp_directory_path() / ("mrqp_snapshots_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  auto s = loadScenario(kConfigs / "stand.yaml", {"duration=0.5", "snapshots.times=[0, 5, 7]"});
+  RunOptions o;
+  o.out = out;
+  const RunSummary r = runScenario(*s, o);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_TRUE(fs::exists(out / "snapshot_000.00s.png"));
+  EXPECT_THAT(
+      r.events,
+      ::testing::Contains(HasSubstr("snapshots at 5, 7 s not rendered: the run ended at 0.500 s")));
+  fs::remove_all(out);
+}
+
 // Runs the mrqp command; returns its exit status and output.
 std::pair<int, std::string> mrqp(const std::string& args) {
   const std::string cmd = std::string(MRQP_BIN) + " " + args + " 2>&1";

@@ -3,6 +3,7 @@
 // support polygon, into <out>/snapshot_<t>s.png.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 
@@ -30,6 +31,12 @@ class Snapshots final : public RunObserver {
 
   void end(Run& run, RunSummary& summary) override {
     if (!run.stopped()) render(run, summary.simulatedTime);
+    // Times the run never reached are said, not silently skipped.
+    if (run.options().snapshots && !run.options().out.empty() && next_ < times_.size())
+      summary.events.push_back(fmt::format(
+          "snapshots at {} s not rendered: the run ended at {:.3f} s",
+          fmt::join(times_.begin() + static_cast<std::ptrdiff_t>(next_), times_.end(), ", "),
+          summary.simulatedTime));
   }
 
  private:
