@@ -30,10 +30,6 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
-SE3 basePose(const Eigen::VectorXd& q) {
-  return SE3(Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix(), q.head<3>());
-}
-
 }  // namespace
 
 void RunObserver::begin(Run&) {}
@@ -59,6 +55,10 @@ void Run::add(std::unique_ptr<RunObserver> observer) {
 
 Simulator& Run::sim() {
   return *sim_;
+}
+
+StateSource& Run::simState() {
+  return *simState_;
 }
 
 const Model& Run::robotModel() const {
@@ -108,20 +108,12 @@ void Run::startFsm() {
   fsm_ = loadRetargeting(scenario_.config()["demonstration"], world(), qp(), scenario_.registry(),
                          robot());
   fsm_->start();
-  // Before an object is set down, its pose is re-estimated from the simulator, carried over
-  // to the controller's frame through the robot's base (the controller's robot is its own
-  // integration, a few mm from the simulated one).
+  // Before an object is set down, its pose is re-estimated from the simulator (the sensed
+  // pose, in the controller's frame through the robot's base), at rest.
   fsm_->setObjectEstimator([this](int e, Eigen::VectorXd& q, Eigen::VectorXd& v) {
-    const World& w = world();
-    if (w.entity(e).kind() != EntityKind::Object || !w.entity(e).model().hasFloatingBase())
+    const Entity& o = world().entity(e);
+    if (o.kind() != EntityKind::Object || !o.model().hasFloatingBase() || !simState().read(e, q, v))
       return false;
-    Eigen::VectorXd qr, vr;
-    sim().state(simIndex(e), q, v);
-    sim().state(simIndex(robot()), qr, vr);
-    const SE3 est = basePose(w.entity(robot()).q()) * basePose(qr).inverse() * basePose(q);
-    const Eigen::Quaterniond r(est.rotation());
-    q.head<3>() = est.translation();
-    q.segment<4>(3) << r.x(), r.y(), r.z(), r.w();
     v.setZero();
     return true;
   });
@@ -140,8 +132,7 @@ void Run::buildSimulator() {
   SimMirror mirror = mrqp::buildSimulator(scenario_);
   sim_ = std::move(mirror.sim);
   mirror_ = std::move(mirror.index);
-  if (qp().options().objectState == ObjectState::Sensed)
-    stateSource_ = std::make_unique<SimStateSource>(world(), *sim_, mirror_, robot());
+  simState_ = std::make_unique<SimStateSource>(world(), *sim_, mirror_, robot());
   const int nj = robotModel().nv() - robotModel().firstActuatedDof();
   targets_.resize(nj);
   velocities_.resize(nj);
@@ -161,13 +152,13 @@ void Run::sense() {
 // environment rests where it is now: its contacts there are latched again. Its grasps are
 // not: their drift is the slip the hands must answer.
 void Run::senseObjects() {
-  if (!stateSource_) return;
+  if (qp().options().objectState != ObjectState::Sensed) return;
   World& w = world();
   for (int e = 0; e < w.numEntities(); ++e) {
     Entity& entity = w.entity(e);
     // Only what the QP plans: an object it leaves out is carried by the hands that hold it,
     // and a released door stays where it was let go of (the retreat's target is there).
-    if (e == robot() || entity.nv() == 0 || !entity.inQp() || !stateSource_->read(e, qo_, vo_))
+    if (e == robot() || entity.nv() == 0 || !entity.inQp() || !simState_->read(e, qo_, vo_))
       continue;
     if (qo_.size() != entity.nq() || vo_.size() != entity.nv() || !qo_.allFinite() ||
         !vo_.allFinite()) {

@@ -18,8 +18,6 @@ namespace {
 class ObjectTracking final : public RunObserver {
  public:
   void begin(Run& run) override {
-    source_ =
-        std::make_unique<SimStateSource>(run.world(), run.sim(), run.simIndices(), run.robot());
     const World& w = run.world();
     for (int e = 0; e < w.numEntities(); ++e)
       if (e != run.robot() && w.entity(e).nv() > 0 && run.simIndex(e) >= 0)
@@ -38,7 +36,7 @@ class ObjectTracking final : public RunObserver {
 
   void afterStep(Run& run) override {
     for (Tracked& t : objects_) {
-      if (!t.planning || !source_->read(t.entity, q_, v_)) continue;
+      if (!t.planning || !run.simState().read(t.entity, q_, v_)) continue;
       const Entity& e = run.world().entity(t.entity);
       RunSummary::ObjectTracking& s = t.stats;
       s.seconds += run.dt();
@@ -75,7 +73,6 @@ class ObjectTracking final : public RunObserver {
     bool planning = false;
   };
 
-  std::unique_ptr<SimStateSource> source_;
   std::vector<Tracked> objects_;
   int capturedTick_ = -1;
   Eigen::VectorXd q_, v_;

@@ -84,10 +84,11 @@ class Run {
   /// The retargeting state machine, when the scenario has a demonstration.
   RetargetingFsm* fsm() { return fsm_.get(); }
   Simulator& sim();
+  /// The simulator's state of the world's entities in the controller's frame (what
+  /// `controller.object_state: sensed` starts the objects from; SimStateSource).
+  StateSource& simState();
   /// The simulator's index of world entity `entity` (-1 for the ground).
   int simIndex(int entity) const { return mirror_[static_cast<std::size_t>(entity)]; }
-  /// The simulator's index of every world entity (-1 for the ground).
-  const std::vector<int>& simIndices() const { return mirror_; }
   int robot() const { return scenario_.robot(); }
   const Model& robotModel() const;
   const RunOptions& options() const { return options_; }
@@ -145,7 +146,7 @@ class Run {
   std::vector<std::unique_ptr<RunObserver>> observers_;
   std::unique_ptr<RetargetingFsm> fsm_;
   std::unique_ptr<Simulator> sim_;
-  std::unique_ptr<StateSource> stateSource_;
+  std::unique_ptr<StateSource> simState_;
   std::vector<int> mirror_;  // world entity -> simulator entity (-1 for the ground)
   RunSummary summary_;
   double dt_ = 0, duration_ = 0;
