@@ -12,6 +12,9 @@ option(MRQP_BUILD_SIM "Build the simulation and rendering library (Bullet, ODE, 
 option(MRQP_BUILD_LCM "Build the LCM types and plugins" ON)
 # Tests run in Release with assertions on: optimized code, but Eigen and our own checks alive.
 option(MRQP_ENABLE_ASSERTIONS "Keep assert() and Eigen's checks in optimized builds" OFF)
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything built here (scripts/test
+# --sanitize). Any UB report aborts the test that hit it, so a report cannot pass unseen.
+option(MRQP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,7 +28,18 @@ if(MRQP_ENABLE_ASSERTIONS)
     string(REPLACE "-DNDEBUG" "" CMAKE_C_FLAGS_${cfg} "${CMAKE_C_FLAGS_${cfg}}")
   endforeach()
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE} -O3")
+if(MRQP_SANITIZE)
+  # -O1: the sanitized build compiles twice as fast as at -O3, and still runs the suite in minutes.
+  string(REPLACE "-O3" "-O1" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+  string(REPLACE "-O3" "-O1" CMAKE_C_FLAGS_RELEASE "${CMAKE_C_FLAGS_RELEASE}")
+  set(mrqp_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                          -fno-omit-frame-pointer)
+  add_compile_options(${mrqp_sanitize_flags} -g1)
+  add_link_options(${mrqp_sanitize_flags})
+  add_compile_definitions(MRQP_SANITIZE=1)
+else()
+  set(CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE} -O3")
+endif()
 
 # Instruction set. Eigen's kernels (the sparse solver's supernodes, the dense solver's
 # updates, the dynamics) run twice as wide with AVX2 and FMA: the default is x86-64-v3 when

@@ -74,8 +74,22 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mrqp-lcm-spy "${spy_script}")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/lcm-spy)
 install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/mrqp-lcm-spy DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# The definitions compiled into mrqp_lcm, for checking messages before decoding them
+# (src/lcm_wire.cpp); editing a .lcm file re-runs CMake, which rewrites them.
+set(schemas_inc "static constexpr std::pair<const char*, const char*> kLcmSchemas[] = {\n")
+foreach(lcm_file ${MRQP_LCM_FILES})
+  get_filename_component(type ${lcm_file} NAME_WE)
+  file(READ ${lcm_file} text)
+  string(APPEND schemas_inc "  {\"${type}\", R\"mrqp_lcm(${text})mrqp_lcm\"},\n")
+endforeach()
+string(APPEND schemas_inc "};\n")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/schemas/lcm_schemas.inc CONTENT "${schemas_inc}"
+     @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MRQP_LCM_FILES})
+
 file(GLOB mrqp_lcm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mrqp_lcm STATIC ${mrqp_lcm_sources})
+target_include_directories(mrqp_lcm PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/schemas)
 add_library(mrqp::lcm ALIAS mrqp_lcm)
 # Position independent: it is linked into plugins (shared modules), in the tree and out of it.
 set_target_properties(mrqp_lcm PROPERTIES EXPORT_NAME lcm POSITION_INDEPENDENT_CODE ON)

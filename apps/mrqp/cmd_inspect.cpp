@@ -66,6 +66,8 @@ struct LogSummary {
   std::vector<TimelineEntry> timeline, contactEvents;
   std::optional<mrqp_lcm::run_info_t> info;
   long runs = 0;
+  std::optional<LcmLogDamage> damage;  // where reading stopped early
+  std::string firstBad;                // offset and reason of the first undecodable message
 
   long failures() const {
     long n = 0;
@@ -97,6 +99,9 @@ class Summarizer final : public TelemetryLogVisitor {
         break;
       case LcmMessageCheck::Result::Truncated:
         ++c.truncated;
+        if (s.firstBad.empty())
+          s.firstBad = fmt::format("event at byte {} on {}: {}", e.offset, e.channel,
+                                   check.problem.empty() ? "truncated" : check.problem);
         break;
       case LcmMessageCheck::Result::Foreign:
         ++c.foreign;
@@ -157,6 +162,11 @@ void printJson(const InspectOptions& o, const LogSummary& s) {
   j["last_utime"] = s.last;
   j["duration"] = s.span();
   j["decode_failures"] = s.failures();
+  if (!s.firstBad.empty()) j["first_decode_failure"] = s.firstBad;
+  if (s.damage)
+    j["damage"] = {{"offset", s.damage->offset},
+                   {"events_read", s.damage->eventsRead},
+                   {"what", s.damage->what}};
   j["runs"] = s.runs;
   json chans = json::object();
   for (const auto& [name, c] : s.channels)
@@ -233,6 +243,10 @@ void printText(const InspectOptions& o, const LogSummary& s) {
                            s.channels.size(), s.span());
   if (s.failures() > 0) std::cout << fmt::format(", {} could not be decoded", s.failures());
   std::cout << "\n";
+  if (!s.firstBad.empty()) std::cout << "first undecodable: " << s.firstBad << "\n";
+  if (s.damage)
+    std::cout << fmt::format("damaged: reading stopped at byte {}: {}\n", s.damage->offset,
+                             s.damage->what);
   printRun(s);
   printChannels(s);
   printTimeline("FSM timeline:", s.timeline, o.maxTimeline);
@@ -241,11 +255,16 @@ void printText(const InspectOptions& o, const LogSummary& s) {
 
 int run(const InspectOptions& o) {
   Summarizer summarizer;
-  readTelemetryLog(o.file, summarizer);
+  summarizer.summary.damage = readTelemetryLog(o.file, summarizer);
   if (o.json)
     printJson(o, summarizer.summary);
   else
     printText(o, summarizer.summary);
+  // What was read is printed; the damage is an input error all the same.
+  if (summarizer.summary.damage) {
+    std::cerr << "mrqp inspect: " << summarizer.summary.damage->message(o.file) << "\n";
+    return kExitBadInput;
+  }
   return kExitSuccess;
 }
 

@@ -70,6 +70,9 @@ HumanMotion readMocapLog(const PlayOptions& o) {
     if (msg.frame_rate > 0) rate = msg.frame_rate;
     frames.emplace(frame.index, frame);
   }
+  if (reader.damage())
+    std::cerr << "mocap-play: warning: " << reader.damage()->message(o.file)
+              << "; playing the frames before it\n";
   if (channels.size() > 1)
     throw ConfigError(
         fmt::format("{} holds mocap frames on {} channels: choose one with --log-channel", o.file,

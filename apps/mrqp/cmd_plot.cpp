@@ -313,7 +313,8 @@ class SignalReader final : public TelemetryLogVisitor {
 // The samples of every signal in one log.
 std::vector<Series> readSignals(const std::string& file, std::vector<Signal>& signals) {
   SignalReader reader(file, signals);
-  readTelemetryLog(file, reader);
+  if (const auto damage = readTelemetryLog(file, reader))
+    std::cerr << "mrqp plot: warning: " << damage->message(file) << "; plotting what precedes it\n";
   return reader.take();
 }
 

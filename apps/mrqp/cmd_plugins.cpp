@@ -31,7 +31,10 @@ void printField(const SchemaField& f) {
 int run(const PluginsOptions& o) {
   PluginRegistry registry;
   for (const auto& p : o.paths) registry.addSearchPath(p);
-  registry.loadAll();
+  // Every library that loads is listed; those that do not are named, and the exit says so.
+  registry.loadAll(PluginRegistry::OnFailure::Skip);
+  for (const auto& f : registry.loadFailures()) std::cerr << "mrqp plugins: " << f.message << "\n";
+  const int status = registry.loadFailures().empty() ? kExitSuccess : kExitBadInput;
   const auto types = registry.types();
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
@@ -63,7 +66,7 @@ int run(const PluginsOptions& o) {
                                 {"types", j}}
                      .dump(2)
               << "\n";
-    return kExitSuccess;
+    return status;
   }
   std::cout << "plugin search path:\n";
   for (const auto& d : registry.searchPath()) std::cout << "  " << d.string() << "\n";
@@ -79,7 +82,7 @@ int run(const PluginsOptions& o) {
       for (const SchemaField& f : t.info.schema->fields()) printField(f);
   }
   if (types.empty()) std::cout << "\nno plugin types found\n";
-  return kExitSuccess;
+  return status;
 }
 
 }  // namespace

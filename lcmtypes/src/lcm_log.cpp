@@ -2,10 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <lcm/lcm_coretypes.h>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <lcm/lcm-cpp.hpp>
 #include <mrqp_lcm/com_t.hpp>
 #include <mrqp_lcm/contact_event_t.hpp>
 #include <mrqp_lcm/contact_wrenches_t.hpp>
@@ -22,32 +22,97 @@
 
 namespace mrqp {
 
-LcmLogReader::LcmLogReader(const std::filesystem::path& file) {
-  {
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
-      throw DataError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(errno)));
-    // Every event starts with LCM's sync word 0xEDA1DA01; an empty log is still a log.
-    unsigned char magic[4] = {};
-    in.read(reinterpret_cast<char*>(magic), 4);
-    if (in.gcount() == 4 &&
-        !(magic[0] == 0xED && magic[1] == 0xA1 && magic[2] == 0xDA && magic[3] == 0x01))
-      throw DataError(
-          fmt::format("{}: not an LCM log (no event sync word at the start)", file.string()));
-  }
-  log_ = std::make_unique<lcm::LogFile>(file.string(), "r");
-  if (!log_->good()) throw DataError(fmt::format("{}: cannot open as an LCM log", file.string()));
+namespace {
+
+constexpr std::uint32_t kSyncWord = 0xEDA1DA01;
+// LCM refuses channel names longer than 63 characters when publishing; logs written by other
+// tools stay far below this.
+constexpr std::int32_t kMaxChannelBytes = 1024;
+// Consecutive events more than a year apart are a damaged timestamp, not a recording.
+constexpr std::int64_t kMaxTimestampJumpUs = 366LL * 24 * 3600 * 1000000;
+
+std::int64_t bigEndian(const unsigned char* p, int bytes) {
+  std::uint64_t v = 0;
+  for (int k = 0; k < bytes; ++k) v = (v << 8) | p[k];
+  if (bytes == 4) return static_cast<std::int32_t>(static_cast<std::uint32_t>(v));
+  return static_cast<std::int64_t>(v);
 }
 
-LcmLogReader::~LcmLogReader() = default;
+}  // namespace
+
+std::string LcmLogDamage::message(const std::filesystem::path& file) const {
+  return fmt::format("{}: damaged at byte {} after {} good events: {}", file.string(), offset,
+                     eventsRead, what);
+}
+
+LcmLogReader::LcmLogReader(const std::filesystem::path& file) : in_(file, std::ios::binary) {
+  if (!in_)
+    throw DataError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(errno)));
+  std::error_code ec;
+  fileSize_ = static_cast<std::int64_t>(std::filesystem::file_size(file, ec));
+  if (ec) throw DataError(fmt::format("{}: cannot read: {}", file.string(), ec.message()));
+  // Every event starts with LCM's sync word 0xEDA1DA01; an empty log is still a log.
+  unsigned char magic[4] = {};
+  in_.read(reinterpret_cast<char*>(magic), 4);
+  if (in_.gcount() == 4 && bigEndian(magic, 4) != static_cast<std::int32_t>(kSyncWord))
+    throw DataError(
+        fmt::format("{}: not an LCM log (no event sync word at the start)", file.string()));
+  if (fileSize_ > 0 && fileSize_ < 28)
+    throw DataError(
+        fmt::format("{}: too short to be an LCM log ({} bytes; an event takes at least 28)",
+                    file.string(), fileSize_));
+  in_.clear();
+  in_.seekg(0);
+}
+
+bool LcmLogReader::stop(std::string what) {
+  damage_ = LcmLogDamage{offset_, events_, std::move(what)};
+  return false;
+}
 
 bool LcmLogReader::next(LcmLogEvent& event) {
-  const lcm::LogEvent* e = log_->readNextEvent();
-  if (!e) return false;
-  event.timestamp = e->timestamp;
-  event.channel = e->channel;
-  event.data = static_cast<const std::uint8_t*>(e->data);
-  event.size = e->datalen;
+  if (damage_ || offset_ >= fileSize_) return false;
+  // sync word, event number, timestamp, channel length, data length
+  unsigned char header[28];
+  const std::int64_t left = fileSize_ - offset_;
+  if (left < 28)
+    return stop(fmt::format("an event header takes 28 bytes, {} remain (truncated log)", left));
+  in_.read(reinterpret_cast<char*>(header), 28);
+  if (in_.gcount() != 28) return stop("the file could not be read here");
+  if (bigEndian(header, 4) != static_cast<std::int32_t>(kSyncWord))
+    return stop("no event sync word (0xEDA1DA01)");
+  const std::int64_t eventNumber = bigEndian(header + 4, 8);
+  const std::int64_t timestamp = bigEndian(header + 12, 8);
+  const std::int64_t channelBytes = bigEndian(header + 20, 4);
+  const std::int64_t dataBytes = bigEndian(header + 24, 4);
+  if (eventNumber < 0) return stop(fmt::format("negative event number {}", eventNumber));
+  if (timestamp < 0) return stop(fmt::format("negative timestamp {} us", timestamp));
+  if (events_ > 0 && (timestamp - lastTimestamp_ > kMaxTimestampJumpUs ||
+                      lastTimestamp_ - timestamp > kMaxTimestampJumpUs))
+    return stop(fmt::format("timestamp {} us is more than a year from the previous event's {} us",
+                            timestamp, lastTimestamp_));
+  if (channelBytes < 1 || channelBytes > kMaxChannelBytes)
+    return stop(
+        fmt::format("channel name length {} (expected 1 to {})", channelBytes, kMaxChannelBytes));
+  if (dataBytes < 0) return stop(fmt::format("negative data length {}", dataBytes));
+  if (channelBytes + dataBytes > left - 28)
+    return stop(fmt::format("the event declares {} + {} bytes, {} remain (truncated log)",
+                            channelBytes, dataBytes, left - 28));
+  event.channel.resize(static_cast<std::size_t>(channelBytes));
+  in_.read(event.channel.data(), channelBytes);
+  for (const char c : event.channel)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e)
+      return stop("the channel name has non-printable bytes");
+  data_.resize(static_cast<std::size_t>(dataBytes));
+  in_.read(reinterpret_cast<char*>(data_.data()), dataBytes);
+  if (!in_) return stop("the file could not be read here");
+  event.timestamp = timestamp;
+  event.data = data_.data();
+  event.size = static_cast<int>(dataBytes);
+  event.offset = offset_;
+  offset_ += 28 + channelBytes + dataBytes;
+  lastTimestamp_ = timestamp;
+  ++events_;
   return true;
 }
 
@@ -57,6 +122,11 @@ template <class Message>
 bool check(const void* data, int size, std::int64_t hash, LcmMessageCheck& out) {
   if (hash != Message::getHash()) return false;
   out.type = Message::getTypeName();
+  if (auto problem = checkLcmWire(out.type, data, size)) {
+    out.result = LcmMessageCheck::Result::Truncated;
+    out.problem = std::move(*problem);
+    return true;
+  }
   Message msg;
   bool decoded = false;
   try {

@@ -115,6 +115,8 @@ struct LcmSourceConfig {
   int window = 8;
   double gapTimeout = 0.1;
   int buffer = 20000;
+  int maxJump = 1000;
+  double maxTimeJump = 10;
 };
 
 const Binding<LcmSourceConfig>& lcmSourceBinding() {
@@ -137,7 +139,16 @@ const Binding<LcmSourceConfig>& lcmSourceBinding() {
           .field("gap_timeout", &C::gapTimeout,
                  {.doc = "how long a missing frame is waited for", .unit = "s", .min = 0.0})
           .field("buffer", &C::buffer,
-                 {.doc = "frames buffered while the consumer pauses", .min = 1.0}));
+                 {.doc = "frames buffered while the consumer pauses", .min = 1.0})
+          .field("max_jump", &C::maxJump,
+                 {.doc = "largest plausible jump of the frame index from the newest frame; a "
+                         "frame beyond it is counted implausible and dropped",
+                  .min = 1.0})
+          .field("max_time_jump", &C::maxTimeJump,
+                 {.doc = "largest plausible jump of the source time from the newest frame",
+                  .unit = "s",
+                  .min = 0.0,
+                  .max = 86400.0}));
   return b;
 }
 
@@ -158,6 +169,8 @@ std::unique_ptr<MocapSource> makeLcmMocapSource(const ConfigNode& c) {
   o.buffer.window = cfg.window;
   o.buffer.gapTimeout = cfg.gapTimeout;
   o.buffer.capacity = static_cast<std::size_t>(cfg.buffer);
+  o.buffer.maxIndexJump = cfg.maxJump;
+  o.buffer.maxTimeJump = cfg.maxTimeJump;
   try {
     return std::make_unique<LcmMocapSource>(std::move(o));
   } catch (const ConfigError&) {

@@ -1,5 +1,7 @@
 #include "mrqp/lcm/mocap_messages.hpp"
 
+#include "mrqp/lcm/lcm_log.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -68,6 +70,8 @@ MocapDecode decodeMocap(const void* data, int size, mrqp_lcm::mocap_frame_t& msg
   std::int64_t hash = 0;
   if (__int64_t_decode_array(data, 0, size, &hash, 1) != 8) return MocapDecode::Foreign;
   if (hash != mrqp_lcm::mocap_frame_t::getHash()) return MocapDecode::Foreign;
+  if (checkLcmWire(mrqp_lcm::mocap_frame_t::getTypeName(), data, size))
+    return MocapDecode::Truncated;
   try {
     if (msg.decode(data, 0, size) < 0) return MocapDecode::Truncated;
   } catch (const std::exception&) {

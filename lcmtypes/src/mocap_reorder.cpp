@@ -1,11 +1,14 @@
 #include "mrqp/lcm/mocap_reorder.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace mrqp {
 namespace {
 // Duplicates are recognized among this many recent indices.
 constexpr std::size_t kSeenRing = 8192;
+// A first frame can be compared with nothing: an index beyond a year at 1 kHz is corrupt.
+constexpr long kMaxFirstIndex = 365L * 24 * 3600 * 1000;
 }  // namespace
 
 MocapReorderBuffer::MocapReorderBuffer(MocapBufferOptions options)
@@ -27,8 +30,20 @@ void MocapReorderBuffer::markSeen(long index) {
   seenRing_[slot] = index;
 }
 
+bool MocapReorderBuffer::plausible(const HumanFrame& frame) const {
+  if (frame.index < 0) return false;
+  if (!anySeen_) return frame.index <= kMaxFirstIndex;
+  const long jump = frame.index > highest_ ? frame.index - highest_ : highest_ - frame.index;
+  return jump <= options_.maxIndexJump &&
+         std::abs(frame.time - highestTime_) <= options_.maxTimeJump;
+}
+
 void MocapReorderBuffer::push(const HumanFrame& frame, double now) {
   ++stats_.received;
+  if (!plausible(frame)) {
+    ++stats_.implausible;
+    return;
+  }
   const long index = frame.index;
   if (seen(index)) {
     ++stats_.duplicates;
@@ -40,7 +55,10 @@ void MocapReorderBuffer::push(const HumanFrame& frame, double now) {
     return;
   }
   if (anySeen_ && index < highest_) ++stats_.reordered;
-  highest_ = anySeen_ ? std::max(highest_, index) : index;
+  if (!anySeen_ || index > highest_) {
+    highest_ = index;
+    highestTime_ = frame.time;
+  }
   anySeen_ = true;
   pending_.emplace(index, Pending{frame, now});
   release(now, false);
@@ -48,6 +66,13 @@ void MocapReorderBuffer::push(const HumanFrame& frame, double now) {
 
 void MocapReorderBuffer::end(long framesSent, double now) {
   if (ended_) return;
+  // A count the frames received cannot back is corrupt: end after the newest frame instead.
+  const long newest = anySeen_ ? highest_ : -1;
+  if (framesSent < 0 || framesSent - 1 - newest > options_.maxIndexJump ||
+      (framesSent <= newest && anySeen_)) {
+    ++stats_.implausible;
+    framesSent = newest + 1;
+  }
   ended_ = true;
   release(now, true);
   const long first = next_ >= 0 ? next_ : 0;

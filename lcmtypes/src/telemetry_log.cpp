@@ -53,7 +53,8 @@ void decodeEvent(const LcmLogEvent& e, std::string_view type, Messages& m, Telem
 
 }  // namespace
 
-void readTelemetryLog(const std::filesystem::path& file, TelemetryLogVisitor& visitor) {
+std::optional<LcmLogDamage> readTelemetryLog(const std::filesystem::path& file,
+                                             TelemetryLogVisitor& visitor) {
   LcmLogReader reader(file);  // first: it names a missing file or a foreign one
   // LCM reads a file shorter than one event as an empty log; that is no log at all.
   std::error_code ec;
@@ -70,6 +71,7 @@ void readTelemetryLog(const std::filesystem::path& file, TelemetryLogVisitor& vi
     visitor.onEvent(e, check);
     if (check.result == LcmMessageCheck::Result::Ok) decodeEvent(e, check.type, messages, visitor);
   }
+  return reader.damage();
 }
 
 }  // namespace mrqp

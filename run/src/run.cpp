@@ -79,6 +79,8 @@ void Run::notify(Hook hook) {
 bool Run::setUp() {
   summary_.scenario = scenario_.name();
   summary_.backend = scenario_.sim().backend;
+  for (const PluginRegistry::LoadFailure& f : scenario_.registry().loadFailures())
+    summary_.events.push_back("plugin library skipped (plugin_errors: skip): " + f.message);
   try {
     if (!options_.out.empty()) {
       std::error_code ec;

@@ -29,6 +29,7 @@ struct RootSection {
   std::string scenario, description;
   double duration = 10;
   std::vector<std::string> pluginPaths;
+  PluginRegistry::OnFailure pluginErrors = PluginRegistry::OnFailure::Refuse;
 };
 
 // `objects:`: name -> object, each of a kind (a plugin) with the keys every object has.
@@ -78,6 +79,11 @@ const Binding<RootSection>& rootBinding() {
         .field("plugin_paths", &R::pluginPaths,
                {.doc = "more plugin folders, after the built-in ones and MRQP_PLUGIN_PATH",
                 .format = "path"})
+        .choice("plugin_errors", &R::pluginErrors,
+                {{"refuse", PluginRegistry::OnFailure::Refuse},
+                 {"skip", PluginRegistry::OnFailure::Skip}},
+                {.doc = "a plugin library on the search path that cannot be loaded: refuse to "
+                        "start naming it, or skip it with a warning (its types are then unknown)"})
         .declare(sectionField("demonstration", K::Section, fsmOptionsBinding().schema(),
                               {.doc = "a human demonstration to retarget (docs/retargeting.md)"}));
     return s;
@@ -173,7 +179,7 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   s->name_ = r.scenario.empty() ? fs::path(root.file()).stem().string() : r.scenario;
   s->duration_ = r.duration;
   for (const std::string& p : r.pluginPaths) s->registry_.addSearchPath(root.resolvePath(p));
-  s->registry_.loadAll();
+  s->registry_.loadAll(r.pluginErrors);  // skipped libraries: the run's summary events
 
   s->ground_ = s->world_.addEntity(
       Entity("ground", std::make_shared<const Model>(makeGround()), EntityKind::Environment));

@@ -85,6 +85,7 @@ void addStreamsAndLoads(json& j, const RunSummary& s) {
                        {"late", m.late},
                        {"missing", m.missing},
                        {"malformed", m.malformed},
+                       {"implausible", m.implausible},
                        {"wait_ticks", s.liveWaitTicks}};
   }
   json loads = json::object();
@@ -198,9 +199,9 @@ void printSummary(std::ostream& out, const RunSummary& s) {
     const MocapStreamStats& m = s.liveStats;
     out << fmt::format(
         "  live mocap: {} frames received, {} delivered, {} duplicates, {} reordered, {} late, "
-        "{} missing, {} malformed; waited for frames {} ticks\n",
+        "{} missing, {} malformed, {} implausible; waited for frames {} ticks\n",
         m.received, m.delivered, m.duplicates, m.reordered, m.late, m.missing, m.malformed,
-        s.liveWaitTicks);
+        m.implausible, s.liveWaitTicks);
   }
   for (const auto& [surface, mm] : s.freeExcursionX)
     out << fmt::format("  free {} moved from {:+.3f} to {:+.3f} m along x\n", surface, mm.first,

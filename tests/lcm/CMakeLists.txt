@@ -23,6 +23,7 @@ add_custom_command(
 add_custom_target(lcm_test_java ALL DEPENDS ${java_classes}/DecodeLog.class)
 
 mrqp_add_test(test_lcm test_telemetry.cpp test_log.cpp test_udpm.cpp test_mocap_lcm.cpp test_tools.cpp
+              test_log_damage.cpp
               LIBS mrqp_lcm mrqp_test_support mrqp_test_allocations nlohmann_json::nlohmann_json)
 target_compile_definitions(test_lcm PRIVATE
   MRQP_LCM_RECEIVER="$<TARGET_FILE:lcm_test_receiver>"

@@ -59,6 +59,36 @@ TEST(MocapReorderBuffer, PutsSwappedFramesBackAndDropsDuplicates) {
   EXPECT_EQ(b.stats().missing, 0);
 }
 
+// A bit-flipped frame index (7998392938210000893 in the report) or source time, and a stream
+// end with a corrupt count: counted implausible and dropped; the stream goes on around them.
+TEST(MocapReorderBuffer, ImplausibleIndicesTimesAndEndCountsAreDropped) {
+  MocapReorderBuffer b;
+  for (long i = 0; i < 4; ++i) b.push(frameAt(i), 0.0);
+  HumanFrame flipped = frameAt(4);
+  flipped.index = 7998392938210000893L;
+  b.push(flipped, 0.0);
+  HumanFrame negative = frameAt(4);
+  negative.index = -3;
+  b.push(negative, 0.0);
+  HumanFrame farTime = frameAt(4);
+  farTime.time = 1e300;
+  b.push(farTime, 0.0);
+  for (long i = 4; i < 8; ++i) b.push(frameAt(i), 0.0);
+  EXPECT_EQ(drain(b, 0.0), (std::vector<long>{0, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(b.stats().implausible, 3);
+  EXPECT_EQ(b.stats().missing, 0);
+  b.end(7998392938210000893L, 0.0);
+  EXPECT_EQ(b.stats().implausible, 4);
+  EXPECT_EQ(b.stats().missing, 0) << "the end is taken after the newest frame";
+  EXPECT_TRUE(b.finished());
+  // The first frame has nothing to be compared with but a sane range.
+  MocapReorderBuffer first;
+  first.push(flipped, 0.0);
+  EXPECT_EQ(first.stats().implausible, 1);
+  first.push(frameAt(0), 0.0);
+  EXPECT_EQ(drain(first, 0.0), (std::vector<long>{0}));
+}
+
 TEST(MocapReorderBuffer, GivesAGapUpAfterTheWindowAndCountsALateArrival) {
   MocapBufferOptions o;
   o.window = 3;

@@ -1,6 +1,7 @@
 // BVH: any skeleton through a mapping, channel orders, Y-up and centimetres, located errors
 // for malformed files, the writer and the round trip of the shipped demonstrations.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -247,6 +248,38 @@ TEST_P(ShippedDemo, RoundTripsThroughTheWriter) {
 
 INSTANTIATE_TEST_SUITE_P(Demos, ShippedDemo,
                          ::testing::Values("box_lift", "door_open", "bag_retrieval"));
+
+}  // namespace
+}  // namespace mrqp
+
+namespace mrqp {
+namespace {
+
+// A few thousand nested JOINTs overflowed the stack of the recursive parser.
+TEST(Bvh, DeepHierarchyIsRefusedWithTheJointAndLine) {
+  std::string text =
+      "HIERARCHY\nROOT r\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation Zrotation\n";
+  for (int i = 0; i < 5000; ++i)
+    text +=
+        fmt::format("JOINT j{}\n{{\nOFFSET 0 0 1\nCHANNELS 3 Xrotation Yrotation Zrotation\n", i);
+  const std::string e = testing::messageOf<DataError>([&] { parseBvh(text, "deep.bvh"); });
+  EXPECT_NE(e.find("deep.bvh:"), std::string::npos) << e;
+  EXPECT_NE(e.find("joint 'j255' is nested 257 levels deep"), std::string::npos) << e;
+}
+
+// A frame count the file cannot hold is refused on its line before anything is allocated.
+TEST(Bvh, FrameCountBeyondTheFileIsRefusedOnItsLine) {
+  const std::string head =
+      "HIERARCHY\nROOT r\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation Zrotation\n"
+      "  End Site\n  {\n    OFFSET 0 0 1\n  }\n}\nMOTION\nFrames: ";
+  for (const std::string frames : {"99999999999999", "1e300"}) {
+    const std::string e = testing::messageOf<DataError>(
+        [&] { parseBvh(head + frames + "\nFrame Time: 0.01\n0 0 0\n", "huge.bvh"); });
+    EXPECT_NE(e.find("huge.bvh:12: 'Frames: " + frames + "' declares more frames"),
+              std::string::npos)
+        << e;
+  }
+}
 
 }  // namespace
 }  // namespace mrqp

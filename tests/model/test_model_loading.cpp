@@ -1,6 +1,7 @@
 // URDF loading: merged fixed links keep mass and CoM, surfaces and geometry load, and bad
 // input gives errors naming the file and the element.
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
@@ -205,6 +206,39 @@ TEST_F(BadUrdf, NonFiniteMassOrInertiaNamesTheTextAndLine) {
                      robot(link("arm", "1", "ixx=\"0.1\" iyy=\"nan\" izz=\"0.1\"") + joint));
   EXPECT_THAT(error(p), AllOf(HasSubstr("inertia_nan.urdf:7"), HasSubstr("link 'arm'"),
                               HasSubstr("<inertia iyy=\"nan\"> is not a finite number")));
+}
+
+// A 60 000-link chain overflowed the stack of the recursive tree walk: refused by depth.
+TEST_F(BadUrdf, ChainDeeperThanTheLimitNamesItsDeepestLink) {
+  std::string body;
+  const int n = 60000;
+  for (int i = 1; i <= n; ++i) {
+    body += fmt::format("  <link name=\"l{}\"/>\n", i);
+    body += fmt::format(
+        "  <joint name=\"j{}\" type=\"fixed\"><parent link=\"{}\"/><child link=\"l{}\"/>"
+        "</joint>\n",
+        i, i == 1 ? std::string("base") : fmt::format("l{}", i - 1), i);
+  }
+  const fs::path p = write("chain.urdf", robot(body));
+  EXPECT_THAT(error(p), AllOf(HasSubstr("chain.urdf:"), HasSubstr("joints below the root"),
+                              HasSubstr("up to 1024 deep")));
+  // 1000 links is within the limit and loads.
+  body.clear();
+  for (int i = 1; i <= 1000; ++i)
+    body += fmt::format(
+        "{}  <joint name=\"j{}\" type=\"fixed\"><parent link=\"{}\"/><child link=\"l{}\"/>"
+        "</joint>\n",
+        link(fmt::format("l{}", i), "0.01", "ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\""), i,
+        i == 1 ? std::string("base") : fmt::format("l{}", i - 1), i);
+  EXPECT_EQ(error(write("chain1000.urdf", robot(body))), "");
+}
+
+// TinyXML parses elements recursively: deep nesting is refused before it parses.
+TEST_F(BadUrdf, DeeplyNestedXmlIsRefusedWithItsLine) {
+  std::string text = "<robot name=\"deep\">\n";
+  for (int i = 0; i < 200000; ++i) text += "<a>";
+  const fs::path p = write("deep.urdf", text);
+  EXPECT_THAT(error(p), AllOf(HasSubstr("deep.urdf:2"), HasSubstr("nested more than 64")));
 }
 
 TEST_F(BadUrdf, InertiaViolatingTriangleInequalityNamesTheLink) {

@@ -104,6 +104,65 @@ TEST(Plugins, DuplicateTypeNameNamesBothFiles) {
                                                abs(kDir / "dup/libmrqp_plugin_test_dup.so"));
 }
 
+TEST(Plugins, NullRegistrationIsAnErrorNamingTheLibrary) {
+  PluginRegistry r;
+  const fs::path lib = kDir / "nullreg/libmrqp_plugin_test_nullreg.so";
+  EXPECT_EQ(errorOf([&] { r.load(lib.string()); }),
+            "plugin library " + abs(lib) +
+                ": plugin 'test_nullreg' has no registration function (its entry point returned "
+                "a null registerTypes)");
+}
+
+TEST(Plugins, ThrowingRegistrationIsAnErrorAndLeavesNothingRegistered) {
+  PluginRegistry r;
+  const fs::path lib = kDir / "throw/libmrqp_plugin_test_throw.so";
+  EXPECT_EQ(errorOf([&] { r.load(lib.string()); }),
+            "plugin library " + abs(lib) +
+                ": plugin 'test_throw' failed while registering its types: cannot find my "
+                "calibration file");
+  for (const RegisteredType& t : r.types()) EXPECT_NE(t.info.name, "test-half-registered");
+}
+
+// One bad library among good ones: Skip loads the good ones and names the bad; Refuse loads
+// them too, then refuses naming every bad one.
+TEST(Plugins, OneBadLibraryDoesNotTakeDownTheOthers) {
+  {
+    PluginRegistry r;
+    r.setSearchPath({kDir / "throw", kDir / "good", kDir / "nullreg"});
+    r.loadAll(PluginRegistry::OnFailure::Skip);
+    ASSERT_EQ(r.loadFailures().size(), 2u);
+    EXPECT_EQ(r.loadFailures()[0].file.filename(), "libmrqp_plugin_test_throw.so");
+    EXPECT_EQ(r.loadFailures()[1].file.filename(), "libmrqp_plugin_test_nullreg.so");
+    bool echo = false;
+    for (const RegisteredType& t : r.types()) echo = echo || t.info.name == "test-echo";
+    EXPECT_TRUE(echo);
+  }
+  PluginRegistry r;
+  r.setSearchPath({kDir / "throw", kDir / "good", kDir / "nullreg"});
+  const std::string e = errorOf([&] { r.loadAll(); });
+  EXPECT_THAT(e, ::testing::StartsWith("2 plugin libraries on the search path could not be"));
+  EXPECT_THAT(e, ::testing::HasSubstr("test_throw"));
+  EXPECT_THAT(e, ::testing::HasSubstr("test_nullreg"));
+}
+
+// A folder with a symlink loop, a dangling link and a link to a folder: passed over.
+TEST(Plugins, FolderWithSymlinkLoopsIsScannedWithoutError) {
+  const fs::path dir = fs::temp_directory_path() / "mrqp_plugin_loops";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kDir / "good/libmrqp_plugin_test_good.so", dir / "libmrqp_plugin_test_good.so");
+  fs::create_symlink(dir / "libmrqp_plugin_loop.so", dir / "libmrqp_plugin_loop.so");
+  fs::create_symlink(dir / "nowhere", dir / "libmrqp_plugin_dangling.so");
+  fs::create_directory_symlink(dir, dir / "self");
+  PluginRegistry r;
+  r.setSearchPath({dir, dir / "self"});
+  EXPECT_NO_THROW(r.loadAll());
+  bool echo = false;
+  for (const RegisteredType& t : r.types()) echo = echo || t.info.name == "test-echo";
+  EXPECT_TRUE(echo);
+  fs::remove_all(dir);
+}
+
 class LoadedRegistry : public ::testing::Test {
  protected:
   void SetUp() override {

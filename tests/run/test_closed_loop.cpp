@@ -89,7 +89,7 @@ TEST(SensedContactForces, TelemetryCarriesPlannedAndSimulatedForcesOfEachContact
   const RunSummary r = runScenario(*scenario, o);
   ASSERT_TRUE(r.success) << r.reason;
   PalmForces forces;
-  readTelemetryLog(out / "run.lcmlog", forces);
+  EXPECT_FALSE(readTelemetryLog(out / "run.lcmlog", forces));
   ASSERT_GT(forces.ticks, 900);  // 5 s at 5 ms
   EXPECT_EQ(forces.sensed, forces.ticks);
   const RunSummary::ContactLoad& load = r.contactLoads.at("LeftHand/box");

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -82,6 +83,8 @@ class Cursor {
     return rest;
   }
   bool atEnd() const { return pos_ >= text_.size(); }
+  /// Bytes not read yet.
+  std::size_t remaining() const { return text_.size() - pos_; }
 
   [[noreturn]] void fail(int line, const std::string& what) const {
     throw DataError(fmt::format("{}:{}: {}", source_, line, what));
@@ -116,7 +119,16 @@ class Cursor {
   int line_ = 1;
 };
 
-void parseJoint(Cursor& c, BvhData& data, int parent, const std::string& name, int line) {
+// A human skeleton is 10-30 joints deep (a hand adds 4); a deeper hierarchy is a damaged or
+// generated file, and each level costs the recursive parser a stack frame.
+constexpr int kMaxBvhDepth = 256;
+
+void parseJoint(Cursor& c, BvhData& data, int parent, const std::string& name, int line,
+                int depth) {
+  if (depth > kMaxBvhDepth)
+    c.fail(line, fmt::format("joint '{}' is nested {} levels deep; mrqp reads hierarchies of up "
+                             "to {} levels",
+                             name, depth, kMaxBvhDepth));
   const int self = static_cast<int>(data.joints.size());
   {
     BvhJoint j;
@@ -161,7 +173,7 @@ void parseJoint(Cursor& c, BvhData& data, int parent, const std::string& name, i
       const auto childName = c.next();
       if (childName.text.empty() || childName.text == "{")
         c.expected(childName, "a joint name after JOINT");
-      parseJoint(c, data, self, std::string(childName.text), t.line);
+      parseJoint(c, data, self, std::string(childName.text), t.line, depth + 1);
     } else if (t.text == "End") {
       const auto site = c.next();
       if (site.text != "Site") c.expected(site, "'Site' after 'End'");
@@ -247,7 +259,7 @@ BvhData parseBvh(std::string_view text, const std::string& sourceName) {
   const auto rootName = c.next();
   if (rootName.text.empty() || rootName.text == "{")
     c.expected(rootName, "a joint name after ROOT");
-  parseJoint(c, data, -1, std::string(rootName.text), root.line);
+  parseJoint(c, data, -1, std::string(rootName.text), root.line, 1);
   data.layoutChannels();
 
   const auto motion = c.next();
@@ -276,6 +288,13 @@ BvhData parseBvh(std::string_view text, const std::string& sourceName) {
   // Where the first missing frame would be, for the truncation message.
   int nextFrameLine = dtTok.line + 1;
 
+  // Each value takes at least two characters ("0 "): a count the rest of the file cannot hold
+  // is refused before anything is allocated for it.
+  const double capacity = static_cast<double>(c.remaining()) / 2.0 / std::max(data.numChannels, 1);
+  if (*frames > capacity + 1)
+    c.fail(framesLine, fmt::format("'Frames: {}' declares more frames than the rest of the file "
+                                   "({} bytes) can hold",
+                                   framesTok.text, c.remaining()));
   const auto numFrames = static_cast<std::size_t>(*frames);
   data.values.reserve(numFrames * static_cast<std::size_t>(data.numChannels));
   std::size_t read = 0;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../xml_depth.hpp"
 #include "mrqp/error.hpp"
 
 namespace mrqp {
@@ -102,9 +103,16 @@ HumanFrame readFrame(const std::string& source, const TiXmlElement* f,
 
 }  // namespace
 
+// Deeper than any MVNX file: see xml_depth.hpp.
+constexpr int kMaxXmlDepth = 64;
+
 MvnxData parseMvnx(const std::string& text, const std::string& sourceName) {
   MvnxData data;
   data.source = sourceName;
+  int deepLine = 0;
+  if (detail::xmlNestingDepth(text, kMaxXmlDepth, deepLine) > kMaxXmlDepth)
+    fail(sourceName, deepLine,
+         fmt::format("XML elements nested more than {} levels deep (MVNX nests 5)", kMaxXmlDepth));
   TiXmlDocument doc;
   doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())

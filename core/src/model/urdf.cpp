@@ -15,6 +15,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "../xml_depth.hpp"
 #include "mrqp/config/config.hpp"
 #include "mrqp/config/search_path.hpp"
 #include "mrqp/error.hpp"
@@ -88,7 +89,52 @@ void checkInertial(const fs::path& file, const TiXmlElement* link) {
     check(inertial->FirstChildElement("inertia"), key);
 }
 
+// Deeper than any URDF (a link's geometry nests 4 levels): see xml_depth.hpp.
+constexpr int kMaxXmlDepth = 64;
+// The longest chain of links from the root. A humanoid is ~15 deep, a snake robot ~100; the
+// tree walks below recurse once per level.
+constexpr int kMaxTreeDepth = 1024;
+
+// Refuses a chain of links deeper than kMaxTreeDepth, naming its deepest link.
+void checkTreeDepth(const fs::path& file, const TiXmlElement* robot) {
+  std::map<std::string, std::string> parentOf;
+  std::map<std::string, int> rowOf;
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e;
+       e = e->NextSiblingElement("joint")) {
+    const TiXmlElement* p = e->FirstChildElement("parent");
+    const TiXmlElement* c = e->FirstChildElement("child");
+    if (!p || !c) continue;  // urdfdom names the missing element
+    parentOf[attr(c, "link")] = attr(p, "link");
+    rowOf[attr(c, "link")] = e->Row();
+  }
+  std::map<std::string, int> depthOf;  // memo: each link is walked once
+  for (const auto& [link, row] : rowOf) {
+    std::vector<std::string> path;
+    std::string at = link;
+    int base = 0;
+    while (true) {
+      if (auto d = depthOf.find(at); d != depthOf.end()) {
+        base = d->second;
+        break;
+      }
+      auto p = parentOf.find(at);
+      if (p == parentOf.end() || path.size() > parentOf.size()) break;  // root, or a loop
+      path.push_back(at);
+      at = p->second;
+    }
+    for (auto it = path.rbegin(); it != path.rend(); ++it) depthOf[*it] = ++base;
+    if (base > kMaxTreeDepth)
+      throw ModelError(fmt::format(
+          "{}:{}: link '{}' is {} joints below the root; mrqp loads trees up to {} deep",
+          file.string(), row, link, base, kMaxTreeDepth));
+  }
+}
+
 XmlIndex checkXml(const fs::path& file, const std::string& text) {
+  int deepLine = 0;
+  if (detail::xmlNestingDepth(text, kMaxXmlDepth, deepLine) > kMaxXmlDepth)
+    throw ModelError(fmt::format("{}:{}: XML elements nested more than {} levels deep",
+                                 file.string(), deepLine, kMaxXmlDepth));
   TiXmlDocument doc;
   doc.Parse(text.c_str());
   if (doc.Error())
@@ -98,6 +144,7 @@ XmlIndex checkXml(const fs::path& file, const std::string& text) {
   if (!robot)
     throw ModelError(
         fmt::format("{}: not a URDF: the root element must be <robot>", file.string()));
+  checkTreeDepth(file, robot);
   XmlIndex idx;
   for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
        e = e->NextSiblingElement("link")) {

@@ -81,19 +81,46 @@ void PluginRegistry::setSearchPath(std::vector<fs::path> dirs) {
   searchPath_ = std::move(dirs);
 }
 
-void PluginRegistry::loadAll() {
-  for (const fs::path& dir : searchPath_) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) continue;
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
-      if (entry.is_regular_file() && isPluginFileName(entry.path().filename().string()))
-        files.push_back(entry.path());
-    // Directory order is arbitrary; a sorted order makes duplicate reports reproducible.
-    std::sort(files.begin(), files.end());
-    for (const fs::path& f : files)
-      if (!loadedNames_.count(f.filename().string())) loadFile(f);
+namespace {
+
+// The plugin files of one folder, sorted. Not recursive; an entry that cannot be followed (a
+// symlink loop, a dangling link, no permission) is not a plugin file and is passed over.
+std::vector<fs::path> pluginFiles(const fs::path& dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return files;
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    std::error_code fileEc;
+    if (isPluginFileName(it->path().filename().string()) && it->is_regular_file(fileEc))
+      files.push_back(it->path());
   }
+  // Directory order is arbitrary; a sorted order makes duplicate reports reproducible.
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
+void PluginRegistry::loadAll(OnFailure onFailure) {
+  const std::size_t before = failures_.size();
+  for (const fs::path& dir : searchPath_)
+    for (const fs::path& f : pluginFiles(dir)) {
+      if (loadedNames_.count(f.filename().string())) continue;
+      try {
+        loadFile(f);
+      } catch (const PluginError& e) {
+        failures_.push_back({f, e.what()});
+      }
+    }
+  if (onFailure == OnFailure::Skip || failures_.size() == before) return;
+  if (failures_.size() == before + 1) throw PluginError(failures_.back().message);
+  std::string all;
+  for (std::size_t i = before; i < failures_.size(); ++i) all += "\n  " + failures_[i].message;
+  throw PluginError(fmt::format(
+      "{} plugin libraries on the search path could not be loaded (fix or remove them, or set "
+      "plugin_errors: skip):{}",
+      failures_.size() - before, all));
 }
 
 void PluginRegistry::load(const std::string& nameOrPath) {
@@ -159,16 +186,52 @@ void PluginRegistry::loadFile(const fs::path& file) {
         "EIGEN_MAX_STATIC_ALIGN_BYTES={}, and do not redefine them)",
         path, name, bad, core.eigenMaxAlignBytes, core.eigenMaxStaticAlignBytes));
   }
-  registeringLibrary_ = path;
-  try {
-    entry->registerTypes(*this);
-  } catch (...) {
-    registeringLibrary_.clear();
-    throw;
-  }
-  registeringLibrary_.clear();
+  registerLibrary(*entry, path);
   loadedNames_.insert(file.filename().string());
   // Never dlclose: factories and the objects they made live in the library's code.
+}
+
+void PluginRegistry::registerLibrary(const PluginEntry& entry, const std::string& path) {
+  const std::string name = entry.name ? entry.name : "?";
+  if (!entry.registerTypes)
+    throw PluginError(fmt::format(
+        "plugin library {}: plugin '{}' has no registration function (its entry point returned "
+        "a null registerTypes)",
+        path, name));
+  // A registration that throws leaves nothing behind: what it registered is removed again.
+  registeringLibrary_ = path;
+  std::string failure;
+  try {
+    entry.registerTypes(*this);
+  } catch (const PluginError& e) {
+    failure = e.what();
+  } catch (const std::exception& e) {
+    failure = fmt::format("plugin library {}: plugin '{}' failed while registering its types: {}",
+                          path, name, e.what());
+  } catch (...) {
+    failure = fmt::format(
+        "plugin library {}: plugin '{}' failed while registering its types (a non-standard "
+        "exception)",
+        path, name);
+  }
+  registeringLibrary_.clear();
+  if (failure.empty()) return;
+  forgetLibrary(path);
+  throw PluginError(failure);
+}
+
+void PluginRegistry::forgetLibrary(const std::string& path) {
+  auto erase = [&](auto& table) {
+    std::erase_if(table, [&](const auto& kv) { return kv.second.library == path; });
+  };
+  erase(solvers_);
+  erase(mocapSources_);
+  erase(tasks_);
+  erase(constraints_);
+  erase(sinks_);
+  erase(eventDetectors_);
+  erase(objectKinds_);
+  erase(typedTasks_);
 }
 
 template <class Factory>

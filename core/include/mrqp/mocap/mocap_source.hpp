@@ -35,6 +35,9 @@ struct MocapStreamStats {
   long late = 0;        ///< Frames older than one already delivered, dropped.
   long missing = 0;     ///< Frame indices never received (gaps).
   long malformed = 0;   ///< Truncated, foreign (wrong fingerprint) or NaN messages, dropped.
+  /// Frames whose index or time jumped beyond the plausible window from the stream's newest
+  /// frame (a corrupt packet, or another sender), dropped; also stream ends with such a count.
+  long implausible = 0;
 };
 
 /// A stream of human motion frames. File sources are finite; live sources may block.

@@ -53,8 +53,21 @@ class PluginRegistry final : public PluginRegistrar {
   void setSearchPath(std::vector<std::filesystem::path> dirs);
   const std::vector<std::filesystem::path>& searchPath() const { return searchPath_; }
 
-  /// Loads every `libmrqp_plugin_*.so` on the search path that is not loaded yet.
-  void loadAll();
+  /// What loadAll does with a library that cannot be loaded.
+  enum class OnFailure {
+    Refuse,  ///< Load the others, then throw PluginError naming every library that failed.
+    Skip,    ///< Load the others and keep the failures in loadFailures().
+  };
+  /// A library loadAll could not load: it registered nothing.
+  struct LoadFailure {
+    std::filesystem::path file;
+    std::string message;  ///< The PluginError's message (it names the library).
+  };
+  /// Loads every `libmrqp_plugin_*.so` on the search path that is not loaded yet. One bad
+  /// library never stops the others from loading.
+  void loadAll(OnFailure onFailure = OnFailure::Refuse);
+  /// Libraries loadAll could not load, in the order met.
+  const std::vector<LoadFailure>& loadFailures() const { return failures_; }
   /// Loads one plugin: a file path, or a name NAME found as `libmrqp_plugin_NAME.so` on the
   /// search path. Throws PluginError: not found (listing the folders searched), no such file
   /// (a path), cannot be loaded (dlopen's message), not a plugin (no entry point), ABI
@@ -130,6 +143,9 @@ class PluginRegistry final : public PluginRegistrar {
   void add(std::map<std::string, Entry<Factory>>& table, PluginKind kind, TypeInfo info,
            Factory factory);
   void loadFile(const std::filesystem::path& file);
+  void registerLibrary(const PluginEntry& entry, const std::string& path);
+  void forgetLibrary(const std::string& path);
+  std::vector<LoadFailure> failures_;
 
   std::vector<std::filesystem::path> searchPath_;
   std::set<std::string> loadedNames_;  // file names already loaded

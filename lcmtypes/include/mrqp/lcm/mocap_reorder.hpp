@@ -21,6 +21,11 @@ struct MocapBufferOptions {
   /// In-order frames held for a consumer that paused (the paper's buffering); beyond it new
   /// frames are dropped and counted missing.
   std::size_t capacity = 20000;
+  /// Largest plausible jump of the frame index from the newest frame received: beyond it a
+  /// frame is counted implausible and dropped, never taken as the new head of the stream.
+  long maxIndexJump = 1000;
+  /// Largest plausible jump of the source time from the newest frame received (s).
+  double maxTimeJump = 10;
 };
 
 /// Puts frames of a stream back in index order. Not thread-safe (LcmMocapSource locks).
@@ -61,6 +66,7 @@ class MocapReorderBuffer {
   };
   void release(double now, bool flush);
   bool seen(long index) const;
+  bool plausible(const HumanFrame& frame) const;
   void markSeen(long index);
 
   MocapBufferOptions options_;
@@ -69,6 +75,7 @@ class MocapReorderBuffer {
   std::vector<long> seenRing_;
   long next_ = -1;  // next index to hand out; -1 before the first
   long highest_ = -1;
+  double highestTime_ = 0;  // source time of the frame with index highest_
   bool anySeen_ = false;
   bool ended_ = false;
   long overflowed_ = 0;

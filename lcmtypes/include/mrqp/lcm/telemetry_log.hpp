@@ -17,6 +17,7 @@
 #include <mrqp_lcm/solver_stats_t.hpp>
 #include <mrqp_lcm/task_errors_t.hpp>
 #include <mrqp_lcm/transition_t.hpp>
+#include <optional>
 
 #include "mrqp/lcm/lcm_log.hpp"
 
@@ -56,7 +57,10 @@ class TelemetryLogVisitor {
 /// Reads `file` event by event, in file order, calling `visitor` for each. Throws DataError
 /// naming the file when it cannot be read, is not an LCM log, or is too short to hold one
 /// event (an empty file included). Malformed messages are reported to onEvent, never thrown.
-void readTelemetryLog(const std::filesystem::path& file, TelemetryLogVisitor& visitor);
+/// A damaged log is read up to the damage, which is returned (nothing when the whole file was
+/// read): callers say so.
+[[nodiscard]] std::optional<LcmLogDamage> readTelemetryLog(const std::filesystem::path& file,
+                                                           TelemetryLogVisitor& visitor);
 
 /// Bytes of the smallest LCM log event (sync word, event number, timestamp, the two lengths).
 inline constexpr std::uintmax_t kLcmEventHeaderBytes = 28;
