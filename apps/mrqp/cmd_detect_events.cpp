@@ -58,10 +58,16 @@ int run(const DetectOptions& o) {
   const fs::path outDir = o.out.empty() ? fs::current_path() : fs::absolute(o.out).parent_path();
   events.motion = fs::absolute(o.motion).lexically_relative(outDir).string();
   events.scene = fs::absolute(o.scene).lexically_relative(outDir).string();
-  const std::string text = formatContactEvents(
-      events, fmt::format("contact events of {} proposed by the '{}' event detector\n"
-                          "(times in s of the demonstration; review before use)",
-                          fs::path(o.motion).filename().string(), o.detector));
+  std::string header = fmt::format(
+      "contact events of {} proposed by the '{}' event detector\n"
+      "(times in s of the demonstration; review before use)",
+      fs::path(o.motion).filename().string(), o.detector);
+  // What the detector could not see is said on stderr and kept in the file's header.
+  for (const std::string& note : events.notes) {
+    std::cerr << "detect-events: note: " << note << "\n";
+    header += "\nnote: " + note;
+  }
+  const std::string text = formatContactEvents(events, header);
   if (o.out.empty()) {
     std::cout << text;
     return kExitSuccess;

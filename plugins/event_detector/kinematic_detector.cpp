@@ -144,11 +144,18 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
 
     // Contact frames of every link the recording has (a hand-less recording still has feet).
     std::vector<Link> links;
+    std::vector<std::string> notes;
     for (const std::string& name : mrqp::robotSurfaceNames()) {
       const auto [segment, local] = model_.contactInSegment(name);
-      const bool present = std::all_of(frames.begin(), frames.end(),
-                                       [s = segment](const auto& f) { return f.has(s); });
-      if (!present) continue;
+      const auto missing = std::count_if(frames.begin(), frames.end(),
+                                         [s = segment](const auto& f) { return !f.has(s); });
+      if (missing > 0) {
+        notes.push_back(fmt::format(
+            "{}: the motion lacks segment {} in {} of {} frames (is it in the mapping?): no "
+            "contact of {} is detected",
+            name, mrqp::segmentName(segment), missing, n, name));
+        continue;
+      }
       Link l{name,
              name.find("Foot") != std::string::npos   ? LinkKind::Sole
              : name.find("Hand") != std::string::npos ? LinkKind::Palm
@@ -229,6 +236,7 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
     };
     std::vector<Found> found;
     ContactEventFile out;
+    out.notes = std::move(notes);
     std::vector<double> linkSpeed(links.size(), 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       const double dt = i > 0 ? std::max(1e-9, times[i] - times[i - 1]) : 1.0;

@@ -17,6 +17,8 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -105,6 +107,41 @@ TEST(CliBadRuns, ImpossibleDurationsAndOutputFoldersAreNamed) {
     EXPECT_EQ(r.status, 2) << bad << ": " << r.out << r.err;
     EXPECT_THAT(r.err, HasSubstr("--out " + bad.string() + ": cannot create the output folder"));
     EXPECT_THAT(r.err, Not(HasSubstr("internal error")));
+  }
+}
+
+// An events file that makes a contact already holding, or names a surface the object lacks, is
+// refused at load naming its own line (the run failed 25 s later, or blamed <retargeting>).
+TEST(CliBadRuns, EventsFileContradictionsAreNamedOnTheirLine) {
+  TempFolder tmp("mrqp_cli_events");
+  const fs::path demos = fs::path(MRQP_SOURCE_DIR) / "demos";
+  std::stringstream text;
+  text << std::ifstream(demos / "box_lift.events.yaml").rdbuf();
+  const std::string good = text.str();
+  const std::string secondBreak = "  - {time: 5.000, type: break";
+  ASSERT_NE(good.find(secondBreak), std::string::npos);
+  std::string dup = good;
+  dup.insert(dup.find(secondBreak),
+             "  - {time: 4.800, type: make, pair: robot-object, link: LeftHand, object: box, "
+             "surface: Left}\n");
+  std::string surf = good;
+  surf.replace(surf.find("surface: Left}"), 14, "surface: Lefty}");
+  for (const auto& [name, body, expected] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"dup", dup,
+            "dup.events.yaml:13:5: 'make robot-object LeftHand/box:Left at 4.8 s' makes a "
+            "contact that already holds (made "},
+           {"surf", surf,
+            "surf.events.yaml:11:5: box has no surface 'Lefty' for this contact event (surfaces: "
+            "Left, Right"}}) {
+    const fs::path file = tmp.path / (name + ".events.yaml");
+    std::ofstream(file) << body;
+    const Result r = mrqp("run " + (kConfigs / "box_lift.yaml").string() +
+                              " --no-snapshots --set demonstration.events=" + file.string() +
+                              " --out " + (tmp.path / "out").string(),
+                          tmp.path / "err");
+    EXPECT_EQ(r.status, 2) << name << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(expected)) << name;
   }
 }
 

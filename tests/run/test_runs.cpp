@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -238,6 +239,29 @@ TEST(DetectEventsCommand, ProposesTheBoxLiftEventsAndRejectsOtherFiles) {
                               (demos / "box_lift.scene.yaml").string());
   EXPECT_EQ(badRc, 2) << badOut;
   EXPECT_THAT(badOut, HasSubstr("README.md: expected a .bvh or .mvnx file"));
+}
+
+// A mapping that leaves out LeftHand silently dropped that hand's events: now said, on stderr
+// and in the written file's header.
+TEST(DetectEventsCommand, SaysWhichHandsAndFeetTheMotionLacks) {
+  const fs::path demos = fs::path(MRQP_SOURCE_DIR) / "demos";
+  const fs::path tmp = fs::temp_directory_path() / ("mrqp_detect_" + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  std::ifstream in(demos / "xsens23.mapping.yaml");
+  std::ofstream mapping(tmp / "no_left_hand.mapping.yaml");
+  for (std::string line; std::getline(in, line);)
+    if (line != "  LeftHand: LeftHand") mapping << line << "\n";
+  mapping.close();
+  auto [rc, out] = mrqp("detect-events " + (demos / "box_lift.bvh").string() + " --scene " +
+                        (demos / "box_lift.scene.yaml").string() + " --mapping " +
+                        (tmp / "no_left_hand.mapping.yaml").string());
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_THAT(out, HasSubstr("detect-events: note: LeftHand: the motion lacks segment LeftHand in "
+                             "1021 of 1021 frames (is it in the mapping?)"));
+  EXPECT_THAT(out, HasSubstr("# note: LeftHand:"));
+  EXPECT_THAT(out, ::testing::Not(HasSubstr("link: LeftHand")));
+  EXPECT_THAT(out, HasSubstr("link: RightHand"));
+  fs::remove_all(tmp);
 }
 
 }  // namespace

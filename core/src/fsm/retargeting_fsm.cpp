@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
+#include <tuple>
 
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
@@ -176,8 +178,46 @@ HumanMotion firstMotion(const ConfigNode& n, MocapSource& source, double timeout
   return HumanMotion(source.info().name, source.info().frameRate, {*first});
 }
 
-// Every event names a surface the robot has and entities the scenario has.
-void checkEvents(const ContactEventFile& events, const World& world, const Model& robot) {
+// The surface `surface` of entity `entity` exists (empty: the entity's only surface).
+void checkSurface(const ContactEvent& e, const World& world, const std::string& entity,
+                  const std::string& surface) {
+  const std::optional<int> id = world.findEntity(entity);
+  if (!id || surface.empty()) return;
+  const Model& model = world.entity(*id).model();
+  if (model.findSurface(surface)) return;
+  std::string names;
+  for (const auto& s : model.surfaces()) names += (names.empty() ? "" : ", ") + s.name;
+  throw ConfigError(fmt::format("{}: {} has no surface '{}' for this contact event (surfaces: {})",
+                                e.location, entity, surface, names));
+}
+
+// (first entity, its surface, second entity): what the FSM's make and break look a contact up by.
+using ContactKey = std::tuple<std::string, std::string, std::string>;
+
+ContactKey keyOf(const ContactEvent& e, const std::string& robot) {
+  switch (e.pair) {
+    case ContactPair::RobotEnvironment:
+      return {robot, e.link, e.environment};
+    case ContactPair::RobotObject:
+      return {robot, e.link, e.object};
+    case ContactPair::ObjectEnvironment:
+      break;
+  }
+  return {e.object, e.surface, e.environment};
+}
+
+// Every event names a surface the robot has and entities and surfaces the scenario has, and
+// no event makes a contact that already holds at that point of the sequence (it would fail
+// only when the run reaches it).
+void checkEvents(const ContactEventFile& events, const World& world, int robotId) {
+  const Model& robot = world.entity(robotId).model();
+  const std::string& robotName = world.entity(robotId).name();
+  std::map<ContactKey, std::string> holding;  // -> where it was made
+  for (const Contact& c : world.contacts())
+    holding[{world.entity(c.entityA).name(),
+             world.entity(c.entityA).model().surface(c.surfaceA).name,
+             world.entity(c.entityB).name()}] = "at the start of the scenario";
+  for (const ContactEvent& e : events.initial) holding[keyOf(e, robotName)] = e.location;
   for (const ContactEvent& e : events.events) {
     if (e.pair != ContactPair::ObjectEnvironment && !robot.findSurface(e.link))
       throw ConfigError(fmt::format("{}: the robot has no surface '{}' for this contact event",
@@ -186,6 +226,23 @@ void checkEvents(const ContactEventFile& events, const World& world, const Model
       if (!ent.empty() && !world.findEntity(ent))
         throw ConfigError(fmt::format("{}: the scenario has no entity '{}' (add it under objects:)",
                                       e.location, ent));
+    if (e.pair == ContactPair::RobotEnvironment) checkSurface(e, world, e.environment, e.surface);
+    if (e.pair == ContactPair::RobotObject) checkSurface(e, world, e.object, e.surface);
+    if (e.pair == ContactPair::ObjectEnvironment) {
+      checkSurface(e, world, e.object, e.surface);
+      checkSurface(e, world, e.environment, e.environmentSurface);
+    }
+    const ContactKey key = keyOf(e, robotName);
+    if (!e.isMake()) {
+      holding.erase(key);
+    } else if (auto it = holding.find(key); it != holding.end()) {
+      throw ConfigError(
+          fmt::format("{}: '{}' makes a contact that already holds (made {}); "
+                      "break it first",
+                      e.location, e.describe(), it->second));
+    } else {
+      holding[key] = e.location;
+    }
   }
 }
 
@@ -208,7 +265,7 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
   }
   const Model& rmodel = world.entity(robot).model();
   RetargetMap map = RetargetMap::loadFile(n.resolvePath(o.retargeting), rmodel);
-  checkEvents(events, world, rmodel);
+  checkEvents(events, world, robot);
   auto fsm = std::make_unique<RetargetingFsm>(world, controller, registry, robot, std::move(motion),
                                               std::move(events), std::move(map), o);
   if (source->isLive()) fsm->setLiveSource(std::move(source), liveStart);

@@ -60,6 +60,9 @@ struct ContactEventFile {
   std::string scene;                  ///< `scene:` (the scene description), may be empty.
   std::vector<ContactEvent> initial;  ///< `initial:` contacts (type make, time 0).
   std::vector<ContactEvent> events;   ///< `events:`, non-decreasing times.
+  /// What a detector could not look at (e.g. a hand the recording lacks), for its user;
+  /// never read from or written to the file's keys.
+  std::vector<std::string> notes;
 };
 
 /// Parses a contact-event document. Throws ConfigError with file and line for unknown keys,
