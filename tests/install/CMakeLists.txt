@@ -9,5 +9,6 @@ add_test(NAME InstalledPackage.OutOfTreePluginBuildsAndLoads
     -DTREE_DIR=${PROJECT_SOURCE_DIR}
     -DHAVE_SIM=$<TARGET_EXISTS:mrqp_sim>
     -DHAVE_LCM=$<TARGET_EXISTS:mrqp_lcm>
+    -DSANITIZE=${MRQP_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(InstalledPackage.OutOfTreePluginBuildsAndLoads PROPERTIES TIMEOUT 600)

@@ -78,8 +78,15 @@ endif()
 
 # The consumer, built for baseline x86-64 (consumer.cpp fails to compile if -march=x86-64-v3
 # came from mrqp::core after this flag).
+# A sanitized mrqp needs sanitized programs: the runtime must be the first library loaded
+# (CMAKE_CXX_FLAGS reach the link line too).
+set(consumer_flags -march=x86-64)
+if(SANITIZE)
+  set(consumer_flags "-march=x86-64 -fsanitize=address,undefined")
+endif()
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G Ninja
-    -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-march=x86-64 -DCMAKE_PREFIX_PATH=${prefix})
+    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${consumer_flags}"
+    -DCMAKE_PREFIX_PATH=${prefix})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${clean_env} ${WORK_DIR}/build/consumer ${WORK_DIR}/build)
 # mrqp_add_plugin installs where the package says, beside mrqp's own plugins; NO_INSTALL not.

@@ -373,6 +373,11 @@ void addSubtree(const fs::path& file, const XmlIndex& idx, const UrdfOptions& op
       throw ModelError(fmt::format("{}: joint '{}': lower limit {} is above upper limit {}",
                                    where(file, idx.jointRow, j.name), j.name, spec.lower,
                                    spec.upper));
+    if (spec.kind != JointKind::Fixed && !(spec.axis.allFinite() && spec.axis.norm() > 1e-12))
+      throw ModelError(fmt::format(
+          "{}: joint '{}': <axis xyz> must be a non-zero direction, got "
+          "({} {} {})",
+          where(file, idx.jointRow, j.name), j.name, spec.axis.x(), spec.axis.y(), spec.axis.z()));
     builder.addLink(child->name, link.name, spec, toInertia(file, idx, *child));
     addGeometry(file, idx, opt, urdfModel, *child, builder);
     addSubtree(file, idx, opt, urdfModel, *child, builder);
@@ -418,7 +423,14 @@ Model loadUrdf(const fs::path& file, const UrdfOptions& options) {
       }
   }
   if (!surfaces.empty()) loadSurfaces(surfaces, builder);
-  return builder.build();
+  // The builder checks what no reader above does (e.g. a kinematic loop of fixed frames):
+  // its errors name the model; the file is added so the user knows which one.
+  try {
+    return builder.build();
+  } catch (const ModelError& e) {
+    if (std::string_view(e.what()).find(file.string()) != std::string_view::npos) throw;
+    throw ModelError(fmt::format("{}: {}", file.string(), e.what()));
+  }
 }
 
 namespace {

@@ -129,7 +129,22 @@ void writeQpFile(const std::filesystem::path& path, const QpFile& f) {
   if (!out) throw DataError(fmt::format("{}: write failed", path.string()));
 }
 
+namespace {
+QpFile readQpJson(const std::filesystem::path& path);
+}  // namespace
+
 QpFile readQpFile(const std::filesystem::path& path) {
+  // The JSON library throws its own errors for what it cannot represent (a number beyond
+  // double's range, a key of the wrong type read with a default): said against the file.
+  try {
+    return readQpJson(path);
+  } catch (const json::exception& e) {
+    throw DataError(fmt::format("{}: {}", path.string(), e.what()));
+  }
+}
+
+namespace {
+QpFile readQpJson(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in(path);
   if (!in) throw DataError(fmt::format("{}: cannot open the QP file", file));
@@ -183,5 +198,6 @@ QpFile readQpFile(const std::filesystem::path& path) {
   }
   return f;
 }
+}  // namespace
 
 }  // namespace mrqp

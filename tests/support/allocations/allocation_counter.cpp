@@ -14,7 +14,20 @@ void countAllocation() {
 }
 }  // namespace
 
-#if defined(__GLIBC__)
+#if defined(MRQP_SANITIZE)
+// Under AddressSanitizer the allocator is the sanitizer's: replacing malloc or operator new
+// would hand it blocks it did not make (the test binaries crashed while it loaded). Its
+// allocation hook sees every malloc, calloc, realloc and operator new instead.
+#include <sanitizer/allocator_interface.h>
+namespace {
+void onMalloc(const volatile void*, std::size_t) {
+  countAllocation();
+}
+void onFree(const volatile void*) {}
+[[maybe_unused]] const int gHooksInstalled =
+    __sanitizer_install_malloc_and_free_hooks(&onMalloc, &onFree);
+}  // namespace
+#elif defined(__GLIBC__)
 // Eigen and SuiteSparse call malloc directly: without these their allocations go unseen.
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -45,6 +58,7 @@ void countNew() {
 }  // namespace
 #endif
 
+#if !defined(MRQP_SANITIZE)
 // Not inlined: GCC would otherwise pair an inlined malloc or free with `new` or `delete`
 // and warn of a mismatch.
 [[gnu::noinline]] void* operator new(std::size_t n) {
@@ -96,6 +110,8 @@ void countNew() {
 [[gnu::noinline]] void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
   std::free(p);
 }
+
+#endif  // !MRQP_SANITIZE
 
 namespace mrqp::testing {
 

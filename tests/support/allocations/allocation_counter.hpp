@@ -6,7 +6,8 @@
 /// Linking this in replaces the binary's allocators: every operator new (plain, array,
 /// nothrow, aligned) and, with glibc, malloc, calloc and realloc themselves, which Eigen and
 /// SuiteSparse allocate with (glibc forwards to its __libc_* entry points for exactly this).
-/// Each allocation is counted once, whichever way it was made.
+/// Each allocation is counted once, whichever way it was made. In the sanitizer build
+/// (MRQP_SANITIZE) nothing is replaced: AddressSanitizer's allocation hook counts instead.
 
 namespace mrqp::testing {
 

@@ -1,0 +1,26 @@
+# Fuzz seed: configs/stand.yaml with the models folder left to the test (@MODELS@).
+scenario: stand
+duration: 10.0
+robot:
+  module: @MODELS@/mrqp_humanoid/robot.yaml
+  posture: half_sitting
+  stance: [LeftFoot, RightFoot]
+controller:
+  mode: multi-robot
+  dt: 0.005
+  solver: {type: dense-active-set}
+  constraints:
+    - {type: dynamics}
+    - {type: torque_limits}
+    - {type: contact}
+    - {type: friction_cone}
+    - {type: joint_limits}
+  tasks:
+    - {type: com, entity: robot, reference: support_polygon, weight: 1000, stiffness: 50}
+    - {type: posture, entity: robot, posture: half_sitting, weight: 1, stiffness: 10}
+sim:
+  backend: bullet
+  dt: 0.001
+snapshots:
+  times: [0, 5]
+  camera: {eye: [2.4, -1.8, 1.4], target: [0.0, 0.0, 0.7]}
