@@ -3,6 +3,14 @@ include(GoogleTest)
 
 # mrqp_add_test(<name> <sources...> [LIBS <targets...>]): one gtest executable, registered
 # test by test so ctest reports each and runs them in parallel.
+# The sanitized build runs several times slower: its tests get five times the time.
+if(MRQP_SANITIZE)
+  set(MRQP_TEST_TIMEOUT_SCALE 5)
+else()
+  set(MRQP_TEST_TIMEOUT_SCALE 1)
+endif()
+math(EXPR MRQP_TEST_TIMEOUT "600 * ${MRQP_TEST_TIMEOUT_SCALE}")
+
 function(mrqp_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
@@ -12,7 +20,7 @@ function(mrqp_add_test name)
     MRQP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MRQP_BINARY_DIR="${PROJECT_BINARY_DIR}"
     MRQP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${MRQP_TEST_TIMEOUT})
 endfunction()
 
 # Developers may leave out folders under construction: -DMRQP_SKIP_TEST_DIRS="qp;sim".

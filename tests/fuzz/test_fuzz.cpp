@@ -45,11 +45,42 @@ void writeBytes(const fs::path& p, const std::string& b) {
 
 // Mutations that reach past the first check of a reader: besides random bytes, text that
 // parsers give meaning to (numbers at their limits, brackets, quotes, XML and YAML syntax).
-const std::vector<std::string> kTokens = {
-    "nan", "inf", "-inf", "-1", "0", "1e308", "-1e308", "1e-320", "99999999999999999999",
-    "2147483647", "4294967296", ".nan", ".inf", "{", "}", "[", "]", "<", ">", "/>", "\"", "'",
-    ":", "- ", "\n", "\t", "&", "*a", "&a ", "!!binary", "<a>", "</robot>", "JOINT", "Frames:",
-    std::string(1, '\0'), std::string(300, 'x')};
+const std::vector<std::string> kTokens = {"nan",
+                                          "inf",
+                                          "-inf",
+                                          "-1",
+                                          "0",
+                                          "1e308",
+                                          "-1e308",
+                                          "1e-320",
+                                          "99999999999999999999",
+                                          "2147483647",
+                                          "4294967296",
+                                          ".nan",
+                                          ".inf",
+                                          "{",
+                                          "}",
+                                          "[",
+                                          "]",
+                                          "<",
+                                          ">",
+                                          "/>",
+                                          "\"",
+                                          "'",
+                                          ":",
+                                          "- ",
+                                          "\n",
+                                          "\t",
+                                          "&",
+                                          "*a",
+                                          "&a ",
+                                          "!!binary",
+                                          "<a>",
+                                          "</robot>",
+                                          "JOINT",
+                                          "Frames:",
+                                          std::string(1, '\0'),
+                                          std::string(300, 'x')};
 
 class Mutator {
  public:
@@ -105,8 +136,8 @@ class Mutator {
     const std::size_t b = s.find_first_of("0123456789", at);
     if (b == std::string::npos) return;
     const std::size_t e = s.find_first_not_of("0123456789.eE+-", b);
-    static const std::vector<std::string> numbers = {"nan", "inf", "-1", "1e308", "0",
-                                                     "4294967295", "-0", "1e999", "3.5"};
+    static const std::vector<std::string> numbers = {"nan",        "inf", "-1",    "1e308", "0",
+                                                     "4294967295", "-0",  "1e999", "3.5"};
     s.replace(b, (e == std::string::npos ? s.size() : e) - b, numbers[pick(numbers.size())]);
   }
   static void editLine(std::string& s, std::size_t at, bool repeat) {

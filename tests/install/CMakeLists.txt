@@ -11,4 +11,4 @@ add_test(NAME InstalledPackage.OutOfTreePluginBuildsAndLoads
     -DHAVE_LCM=$<TARGET_EXISTS:mrqp_lcm>
     -DSANITIZE=${MRQP_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(InstalledPackage.OutOfTreePluginBuildsAndLoads PROPERTIES TIMEOUT 600)
+set_tests_properties(InstalledPackage.OutOfTreePluginBuildsAndLoads PROPERTIES TIMEOUT ${MRQP_TEST_TIMEOUT})

@@ -41,7 +41,9 @@ foreach(plugin dense_active_set task_com task_posture constraint_dynamics constr
 endforeach()
 # Each test gets 60 s (mrqp_add_test gives 600): this file runs after gtest's discovered
 # list and sets the property on every test of test_lcm.
-set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/ctest_timeouts.cmake)
+math(EXPR LCM_TEST_TIMEOUT "60 * ${MRQP_TEST_TIMEOUT_SCALE}")
+configure_file(ctest_timeouts.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ctest_timeouts.cmake @ONLY)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/ctest_timeouts.cmake)
 
 # mrqp run --live against mrqp mocap-play (two processes over UDP multicast).
 mrqp_add_test(test_live test_live.cpp LIBS mrqp_lcm nlohmann_json::nlohmann_json)

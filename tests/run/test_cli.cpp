@@ -90,7 +90,7 @@ TEST(CliBadRuns, ImpossibleDurationsAndOutputFoldersAreNamed) {
   const std::string stand = "run " + (kConfigs / "stand.yaml").string() + " --no-snapshots";
   const std::string out = " --out " + (tmp.path / "out").string();
   for (const auto& [set, expected] : std::vector<std::pair<std::string, std::string>>{
-           {"duration=.inf", "duration: expected a number in (0, 86400], got .inf"},
+           {"duration=.inf", "duration: expected a finite number, got .inf"},
            {"duration=1e300", "duration: expected a number in (0, 86400], got 1e+300"},
            {"sim.dt=1e-300", "sim.dt: expected a number in [1e-06, 0.1], got 1e-300"},
            {"duration=0.001",
@@ -143,6 +143,36 @@ TEST(CliBadRuns, EventsFileContradictionsAreNamedOnTheirLine) {
     EXPECT_EQ(r.status, 2) << name << ": " << r.err;
     EXPECT_THAT(r.err, HasSubstr(expected)) << name;
   }
+}
+
+// YAML values that are not finite numbers are refused where they enter, naming the key (an
+// infinite ground friction used to run), and a retargeting map whose hand follows a segment
+// the demonstration's mapping left out is refused naming both.
+TEST(CliBadRuns, NonFiniteValuesAndMissingSegmentsAreNamed) {
+  TempFolder tmp("mrqp_cli_nonfinite");
+  const std::string stand = "run " + (kConfigs / "stand.yaml").string() + " --no-snapshots --out " +
+                            (tmp.path / "out").string();
+  for (const auto& [kv, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"sim.ground_friction=.inf", "sim.ground_friction: expected a finite number, got .inf"},
+           {"sim.ground_friction=1e999", "sim.ground_friction: expected a number, got '1e999'"},
+           {"controller.dt=.nan", "controller.dt: expected a number, got NaN"}}) {
+    const Result r = mrqp(stand + " --set " + kv, tmp.path / "err");
+    EXPECT_EQ(r.status, 2) << kv << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(expected)) << kv;
+  }
+  std::ifstream in(fs::path(MRQP_SOURCE_DIR) / "demos/xsens23.mapping.yaml");
+  std::ofstream mapping(tmp.path / "no_left_hand.mapping.yaml");
+  for (std::string line; std::getline(in, line);)
+    if (line != "  LeftHand: LeftHand") mapping << line << "\n";
+  mapping.close();
+  const Result r = mrqp("run " + (kConfigs / "box_lift.yaml").string() +
+                            " --no-snapshots --set demonstration.source.mapping=" +
+                            (tmp.path / "no_left_hand.mapping.yaml").string() + " --out " +
+                            (tmp.path / "out").string(),
+                        tmp.path / "err");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("demonstration.source: the demonstration has no LeftHand segment, "
+                               "which the retargeting map's LeftHand follows"));
 }
 
 // mrqp model --q: a value that is not a finite number, or outside the joint's range, is an

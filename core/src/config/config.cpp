@@ -199,6 +199,9 @@ template <>
 double ConfigNode::as<double>() const {
   double v = scalarAs<double>(*this, node_, "a number");
   if (std::isnan(v)) fail("expected a number, got NaN");
+  // No configurable quantity is infinite (an unbounded one is left out instead): .inf, or a
+  // number beyond double's range, is a typo or a corrupt file.
+  if (std::isinf(v)) fail(fmt::format("expected a finite number, got {}", node_.Scalar()));
   return v;
 }
 template <>

@@ -178,6 +178,27 @@ HumanMotion firstMotion(const ConfigNode& n, MocapSource& source, double timeout
   return HumanMotion(source.info().name, source.info().frameRate, {*first});
 }
 
+// Every robot surface the map retargets follows a segment the demonstration has (a BVH mapping
+// that leaves out LeftHand made the robot's hand follow a segment nobody recorded).
+void checkSegments(const ConfigNode& n, const HumanMotion& motion, const RetargetMap& map) {
+  if (motion.frames().empty()) return;
+  const HumanFrame& first = motion.frames().front();
+  for (const RetargetMap::Link& l : map.links()) {
+    const Segment s = map.human().contactInSegment(l.humanFrame).first;
+    if (!first.has(s))
+      n["source"].fail(fmt::format(
+          "the demonstration has no {} segment, which the retargeting map's {} follows (add it "
+          "to the source's mapping, or leave {} out of the map)",
+          segmentName(s), l.surface, l.surface));
+  }
+  for (const RetargetMap::BodyLink& b : map.bodies())
+    if (!first.has(b.segment))
+      n["source"].fail(
+          fmt::format("the demonstration has no {} segment, which the retargeting "
+                      "map's body {} follows (add it to the source's mapping)",
+                      segmentName(b.segment), b.frame));
+}
+
 // The surface `surface` of entity `entity` exists (empty: the entity's only surface).
 void checkSurface(const ContactEvent& e, const World& world, const std::string& entity,
                   const std::string& surface) {
@@ -265,6 +286,7 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
   }
   const Model& rmodel = world.entity(robot).model();
   RetargetMap map = RetargetMap::loadFile(n.resolvePath(o.retargeting), rmodel);
+  checkSegments(n, motion, map);
   checkEvents(events, world, robot);
   auto fsm = std::make_unique<RetargetingFsm>(world, controller, registry, robot, std::move(motion),
                                               std::move(events), std::move(map), o);

@@ -18,7 +18,10 @@ void countAllocation() {
 // Under AddressSanitizer the allocator is the sanitizer's: replacing malloc or operator new
 // would hand it blocks it did not make (the test binaries crashed while it loaded). Its
 // allocation hook sees every malloc, calloc, realloc and operator new instead.
-#include <sanitizer/allocator_interface.h>
+// Declared here: GCC's runtime exports it, but Debian ships its header only with clang.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*mallocHook)(const volatile void*,
+                                                                            std::size_t),
+                                                         void (*freeHook)(const volatile void*));
 namespace {
 void onMalloc(const volatile void*, std::size_t) {
   countAllocation();
