@@ -203,5 +203,24 @@ TEST_F(DamagedLog, InspectSaysWhereAndExitsTwo) {
   EXPECT_THAT(text.err, HasSubstr("not an LCM log"));
 }
 
+// mocap-play segfaulted on such a log: it now plays the frames before the damage and says so.
+TEST(DamagedMocapLog, MocapPlayPlaysWhatPrecedesTheDamage) {
+  TempDir tmp;
+  const std::string good =
+      bytesOf(std::filesystem::path(MRQP_SOURCE_DIR) / "tests/fuzz/corpus/mocap.lcmlog");
+  writeBytes(tmp / "mocap.lcmlog", good);
+  const std::vector<Event> events = eventsOf(tmp / "mocap.lcmlog");
+  ASSERT_GE(events.size(), 4u);
+  std::string b = good;
+  putBigEndian32(b, static_cast<std::size_t>(events[3].offset) + 24, 0x7ffffff0u);
+  writeBytes(tmp / "bad.lcmlog", b);
+  const auto r = testing::runCommand(
+      {kMrqp, "mocap-play", (tmp / "bad.lcmlog").string(), "--url", "memq://", "--no-realtime"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("mocap-play: warning: "));
+  EXPECT_THAT(r.err,
+              HasSubstr(fmt::format("damaged at byte {} after 3 good events", events[3].offset)));
+}
+
 }  // namespace
 }  // namespace mrqp

@@ -263,6 +263,39 @@ TEST(CliQuiet, RunPrintsNothingOnSuccessAndOnlyTheReasonOnFailure) {
   EXPECT_EQ(std::count(fell.err.begin(), fell.err.end(), '\n'), 1) << fell.err;
 }
 
+// A plugin whose registration throws (or is null) took `mrqp plugins` and `mrqp run` down with
+// a signal: now `plugins` lists the rest and names it (exit 2), `run` refuses naming it, or,
+// with plugin_errors: skip, runs and says so in the summary.
+TEST(CliPluginPath, ABadPluginIsNamedAndTheOthersStillLoad) {
+  const fs::path good = TEST_PLUGIN_GOOD_DIR;
+  if (good.empty()) GTEST_SKIP() << "tests/plugin is not built (MRQP_SKIP_TEST_DIRS)";
+  const fs::path bad = good.parent_path() / "throw", null = good.parent_path() / "nullreg";
+  TempFolder tmp("mrqp_cli_bad_plugin");
+  const Result plugins = mrqp("plugins --plugin-path " + bad.string() + " --plugin-path " +
+                                  null.string() + " --plugin-path " + good.string(),
+                              tmp.path / "err");
+  EXPECT_EQ(plugins.status, 2) << plugins.err;
+  EXPECT_THAT(plugins.err, HasSubstr("libmrqp_plugin_test_throw.so: plugin 'test_throw' failed "
+                                     "while registering its types: cannot find my calibration"));
+  EXPECT_THAT(plugins.err, HasSubstr("libmrqp_plugin_test_nullreg.so: plugin 'test_nullreg' has "
+                                     "no registration function"));
+  EXPECT_THAT(plugins.out, HasSubstr("test-echo"));
+  EXPECT_THAT(plugins.out, HasSubstr("dense-active-set"));
+  EXPECT_THAT(plugins.out, Not(HasSubstr("test-half-registered")));
+  const std::string run =
+      "run " + (kConfigs / "stand.yaml").string() + " --out " + (tmp.path / "run").string() +
+      " --no-snapshots --quiet --set duration=0.02 --plugin-path " + bad.string();
+  const Result refused = mrqp(run, tmp.path / "err");
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_THAT(refused.err, HasSubstr("plugin 'test_throw' failed while registering its types"));
+  const Result skipped = mrqp(run + " --set plugin_errors=skip", tmp.path / "err");
+  EXPECT_EQ(skipped.status, 0) << skipped.err;
+  std::stringstream summary;
+  summary << std::ifstream(tmp.path / "run/summary.json").rdbuf();
+  EXPECT_THAT(summary.str(), HasSubstr("plugin library skipped (plugin_errors: skip): plugin "
+                                       "library "));
+}
+
 TEST(CliPluginPath, RunAndRenderFindASolverInAPluginPathFolder) {
   const fs::path plugins = TEST_PLUGIN_GOOD_DIR;
   if (plugins.empty()) GTEST_SKIP() << "tests/plugin is not built (MRQP_SKIP_TEST_DIRS)";
