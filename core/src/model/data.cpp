@@ -26,10 +26,9 @@ Data::Data(const Model& model) {
   qdd_.setZero(nv);
   rhs_.setZero(nv);
   zeroV_.setZero(nv);
-  // Eigen::LLT(n) only reserves: its status stays unset until a compute(), and copying a Data
-  // (or reading info()) before the first forward dynamics read it (UBSan). A factorization of
-  // the identity gives it a status and keeps the storage.
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(nv);
+  // An LLT's status is unset until its first compute(): assigning one (LLT(n) included) or
+  // copying a Data before the first forward dynamics read it (UBSan). Factorizing the
+  // identity in place sets it, and sizes the storage, without reading it first.
   llt_.compute(Eigen::MatrixXd::Identity(nv, nv));
   com_.setZero();
   vcom_.setZero();
