@@ -1,5 +1,6 @@
 #include "ode_handles.hpp"
 
+#include <array>
 #include <cstdarg>
 #include <cstdio>
 #include <mutex>
@@ -46,8 +47,15 @@ LibraryRef::LibraryRef() {
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
 
-void LibraryRef::keepOpen() {
+void LibraryRef::keepOpen(std::initializer_list<const void*> handles) {
+  // Held in static storage for the life of the process: kept on purpose, not lost (and so not
+  // a leak to LeakSanitizer, which checks after static destructors ran: the storage must be
+  // trivially destructible). Past its size, worlds are still kept, only no longer listed.
+  static std::array<const void*, 256> kept{};
+  static std::size_t count = 0;
   std::lock_guard<std::mutex> lock(libraryMutex());
+  for (const void* h : handles)
+    if (count < kept.size()) kept[count++] = h;
   ++libraryCount();
 }
 

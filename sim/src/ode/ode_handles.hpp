@@ -4,6 +4,7 @@
 
 #include <ode/ode.h>
 
+#include <initializer_list>
 #include <memory>
 
 namespace mrqp::ode {
@@ -16,9 +17,10 @@ class LibraryRef {
   ~LibraryRef();
   LibraryRef(const LibraryRef&) = delete;
   LibraryRef& operator=(const LibraryRef&) = delete;
-  /// Keeps the library open for the rest of the process: a world that diverged mid-step
-  /// cannot be destroyed (ODE's checks would abort), so it is leaked, and so is the library.
-  static void keepOpen();
+  /// Keeps the library open for the rest of the process, and `handles` (a world that
+  /// diverged mid-step, its space and joint group) with it: they cannot be destroyed (ODE's
+  /// checks would abort), so they are kept until the process ends.
+  static void keepOpen(std::initializer_list<const void*> handles);
 };
 
 /// Destroys a world (and with it its bodies and non-group joints).

@@ -154,10 +154,7 @@ class OdeSimulator final : public Simulator {
   // leaked with its space and joints, and the library stays open.
   ~OdeSimulator() override {
     if (!diverged_) return;
-    (void)world_.release();
-    (void)contactGroup_.release();
-    (void)space_.release();
-    ode::LibraryRef::keepOpen();
+    ode::LibraryRef::keepOpen({world_.release(), contactGroup_.release(), space_.release()});
   }
 
   int addEntity(const std::string& name, std::shared_ptr<const Model> model, const VectorXd& q0In,
