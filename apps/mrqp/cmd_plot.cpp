@@ -36,6 +36,13 @@ struct PlotOptions {
   std::string out;
   std::string title;
   bool keepCsv = false;
+  bool noEvents = false;
+};
+
+// A contact event of the controller (a vertical line) or an FSM phase (a shaded span).
+struct Mark {
+  double time = 0, end = 0;
+  std::string label;
 };
 
 // What one signal reads from which messages.
@@ -244,6 +251,20 @@ class SignalReader final : public TelemetryLogVisitor {
     }
   }
 
+  // What explains the curves: the controller's contact events and its FSM phases.
+  void onContactEvent(const LcmLogEvent&, const mrqp_lcm::contact_event_t& e) override {
+    if (info_ && e.source == "controller")
+      events_.push_back({e.time, e.time, (e.make ? "make " : "break ") + e.contact});
+  }
+  void onFsmState(const LcmLogEvent&, const mrqp_lcm::fsm_state_t& fsm) override {
+    if (!info_) return;
+    if (!phases_.empty()) phases_.back().end = fsm.time;
+    if (phases_.empty() || phases_.back().label != fsm.state)
+      phases_.push_back({fsm.time, fsm.time, fsm.state});
+  }
+  const std::vector<Mark>& events() const { return events_; }
+  const std::vector<Mark>& phases() const { return phases_; }
+
   void onSolverStats(const LcmLogEvent&, const mrqp_lcm::solver_stats_t& solver) override {
     for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
       const Signal& s = signals_[i];
@@ -308,14 +329,37 @@ class SignalReader final : public TelemetryLogVisitor {
   std::optional<mrqp_lcm::run_info_t> info_;
   std::vector<std::string> channel_;  // per signal: the STATE channel it reads
   std::vector<int> dof_;              // per signal: the DoF index
+  std::vector<Mark> events_, phases_;
 };
 
-// The samples of every signal in one log.
-std::vector<Series> readSignals(const std::string& file, std::vector<Signal>& signals) {
+// The samples of every signal in one log, with its contact events and FSM phases.
+struct LogSamples {
+  std::vector<Series> series;
+  std::vector<Mark> events, phases;
+};
+LogSamples readSignals(const std::string& file, std::vector<Signal>& signals) {
   SignalReader reader(file, signals);
   if (const auto damage = readTelemetryLog(file, reader))
     std::cerr << "mrqp plot: warning: " << damage->message(file) << "; plotting what precedes it\n";
-  return reader.take();
+  LogSamples s{reader.take(), reader.events(), reader.phases()};
+  return s;
+}
+
+// The first log's events as lines and its phases other than plain tracking as shaded spans
+// (the other logs' would clutter the panels), also written to events.csv for --keep-csv.
+void addMarks(const LogSamples& s, const fs::path& dir, std::vector<std::string>& args) {
+  std::ofstream f(dir / "events.csv");
+  f << "kind,time,end,label\n";
+  for (const Mark& m : s.events) {
+    args.insert(args.end(), {"--event", fmt::format("{:.6f}", m.time), m.label});
+    f << fmt::format("event,{:.6f},{:.6f},{}\n", m.time, m.end, m.label);
+  }
+  for (const Mark& m : s.phases) {
+    if (m.label.empty() || m.label == "tracking" || m.end <= m.time) continue;
+    args.insert(args.end(),
+                {"--phase", fmt::format("{:.6f}", m.time), fmt::format("{:.6f}", m.end), m.label});
+    f << fmt::format("phase,{:.6f},{:.6f},{}\n", m.time, m.end, m.label);
+  }
 }
 
 int run(const PlotOptions& o) {
@@ -355,7 +399,9 @@ int run(const PlotOptions& o) {
   if (!o.title.empty()) args.insert(args.end(), {"--title", o.title});
   for (std::size_t l = 0; l < logs.size(); ++l) {
     std::vector<Signal> sigs = signals;
-    const std::vector<Series> series = readSignals(logs[l], sigs);
+    const LogSamples samples = readSignals(logs[l], sigs);
+    const std::vector<Series>& series = samples.series;
+    if (l == 0 && !o.noEvents) addMarks(samples, dir, args);
     const std::string label = o.labels.empty()
                                   ? fs::path(logs[l]).parent_path().filename().string() + "/" +
                                         fs::path(logs[l]).filename().string()
@@ -406,6 +452,8 @@ void addPlotCommand(CLI::App& app, Action& action) {
   cmd->add_option("--out", o->out, "PNG file to write")->required();
   cmd->add_option("--title", o->title, "Figure title");
   cmd->add_flag("--keep-csv", o->keepCsv, "Keep the decoded CSV files (printed)");
+  cmd->add_flag("--no-events", o->noEvents,
+                "Leave out the first log's contact events (lines) and FSM phases (shading)");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

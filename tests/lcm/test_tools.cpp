@@ -24,7 +24,9 @@ constexpr double kDt = 0.005;
 
 // A 1 s telemetry log of the standing humanoid whose FSM changes state at tick 100, with
 // a pushed CoM target so that the second run differs from the first.
-void writeLog(const std::filesystem::path& file, double push) {
+// From tick `breakAt` on, the telemetry says the left foot's contact is broken (a contact
+// event); -1: never.
+void writeLog(const std::filesystem::path& file, double push, int breakAt = -1) {
   auto s = testing::standingScene(kDt);
   LcmLogSink sink(file);
   sink.begin(describeRun(s->world, s->robot, kDt, "standing"));
@@ -38,6 +40,8 @@ void writeLog(const std::filesystem::path& file, double push) {
     }
     s->qp->tick();
     captureTelemetry(*s->qp, s->robot, k, f);
+    if (breakAt >= 0 && k >= breakAt)
+      std::erase_if(f.contacts, [](const auto& c) { return c.name == "LeftFoot/ground"; });
     f.fsmState = k < 100 ? "tracking" : "removing LeftFoot/ground";
     f.transitions.clear();
     if (k == 100) f.transitions.push_back("tracking -> removing LeftFoot/ground");
@@ -174,6 +178,44 @@ TEST(MrqpPlot, WritesAPngOfTwoRunsOverlaid) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("has no DoF 'NO_SUCH_JOINT'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("R_KNEE_P"), std::string::npos) << "lists the DoFs: " << r.err;
+}
+
+// The plot explains its curves: the first log's contact events become labelled lines and its
+// FSM phases other than tracking shaded spans (events.csv, kept by --keep-csv, lists what was
+// drawn); --no-events leaves them out.
+TEST(MrqpPlot, DrawsTheContactEventsAndPhasesOfTheFirstLog) {
+  if (!haveMatplotlib()) GTEST_SKIP() << "no python3 with matplotlib (python3-matplotlib)";
+  TempDir tmp;
+  writeLog(tmp / "a.lcmlog", 0, 150);
+  const auto png = tmp / "events.png";
+  auto r = testing::runCommand(
+      {kMrqp, "plot", (tmp / "a.lcmlog").string(), "--signal",
+       "contact:LeftFoot/ground.fz,R_KNEE_P", "--out", png.string(), "--keep-csv"},
+      60);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto kept = r.out.find("CSV files kept in ");
+  ASSERT_NE(kept, std::string::npos) << r.out;
+  std::string dir = r.out.substr(kept + 18);
+  dir = dir.substr(0, dir.find('\n'));
+  const std::string events = testing::readFile(std::filesystem::path(dir) / "events.csv");
+  EXPECT_NE(
+      events.find(fmt::format("event,{:.6f},{:.6f},break LeftFoot/ground", 150 * kDt, 150 * kDt)),
+      std::string::npos)
+      << events;
+  EXPECT_NE(events.find(
+                fmt::format("phase,{:.6f},{:.6f},removing LeftFoot/ground", 100 * kDt, 199 * kDt)),
+            std::string::npos)
+      << events;
+  EXPECT_EQ(events.find("tracking"), std::string::npos) << "plain tracking is not shaded";
+  std::filesystem::remove_all(dir);
+  r = testing::runCommand({kMrqp, "plot", (tmp / "a.lcmlog").string(), "--signal", "R_KNEE_P",
+                           "--out", (tmp / "plain.png").string(), "--no-events", "--keep-csv"},
+                          60);
+  ASSERT_EQ(r.status, 0) << r.err;
+  dir = r.out.substr(r.out.find("CSV files kept in ") + 18);
+  dir = dir.substr(0, dir.find('\n'));
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::path(dir) / "events.csv"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(LcmSpyScript, CheckStartsLcmSpyHeadlessAndItFindsTheTypes) {
