@@ -6,6 +6,7 @@
 #ifdef MRQP_HAVE_LCM
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,6 +18,8 @@
 #include <map>
 #include <optional>
 #include <random>
+
+#include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "mrqp/error.hpp"
@@ -332,6 +335,42 @@ class SignalReader final : public TelemetryLogVisitor {
   std::vector<Mark> events_, phases_;
 };
 
+// Legend labels when none are given: the --set overrides in which the runs differ, read from
+// the summary.json beside each log (e.g. "objects.box.mass=0.35" / "objects.box.mass=8"); the
+// folder and file name when a log has no summary or the runs do not differ.
+std::vector<std::string> defaultLabels(const std::vector<std::string>& logs) {
+  std::vector<std::string> labels;
+  for (const std::string& log : logs)
+    labels.push_back(fs::path(log).parent_path().filename().string() + "/" +
+                     fs::path(log).filename().string());
+  std::vector<std::vector<std::string>> sets;
+  for (const std::string& log : logs) {
+    std::ifstream in(fs::path(log).parent_path() / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.contains("overrides") || !j["overrides"].is_array()) return labels;
+    std::vector<std::string> set;
+    for (const auto& v : j["overrides"])
+      if (v.is_string()) set.push_back(v.get<std::string>());
+    sets.push_back(std::move(set));
+  }
+  auto inAll = [&](const std::string& kv) {
+    return std::all_of(sets.begin(), sets.end(),
+                       [&](const auto& s) { return std::find(s.begin(), s.end(), kv) != s.end(); });
+  };
+  std::vector<std::string> differing(logs.size());
+  bool any = false;
+  for (std::size_t l = 0; l < sets.size(); ++l)
+    for (const std::string& kv : sets[l])
+      if (!inAll(kv)) {
+        differing[l] += (differing[l].empty() ? "" : ", ") + kv;
+        any = true;
+      }
+  if (!any || logs.size() < 2) return labels;
+  for (std::size_t l = 0; l < logs.size(); ++l)
+    if (!differing[l].empty()) labels[l] = differing[l];
+  return labels;
+}
+
 // The samples of every signal in one log, with its contact events and FSM phases.
 struct LogSamples {
   std::vector<Series> series;
@@ -395,6 +434,7 @@ int run(const PlotOptions& o) {
     }
   } cleanup{dir, o.keepCsv};
 
+  const std::vector<std::string> labels = o.labels.empty() ? defaultLabels(logs) : o.labels;
   std::vector<std::string> args{python, script.string(), "--out", o.out};
   if (!o.title.empty()) args.insert(args.end(), {"--title", o.title});
   for (std::size_t l = 0; l < logs.size(); ++l) {
@@ -402,10 +442,7 @@ int run(const PlotOptions& o) {
     const LogSamples samples = readSignals(logs[l], sigs);
     const std::vector<Series>& series = samples.series;
     if (l == 0 && !o.noEvents) addMarks(samples, dir, args);
-    const std::string label = o.labels.empty()
-                                  ? fs::path(logs[l]).parent_path().filename().string() + "/" +
-                                        fs::path(logs[l]).filename().string()
-                                  : o.labels[l];
+    const std::string& label = labels[l];
     for (std::size_t i = 0; i < sigs.size(); ++i) {
       const fs::path csv = dir / fmt::format("log{}_signal{}.csv", l, i);
       std::ofstream f(csv);
@@ -425,9 +462,10 @@ int run(const PlotOptions& o) {
   std::error_code ec;
   if (!fs::is_regular_file(o.out, ec) || fs::file_size(o.out, ec) == 0)
     throw Error(fmt::format("mrqp plot: {} did not write {}", script.string(), o.out));
-  std::cout << fmt::format("wrote {} ({} signal{} x {} log{})\n", o.out, signals.size(),
-                           signals.size() == 1 ? "" : "s", logs.size(),
-                           logs.size() == 1 ? "" : "s");
+  std::cout << fmt::format(
+      "wrote {} ({} signal{} x {} log{}{})\n", o.out, signals.size(),
+      signals.size() == 1 ? "" : "s", logs.size(), logs.size() == 1 ? "" : "s",
+      logs.size() == 1 ? "" : ": " + fmt::format("{}", fmt::join(labels, " / ")));
   if (o.keepCsv) std::cout << fmt::format("CSV files kept in {}\n", dir.string());
   return kExitSuccess;
 }
@@ -448,7 +486,8 @@ void addPlotCommand(CLI::App& app, Action& action) {
       ->required();
   cmd->add_option("--log", o->logs, "More logs to overlay (repeatable)")->check(CLI::ExistingFile);
   cmd->add_option("--label", o->labels,
-                  "Legend label of each log, in order (default: folder/file)");
+                  "Legend label of each log, in order (default: the --set overrides the runs "
+                  "differ in, from the summary.json beside each log; else folder/file)");
   cmd->add_option("--out", o->out, "PNG file to write")->required();
   cmd->add_option("--title", o->title, "Figure title");
   cmd->add_flag("--keep-csv", o->keepCsv, "Keep the decoded CSV files (printed)");

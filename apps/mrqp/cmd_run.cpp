@@ -106,7 +106,8 @@ int run(const RunCommandOptions& o) {
         "{}\n",
         scenario->name(), scenario->duration(), scenario->sim().backend,
         1000 * scenario->controller().options().dt, 1000 * scenario->sim().dt, out.string());
-  const RunSummary summary = runScenario(*scenario, ro);
+  RunSummary summary = runScenario(*scenario, ro);
+  summary.overrides = set;
   writeSummary(out / "summary.json", summary);
   if (!o.quiet) {
     printSummary(std::cout, summary);

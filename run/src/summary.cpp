@@ -115,6 +115,7 @@ void addStreamsAndLoads(json& j, const RunSummary& s) {
 void writeSummary(const fs::path& file, const RunSummary& s) {
   json j;
   j["scenario"] = s.scenario;
+  j["overrides"] = s.overrides;
   j["backend"] = s.backend;
   j["success"] = s.success;
   j["reason"] = s.reason;

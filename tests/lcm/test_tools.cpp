@@ -180,6 +180,27 @@ TEST(MrqpPlot, WritesAPngOfTwoRunsOverlaid) {
   EXPECT_NE(r.err.find("R_KNEE_P"), std::string::npos) << "lists the DoFs: " << r.err;
 }
 
+// Overlaid runs are told apart by what they were run with: the --set overrides (from the
+// summary.json beside each log) in which they differ label the legend.
+TEST(MrqpPlot, LabelsOverlaidRunsByTheirDifferingOverrides) {
+  if (!haveMatplotlib()) GTEST_SKIP() << "no python3 with matplotlib (python3-matplotlib)";
+  TempDir tmp;
+  for (const auto& [dir, mass] : {std::pair{"light", "0.35"}, std::pair{"heavy", "8"}}) {
+    std::filesystem::create_directories(tmp / dir);
+    writeLog(tmp / dir / "run.lcmlog", 0);
+    std::ofstream(tmp / dir / "summary.json")
+        << fmt::format(R"({{"overrides": ["sim.backend=bullet", "objects.box.mass={}"]}})", mass);
+  }
+  const auto r = testing::runCommand({kMrqp, "plot", (tmp / "light/run.lcmlog").string(), "--log",
+                                      (tmp / "heavy/run.lcmlog").string(), "--signal", "R_KNEE_P",
+                                      "--out", (tmp / "mass.png").string()},
+                                     60);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1 signal x 2 logs: objects.box.mass=0.35 / objects.box.mass=8"),
+            std::string::npos)
+      << r.out;
+}
+
 // The plot explains its curves: the first log's contact events become labelled lines and its
 // FSM phases other than tracking shaded spans (events.csv, kept by --keep-csv, lists what was
 // drawn); --no-events leaves them out.

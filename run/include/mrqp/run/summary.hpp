@@ -31,6 +31,7 @@ struct TaskTracking {
 /// What happened.
 struct RunSummary {
   std::string scenario, backend;
+  std::vector<std::string> overrides;  ///< The run's --set KEY=VALUE, in order (mrqp run).
   bool success = false;
   std::string reason;  ///< Why not, or "completed".
   double simulatedTime = 0, wallSeconds = 0;
