@@ -123,6 +123,10 @@ TEST(MrqpInspect, CountsChannelsRatesFailuresAndTheFsmTimeline) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("3 could not be decoded"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1 truncated, 1 foreign"), std::string::npos) << r.out;
+  // The first message that could not be decoded is named by its byte offset and the reason.
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex("first undecodable: event at byte [0-9]+ on MRQP_COM: byte [0-9]+: ")))
+      << r.out;
   EXPECT_NE(r.out.find("FSM timeline:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("entity 0 'robot' (robot, controlled)"), std::string::npos) << r.out;
 
