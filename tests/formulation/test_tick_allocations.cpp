@@ -3,11 +3,34 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <vector>
+
 #include "allocation_counter.hpp"
 #include "scenes.hpp"
 
 namespace mrqp {
 namespace {
+
+// The counter sees what the tick could allocate with: operator new (a vector), malloc (an
+// Eigen matrix), and nothing while paused. In the sanitizer build it counts through
+// AddressSanitizer's hook, so a zero below is a measurement there too, not a counter that is off.
+TEST(TickAllocations, TheCounterSeesNewAndMalloc) {
+  testing::AllocationCounter counter;
+  {
+    std::vector<double> v(100, 1.0);
+    Eigen::MatrixXd m = Eigen::MatrixXd::Constant(20, 20, v[3]);
+    EXPECT_EQ(m.sum(), 400.0);
+  }
+  const long seen = counter.count();
+  EXPECT_GE(seen, 2);
+  counter.pause();
+  {
+    std::vector<int> w(50, 2);
+    EXPECT_EQ(w[7], 2);
+  }
+  EXPECT_EQ(counter.count(), seen);
+}
 
 TEST(TickAllocations, ThousandTicksWithABoxAndFourContactsAllocateNothing) {
   auto s = testing::boxHoldScene(0.005);
