@@ -8,6 +8,9 @@
 
 namespace mrqp::detail {
 
+/// Deeper than any URDF (a link's geometry nests 4 levels) or MVNX file (5).
+inline constexpr int kMaxXmlDepth = 64;
+
 /// Most XML elements open at once anywhere in `text`; the line where that depth is first
 /// exceeded goes to `line` when it is above `limit` (the scan stops there).
 inline int xmlNestingDepth(std::string_view text, int limit, int& line) {

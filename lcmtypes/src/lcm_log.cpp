@@ -18,6 +18,7 @@
 #include <mrqp_lcm/task_errors_t.hpp>
 #include <mrqp_lcm/transition_t.hpp>
 
+#include "big_endian.hpp"
 #include "mrqp/error.hpp"
 
 namespace mrqp {
@@ -31,12 +32,8 @@ constexpr std::int32_t kMaxChannelBytes = 1024;
 // Consecutive events more than a year apart are a damaged timestamp, not a recording.
 constexpr std::int64_t kMaxTimestampJumpUs = 366LL * 24 * 3600 * 1000000;
 
-std::int64_t bigEndian(const unsigned char* p, int bytes) {
-  std::uint64_t v = 0;
-  for (int k = 0; k < bytes; ++k) v = (v << 8) | p[k];
-  if (bytes == 4) return static_cast<std::int32_t>(static_cast<std::uint32_t>(v));
-  return static_cast<std::int64_t>(v);
-}
+using detail::readBigEndian;
+constexpr auto kHeader = static_cast<std::int64_t>(kLcmEventHeaderBytes);
 
 }  // namespace
 
@@ -52,15 +49,15 @@ LcmLogReader::LcmLogReader(const std::filesystem::path& file) : in_(file, std::i
   fileSize_ = static_cast<std::int64_t>(std::filesystem::file_size(file, ec));
   if (ec) throw DataError(fmt::format("{}: cannot read: {}", file.string(), ec.message()));
   // Every event starts with LCM's sync word 0xEDA1DA01; an empty log is still a log.
-  unsigned char magic[4] = {};
+  std::uint8_t magic[4] = {};
   in_.read(reinterpret_cast<char*>(magic), 4);
-  if (in_.gcount() == 4 && bigEndian(magic, 4) != static_cast<std::int32_t>(kSyncWord))
+  if (in_.gcount() == 4 && readBigEndian(magic, 4) != static_cast<std::int32_t>(kSyncWord))
     throw DataError(
         fmt::format("{}: not an LCM log (no event sync word at the start)", file.string()));
-  if (fileSize_ > 0 && fileSize_ < 28)
+  if (fileSize_ > 0 && fileSize_ < kHeader)
     throw DataError(
-        fmt::format("{}: too short to be an LCM log ({} bytes; an event takes at least 28)",
-                    file.string(), fileSize_));
+        fmt::format("{}: too short to be an LCM log ({} bytes; an event takes at least {})",
+                    file.string(), fileSize_, kHeader));
   in_.clear();
   in_.seekg(0);
 }
@@ -73,18 +70,19 @@ bool LcmLogReader::stop(std::string what) {
 bool LcmLogReader::next(LcmLogEvent& event) {
   if (damage_ || offset_ >= fileSize_) return false;
   // sync word, event number, timestamp, channel length, data length
-  unsigned char header[28];
+  std::uint8_t header[kLcmEventHeaderBytes];
   const std::int64_t left = fileSize_ - offset_;
-  if (left < 28)
-    return stop(fmt::format("an event header takes 28 bytes, {} remain (truncated log)", left));
-  in_.read(reinterpret_cast<char*>(header), 28);
-  if (in_.gcount() != 28) return stop("the file could not be read here");
-  if (bigEndian(header, 4) != static_cast<std::int32_t>(kSyncWord))
+  if (left < kHeader)
+    return stop(
+        fmt::format("an event header takes {} bytes, {} remain (truncated log)", kHeader, left));
+  in_.read(reinterpret_cast<char*>(header), kHeader);
+  if (in_.gcount() != kHeader) return stop("the file could not be read here");
+  if (readBigEndian(header, 4) != static_cast<std::int32_t>(kSyncWord))
     return stop("no event sync word (0xEDA1DA01)");
-  const std::int64_t eventNumber = bigEndian(header + 4, 8);
-  const std::int64_t timestamp = bigEndian(header + 12, 8);
-  const std::int64_t channelBytes = bigEndian(header + 20, 4);
-  const std::int64_t dataBytes = bigEndian(header + 24, 4);
+  const std::int64_t eventNumber = readBigEndian(header + 4, 8);
+  const std::int64_t timestamp = readBigEndian(header + 12, 8);
+  const std::int64_t channelBytes = readBigEndian(header + 20, 4);
+  const std::int64_t dataBytes = readBigEndian(header + 24, 4);
   if (eventNumber < 0) return stop(fmt::format("negative event number {}", eventNumber));
   if (timestamp < 0) return stop(fmt::format("negative timestamp {} us", timestamp));
   if (events_ > 0 && (timestamp - lastTimestamp_ > kMaxTimestampJumpUs ||
@@ -95,9 +93,9 @@ bool LcmLogReader::next(LcmLogEvent& event) {
     return stop(
         fmt::format("channel name length {} (expected 1 to {})", channelBytes, kMaxChannelBytes));
   if (dataBytes < 0) return stop(fmt::format("negative data length {}", dataBytes));
-  if (channelBytes + dataBytes > left - 28)
+  if (channelBytes + dataBytes > left - kHeader)
     return stop(fmt::format("the event declares {} + {} bytes, {} remain (truncated log)",
-                            channelBytes, dataBytes, left - 28));
+                            channelBytes, dataBytes, left - kHeader));
   event.channel.resize(static_cast<std::size_t>(channelBytes));
   in_.read(event.channel.data(), channelBytes);
   for (const char c : event.channel)
@@ -110,7 +108,7 @@ bool LcmLogReader::next(LcmLogEvent& event) {
   event.data = data_.data();
   event.size = static_cast<int>(dataBytes);
   event.offset = offset_;
-  offset_ += 28 + channelBytes + dataBytes;
+  offset_ += kHeader + channelBytes + dataBytes;
   lastTimestamp_ = timestamp;
   ++events_;
   return true;

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "big_endian.hpp"
 #include "mrqp/lcm/lcm_log.hpp"
 
 namespace mrqp {
@@ -174,11 +175,9 @@ class WireWalker {
     return fail(fmt::format("{} needs {} bytes, {} left", what, n, size_ - pos_));
   }
   std::int64_t readBigEndian(int bytes) {
-    std::uint64_t v = 0;
-    for (int k = 0; k < bytes; ++k) v = (v << 8) | data_[pos_ + static_cast<std::size_t>(k)];
+    const std::int64_t v = detail::readBigEndian(data_ + pos_, bytes);
     pos_ += static_cast<std::size_t>(bytes);
-    if (bytes < 8 && (v >> (8 * bytes - 1)) & 1) v |= ~std::uint64_t{0} << (8 * bytes);
-    return static_cast<std::int64_t>(v);
+    return v;
   }
 
  private:

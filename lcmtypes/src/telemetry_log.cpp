@@ -55,15 +55,15 @@ void decodeEvent(const LcmLogEvent& e, std::string_view type, Messages& m, Telem
 
 std::optional<LcmLogDamage> readTelemetryLog(const std::filesystem::path& file,
                                              TelemetryLogVisitor& visitor) {
-  LcmLogReader reader(file);  // first: it names a missing file or a foreign one
-  // LCM reads a file shorter than one event as an empty log; that is no log at all.
+  // The reader names a missing, foreign or too short file; an empty one it reads as an empty
+  // log, which is no telemetry log at all.
+  LcmLogReader reader(file);
   std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
-  if (!ec && bytes < kLcmEventHeaderBytes)
+  if (std::filesystem::file_size(file, ec) == 0 && !ec)
     throw DataError(
-        fmt::format("{}: too short to be an LCM log ({} bytes; an event takes at "
+        fmt::format("{}: too short to be an LCM log (0 bytes; an event takes at "
                     "least {})",
-                    file.string(), bytes, kLcmEventHeaderBytes));
+                    file.string(), kLcmEventHeaderBytes));
   Messages messages;
   LcmLogEvent e;
   while (reader.next(e)) {

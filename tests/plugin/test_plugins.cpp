@@ -20,6 +20,13 @@ std::string abs(const fs::path& p) {
   return fs::absolute(p).lexically_normal().string();
 }
 
+// Whether the registry holds a type of that name.
+bool hasType(const PluginRegistry& r, const std::string& name) {
+  for (const RegisteredType& t : r.types())
+    if (t.info.name == name) return true;
+  return false;
+}
+
 template <class Fn>
 std::string errorOf(Fn fn) {
   try {
@@ -120,7 +127,7 @@ TEST(Plugins, ThrowingRegistrationIsAnErrorAndLeavesNothingRegistered) {
             "plugin library " + abs(lib) +
                 ": plugin 'test_throw' failed while registering its types: cannot find my "
                 "calibration file");
-  for (const RegisteredType& t : r.types()) EXPECT_NE(t.info.name, "test-half-registered");
+  EXPECT_FALSE(hasType(r, "test-half-registered"));
 }
 
 // One bad library among good ones: Skip loads the good ones and names the bad; Refuse loads
@@ -133,9 +140,7 @@ TEST(Plugins, OneBadLibraryDoesNotTakeDownTheOthers) {
     ASSERT_EQ(r.loadFailures().size(), 2u);
     EXPECT_EQ(r.loadFailures()[0].file.filename(), "libmrqp_plugin_test_throw.so");
     EXPECT_EQ(r.loadFailures()[1].file.filename(), "libmrqp_plugin_test_nullreg.so");
-    bool echo = false;
-    for (const RegisteredType& t : r.types()) echo = echo || t.info.name == "test-echo";
-    EXPECT_TRUE(echo);
+    EXPECT_TRUE(hasType(r, "test-echo"));
   }
   PluginRegistry r;
   r.setSearchPath({kDir / "throw", kDir / "good", kDir / "nullreg"});
@@ -157,9 +162,7 @@ TEST(Plugins, FolderWithSymlinkLoopsIsScannedWithoutError) {
   PluginRegistry r;
   r.setSearchPath({dir, dir / "self"});
   EXPECT_NO_THROW(r.loadAll());
-  bool echo = false;
-  for (const RegisteredType& t : r.types()) echo = echo || t.info.name == "test-echo";
-  EXPECT_TRUE(echo);
+  EXPECT_TRUE(hasType(r, "test-echo"));
   fs::remove_all(dir);
 }
 

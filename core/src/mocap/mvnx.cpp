@@ -103,16 +103,14 @@ HumanFrame readFrame(const std::string& source, const TiXmlElement* f,
 
 }  // namespace
 
-// Deeper than any MVNX file: see xml_depth.hpp.
-constexpr int kMaxXmlDepth = 64;
-
 MvnxData parseMvnx(const std::string& text, const std::string& sourceName) {
   MvnxData data;
   data.source = sourceName;
   int deepLine = 0;
-  if (detail::xmlNestingDepth(text, kMaxXmlDepth, deepLine) > kMaxXmlDepth)
+  if (detail::xmlNestingDepth(text, detail::kMaxXmlDepth, deepLine) > detail::kMaxXmlDepth)
     fail(sourceName, deepLine,
-         fmt::format("XML elements nested more than {} levels deep (MVNX nests 5)", kMaxXmlDepth));
+         fmt::format("XML elements nested more than {} levels deep (MVNX nests 5)",
+                     detail::kMaxXmlDepth));
   TiXmlDocument doc;
   doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())

@@ -89,8 +89,6 @@ void checkInertial(const fs::path& file, const TiXmlElement* link) {
     check(inertial->FirstChildElement("inertia"), key);
 }
 
-// Deeper than any URDF (a link's geometry nests 4 levels): see xml_depth.hpp.
-constexpr int kMaxXmlDepth = 64;
 // The longest chain of links from the root. A humanoid is ~15 deep, a snake robot ~100; the
 // tree walks below recurse once per level.
 constexpr int kMaxTreeDepth = 1024;
@@ -132,9 +130,9 @@ void checkTreeDepth(const fs::path& file, const TiXmlElement* robot) {
 
 XmlIndex checkXml(const fs::path& file, const std::string& text) {
   int deepLine = 0;
-  if (detail::xmlNestingDepth(text, kMaxXmlDepth, deepLine) > kMaxXmlDepth)
+  if (detail::xmlNestingDepth(text, detail::kMaxXmlDepth, deepLine) > detail::kMaxXmlDepth)
     throw ModelError(fmt::format("{}:{}: XML elements nested more than {} levels deep",
-                                 file.string(), deepLine, kMaxXmlDepth));
+                                 file.string(), deepLine, detail::kMaxXmlDepth));
   TiXmlDocument doc;
   doc.Parse(text.c_str());
   if (doc.Error())

@@ -12,6 +12,9 @@
 
 namespace mrqp {
 
+/// Bytes of the smallest LCM log event (sync word, event number, timestamp, the two lengths).
+inline constexpr std::uintmax_t kLcmEventHeaderBytes = 28;
+
 /// One event of a log (data valid until the next call to LcmLogReader::next).
 struct LcmLogEvent {
   std::int64_t timestamp = 0;  ///< Microseconds.

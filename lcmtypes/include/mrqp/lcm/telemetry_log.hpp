@@ -62,7 +62,4 @@ class TelemetryLogVisitor {
 [[nodiscard]] std::optional<LcmLogDamage> readTelemetryLog(const std::filesystem::path& file,
                                                            TelemetryLogVisitor& visitor);
 
-/// Bytes of the smallest LCM log event (sync word, event number, timestamp, the two lengths).
-inline constexpr std::uintmax_t kLcmEventHeaderBytes = 28;
-
 }  // namespace mrqp
