@@ -382,6 +382,22 @@ struct Renderer::Impl {
         cone.points);
   }
 
+  void addSegment(Frame& frame, const SceneSegment& seg) {
+    const Eigen::Vector3d d = seg.b - seg.a;
+    const double length = d.norm();
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+    for (const Eigen::Vector3d& end : {seg.a, seg.b})
+      add(frame, primitive(sphere, I, end, Eigen::Vector3d::Constant(1.3 * seg.radius), seg.rgba),
+          sphere.points);
+    if (!(length > 1e-6)) return;
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / length).toRotationMatrix();
+    add(frame,
+        primitive(cylinder, R, 0.5 * (seg.a + seg.b),
+                  Eigen::Vector3d(seg.radius, seg.radius, length), seg.rgba),
+        cylinder.points);
+  }
+
   void addCom(Frame& frame, const Eigen::Vector3d& com) {
     const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
     DrawItem ball = primitive(sphere, I, com, Eigen::Vector3d::Constant(0.028), kComColor);
@@ -448,6 +464,7 @@ struct Renderer::Impl {
   void collect(const Scene& scene, Frame& frame, std::deque<GlMesh>& scratch) {
     for (std::size_t i = 0; i < scene.entities.size(); ++i) addEntity(frame, scene.entities[i], i);
     for (const auto& arrow : scene.arrows) addArrow(frame, arrow);
+    for (const auto& segment : scene.segments) addSegment(frame, segment);
     if (scene.com) addCom(frame, *scene.com);
     addSupportPolygon(frame, scratch, scene.supportPolygon);
   }

@@ -61,10 +61,18 @@ struct SceneArrow {
   Eigen::Vector4d rgba{1.0, 0.3, 0.1, 1.0};
 };
 
+/// A rod from `a` to `b` with a ball at each end (a skeleton's bone).
+struct SceneSegment {
+  Eigen::Vector3d a, b;
+  double radius = 0.012;  ///< m
+  Eigen::Vector4d rgba{0.25, 0.45, 0.85, 1.0};
+};
+
 /// What to draw.
 struct Scene {
   std::vector<DrawnEntity> entities;
   std::vector<SceneArrow> arrows;
+  std::vector<SceneSegment> segments;
   std::optional<Eigen::Vector3d> com;           ///< Drawn as a ball and its ground projection.
   std::vector<Eigen::Vector3d> supportPolygon;  ///< Drawn as a closed line on the ground.
   bool grid = true;                             ///< Ground plane with a 0.5 m grid.
