@@ -14,6 +14,11 @@ add_library(mrqp_run SHARED
   src/summary.cpp
   src/schema_docs.cpp
   src/sweep.cpp
+  src/series.cpp
+  src/report/html.cpp
+  src/report/svg_plot.cpp
+  src/report/run_report.cpp
+  src/report/sweep_report.cpp
   src/observers/standard.cpp
   src/observers/object_tracking.cpp
   src/observers/pushes.cpp
@@ -29,7 +34,9 @@ add_library(mrqp_run SHARED
   src/observers/snapshots.cpp
   src/observers/progress.cpp
   src/observers/demonstration.cpp
-  src/observers/goals.cpp)
+  src/observers/goals.cpp
+  src/observers/report_series.cpp
+  src/observers/video.cpp)
 add_library(mrqp::run ALIAS mrqp_run)
 set_target_properties(mrqp_run PROPERTIES EXPORT_NAME run VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # as libmrqp_core's

@@ -13,6 +13,7 @@
 
 #include "command.hpp"
 #include "mrqp/error.hpp"
+#include "mrqp/run/report.hpp"
 #include "mrqp/run/run.hpp"
 
 namespace mrqp::app {
@@ -24,7 +25,7 @@ struct RunCommandOptions {
   std::vector<std::string> pluginPaths;
   std::string out;
   std::string backend;
-  bool quiet = false, noSnapshots = false;
+  bool quiet = false, noSnapshots = false, video = false, noReport = false;
   double dumpQpAt = -1;
   bool live = false;
   std::string liveUrl, liveChannel = "MRQP_MOCAP";
@@ -84,6 +85,7 @@ int run(const RunCommandOptions& o) {
                                o.liveUrl.empty() ? "LCM_DEFAULT_URL or LCM's default" : o.liveUrl);
   }
   auto scenario = loadScenario(o.config, set, {o.pluginPaths.begin(), o.pluginPaths.end()});
+  if (o.video) scenario->video().enabled = true;
   const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / scenario->name()
                                                   : std::filesystem::path(o.out);
   std::error_code ec;
@@ -109,9 +111,18 @@ int run(const RunCommandOptions& o) {
   RunSummary summary = runScenario(*scenario, ro);
   summary.overrides = set;
   writeSummary(out / "summary.json", summary);
+  bool report = scenario->report().enabled && !o.noReport;
+  try {
+    if (report) writeRunReport(out / "report.html", summary);
+  } catch (const Error& e) {
+    std::cerr << "mrqp run: no report: " << e.what() << "\n";  // the run's outcome stands
+    report = false;
+  }
   if (!o.quiet) {
     printSummary(std::cout, summary);
     std::cout << "  summary: " << (out / "summary.json").string() << "\n";
+    if (!summary.video.empty()) std::cout << "  video: " << summary.video << "\n";
+    if (report) std::cout << "  report: " << (out / "report.html").string() << "\n";
   } else if (!summary.success) {
     std::cerr << "mrqp run: " << summary.reason << "\n";  // quiet: only why it failed
   }
@@ -148,6 +159,10 @@ void addRunCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--quiet", o->quiet,
                 "Print nothing on success (on failure only the reason, on stderr)");
   cmd->add_flag("--no-snapshots", o->noSnapshots, "Skip rendering PNG snapshots");
+  cmd->add_flag("--video", o->video,
+                "Also render the whole run into --out/video.mp4 (H.264; settings: video: in the "
+                "YAML)");
+  cmd->add_flag("--no-report", o->noReport, "Do not write --out/report.html");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

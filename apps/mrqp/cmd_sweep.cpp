@@ -19,6 +19,7 @@
 
 #include "command.hpp"
 #include "mrqp/error.hpp"
+#include "mrqp/run/report.hpp"
 #include "mrqp/run/sweep.hpp"
 #include "processes.hpp"
 
@@ -117,6 +118,20 @@ void plot(const SweepOptions& o, const std::vector<std::string>& keys) {
   }
 }
 
+// sweep/report.html: the success map and a link to each run's report.
+void report(const SweepOptions& o, const SweepPlan& plan, const std::vector<std::string>& figures,
+            const std::vector<SweepRow>& rows) {
+  SweepReport r{o.config, plan.keys, figures, rows, {}, fs::path(o.out) / "sweep.png"};
+  for (const SweepRow& row : rows)
+    r.runDirs.push_back(fs::relative(runDir(o, row.run.index), o.out));
+  try {
+    writeSweepReport(fs::path(o.out) / "report.html", r);
+    if (!o.quiet) std::cout << "report: " << (fs::path(o.out) / "report.html").string() << "\n";
+  } catch (const Error& e) {
+    std::cerr << "mrqp sweep: no report.html: " << e.what() << "\n";
+  }
+}
+
 void writePlan(const SweepOptions& o, const SweepPlan& plan) {
   nlohmann::json runs = nlohmann::json::array();
   for (const SweepRun& r : plan.runs) {
@@ -161,6 +176,12 @@ int merge(const SweepOptions& o, const SweepPlan& plan) {
     }
   if (!o.quiet) std::cout << fmt::format("merged {} runs into {}/sweep.csv\n", rows.size(), o.out);
   plot(o, plan.keys);
+  // The report reads each run's summary.json again (the shards' folders are all under --out).
+  const std::vector<std::string> figures = sweepFigureColumns(o.figures);
+  std::vector<SweepRow> summaries;
+  for (const SweepRun& r : plan.runs)
+    summaries.push_back(readSweepRow(r, runDir(o, r.index), figures, "no summary.json"));
+  report(o, plan, figures, summaries);
   return kExitSuccess;
 }
 
@@ -196,7 +217,10 @@ int run(const SweepOptions& o) {
     std::cout << fmt::format("{} of {} runs succeeded, {} failed, {} ended without a summary; {}\n",
                              ok, rows.size(), rows.size() - ok - errors, errors,
                              (fs::path(o.out) / table).string());
-  if (o.shard.empty()) plot(o, plan.keys);
+  if (o.shard.empty()) {
+    plot(o, plan.keys);
+    report(o, plan, figures, rows);
+  }
   return errors ? kExitFailure : kExitSuccess;
 }
 

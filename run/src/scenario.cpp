@@ -72,6 +72,10 @@ const Binding<RootSection>& rootBinding() {
                               {.doc = "what must hold at the end"}))
         .declare(sectionField("snapshots", K::Section, snapshotsBinding().schema(),
                               {.doc = "PNG snapshots"}))
+        .declare(sectionField("video", K::Section, videoBinding().schema(),
+                              {.doc = "video.mp4 of the whole run"}))
+        .declare(
+            sectionField("report", K::Section, reportBinding().schema(), {.doc = "report.html"}))
         .declare(pluginField("telemetry", K::PluginList, "telemetry sink",
                              {.doc = "where every tick is published (docs/lcm.md)"}))
         .declare(sectionField("checks", K::Section, checksBinding().schema(),
@@ -203,6 +207,12 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   s->loadGoals(root["goals"]);
   s->snapshots_ = snapshotsBinding().load(root["snapshots"]);
   checkCamera(root["snapshots"], s->snapshots_);
+  s->video_ = videoBinding().load(root["video"]);
+  if (s->video_.width % 2 || s->video_.height % 2)
+    root["video"][s->video_.width % 2 ? "width" : "height"].fail(
+        fmt::format("the video is {}x{}: H.264 needs an even width and height", s->video_.width,
+                    s->video_.height));
+  s->report_ = reportBinding().load(root["report"]);
   for (const ConfigNode& t : root["telemetry"].elements()) s->telemetry_.push_back(t);
   s->checks_ = checksBinding().load(root["checks"]);
   return s;

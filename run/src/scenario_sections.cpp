@@ -232,6 +232,55 @@ const Binding<SnapshotSettings>& snapshotsBinding() {
   return b;
 }
 
+const Binding<VideoSettings>& videoBinding() {
+  using V = VideoSettings;
+  static const Binding<V> b = std::move(
+      Binding<V>("video", "the whole run as an MP4 (H.264), rendered as the snapshots are")
+          .field("enabled", &V::enabled, {.doc = "write <out>/video.mp4 (also mrqp run --video)"})
+          .field("fps", &V::fps, {.doc = "frames per simulated second", .min = 1.0, .max = 120.0})
+          .field("width", &V::width,
+                 {.doc = "frame width (even: H.264 halves the colour planes)",
+                  .unit = "px",
+                  .min = 16.0,
+                  .max = 3840.0})
+          .field("height", &V::height,
+                 {.doc = "frame height (even)", .unit = "px", .min = 16.0, .max = 2160.0})
+          .choice("camera", &V::camera,
+                  {{"fixed", std::string("fixed")}, {"follow", std::string("follow")}},
+                  {.doc = "fixed: the snapshots' camera; follow: the same view moved with the "
+                          "robot's base (x, y)"})
+          .field("forces", &V::forces, {.doc = "draw contact forces above 1 N as arrows (2 mm/N)"})
+          .field("caption", &V::caption,
+                 {.doc = "draw the time, the demonstration's time and the FSM's state"})
+          .field("shadows", &V::shadows,
+                 {.doc = "shadows, as the snapshots have (about 4x the frame's rendering time)"})
+          .field("antialias", &V::antialias,
+                 {.doc = "4x multisample antialiasing, as the snapshots have (about 3x)"})
+          .field("ghost", &V::ghost,
+                 {.doc = "draw the human's demonstration as a skeleton beside the robot"})
+          .field("ghost_offset", &V::ghostOffset,
+                 {.doc = "where the skeleton is drawn, from where the human is", .unit = "m"})
+          .field("crf", &V::crf,
+                 {.doc = "H.264 quality: 0 lossless .. 51 worst; 18-23 look clean",
+                  .min = 0.0,
+                  .max = 51.0}));
+  return b;
+}
+
+const Binding<ReportSettings>& reportBinding() {
+  using R = ReportSettings;
+  static const Binding<R> b = std::move(
+      Binding<R>("report", "report.html: outcome, FSM timeline, video, snapshots and plots")
+          .field("enabled", &R::enabled,
+                 {.doc = "write <out>/report.html (mrqp run --no-report turns it off)"})
+          .field("period", &R::period,
+                 {.doc = "sampling period of the report's plots",
+                  .unit = "s",
+                  .min = 0.001,
+                  .max = 1.0}));
+  return b;
+}
+
 const Binding<CheckSettings>& checksBinding() {
   using C = CheckSettings;
   static const Binding<C> b = std::move(

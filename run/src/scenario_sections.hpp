@@ -54,6 +54,8 @@ const Binding<SetupSection>& setupBinding();
 const Binding<Disturbance>& disturbanceBinding();
 const Binding<SnapshotSettings>& snapshotsBinding();
 const Binding<CheckSettings>& checksBinding();
+const Binding<VideoSettings>& videoBinding();
+const Binding<ReportSettings>& reportBinding();
 /// `controller:` into ControllerOptions (solver, tasks and constraints are plugin sections
 /// the loader creates).
 const Binding<ControllerOptions>& controllerBinding();

@@ -7,9 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include "mrqp/error.hpp"
+#include "mrqp/run/report.hpp"
 #include "mrqp/run/sweep.hpp"
 
 namespace fs = std::filesystem;
@@ -99,7 +101,47 @@ TEST(SweepCommand, ShardsMergedGiveTheWholeSweepsTable) {
     }
   const auto outcome = std::find(header.begin(), header.end(), "outcome") - header.begin();
   for (std::size_t r = 1; r < whole.size(); ++r) EXPECT_EQ(whole[r][outcome], "success") << r;
+  // Both reports: the success map over the two swept keys, each run's report linked.
+  for (const char* dir : {"whole", "shards"}) {
+    SCOPED_TRACE(dir);
+    std::ifstream in(tmp / dir / "report.html");
+    const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_THAT(html, ::testing::HasSubstr("4 of 4 runs succeeded"));
+    EXPECT_THAT(html, ::testing::HasSubstr("<table id=\"success-map\"><tr><th>sim.backend \\ "
+                                           "sim.ground_friction</th>"));
+    for (int i = 0; i < 4; ++i) {
+      const std::string run = "runs/000" + std::to_string(i) + "/report.html";
+      EXPECT_THAT(html, ::testing::HasSubstr("<a href=\"" + run + "\">"));
+      EXPECT_TRUE(fs::exists(tmp / dir / run)) << run;
+    }
+  }
   fs::remove_all(tmp);
+}
+
+// The success map's cells: all, some or none of a cell's runs succeeded, or none ended.
+TEST(SweepReport, CellsSayHowManyRunsSucceeded) {
+  const fs::path dir = fs::temp_directory_path() / "mrqp_sweep_report_test";
+  fs::create_directories(dir);
+  SweepReport r;
+  r.config = "box_lift.yaml";
+  r.keys = {"objects.box.mass"};
+  const auto row = [](int i, const char* mass, const char* outcome) {
+    return SweepRow{SweepRun{i, {{"objects.box.mass", mass}}}, outcome, "why", {}};
+  };
+  r.rows = {row(0, "0.35", "success"), row(1, "0.35", "success"), row(2, "3", "success"),
+            row(3, "3", "failure"),    row(4, "8", "failure"),    row(5, "12", "error")};
+  writeSweepReport(dir / "report.html", r);
+  std::ifstream in(dir / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(html, ::testing::HasSubstr("3 of 6 runs succeeded"));
+  EXPECT_THAT(html, ::testing::HasSubstr("<tr><th>0.35</th><td class=\"cell-ok\">2 / 2</td></tr>"));
+  EXPECT_THAT(html, ::testing::HasSubstr("<tr><th>3</th><td class=\"cell-mixed\">1 / 2</td></tr>"));
+  EXPECT_THAT(html, ::testing::HasSubstr("<tr><th>8</th><td class=\"cell-fail\">0 / 1</td></tr>"));
+  EXPECT_THAT(html,
+              ::testing::HasSubstr("<tr><th>12</th><td class=\"cell-error\">0 / 1</td></tr>"));
+  // No run folder holds a report: the runs are named, not linked.
+  EXPECT_EQ(html.find("<a href="), std::string::npos);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -28,33 +28,42 @@ Eigen::Vector3d sensedContactForce(Run& run, int contact,
   return force;
 }
 
+double plannedNormalForce(Run& run, int contact) {
+  // The force on the robot along its surface's inward normal (−z of the surface frame).
+  if (!run.solved()) return 0.0;
+  return -run.qp().contactWrench(contact).head<3>().dot(
+      run.world().contactKinematics(contact).frameA.rotation().col(2));
+}
+
+double sensedNormalForce(Run& run, int contact, const std::vector<ContactReport>& reports) {
+  const Contact& c = run.world().contact(contact);
+  const Model& ma = run.world().entity(c.entityA).model();
+  const int body = ma.frame(ma.surface(c.surfaceA).frame).body;
+  const int simA = run.simIndex(c.entityA), simB = run.simIndex(c.entityB);
+  double measured = 0;
+  for (const ContactReport& r : reports)
+    if ((r.entityA == simA && r.linkA == body && r.entityB == simB) ||
+        (r.entityB == simA && r.linkB == body && r.entityA == simB))
+      measured += std::abs(r.force.dot(r.normal));
+  return measured;
+}
+
 namespace {
 
 class ContactLoads final : public RunObserver {
  public:
   void afterStep(Run& run) override {
     const World& w = run.world();
-    const int robot = run.robot(), simRobot = run.simIndex(robot);
+    const int robot = run.robot();
     bool holding = false;
     for (const Contact& c : w.contacts())
       holding = holding || (c.entityA == robot && w.entity(c.entityB).kind() == EntityKind::Object);
     const std::vector<ContactReport> reports = run.sim().contacts();
-    const Model& rm = run.robotModel();
     for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci) {
       const Contact& c = w.contact(ci);
       if (c.entityA != robot) continue;
-      // The force on the robot along its surface's inward normal (−z of the surface frame).
-      const double planned = run.solved() ? -run.qp().contactWrench(ci).head<3>().dot(
-                                                w.contactKinematics(ci).frameA.rotation().col(2))
-                                          : 0.0;
-      const int body = rm.frame(rm.surface(c.surfaceA).frame).body;
-      const int simB = run.simIndex(c.entityB);
-      double measured = 0;
-      for (const ContactReport& r : reports)
-        if ((r.entityA == simRobot && r.linkA == body && r.entityB == simB) ||
-            (r.entityB == simRobot && r.linkB == body && r.entityA == simB))
-          measured += std::abs(r.force.dot(r.normal));
-      add(loads_[c.name], planned, measured, holding);
+      add(loads_[c.name], plannedNormalForce(run, ci), sensedNormalForce(run, ci, reports),
+          holding);
     }
   }
 

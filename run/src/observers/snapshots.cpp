@@ -13,6 +13,28 @@
 #include "observers.hpp"
 
 namespace mrqp::observers {
+
+Scene simulatedScene(Run& run, bool forces, bool com) {
+  const World& w = run.world();
+  Scene scene;
+  for (int i = 0; i < w.numEntities(); ++i) {
+    const int si = run.simIndex(i);
+    if (si < 0 || w.entity(i).model().visuals().empty()) continue;
+    Eigen::VectorXd q, v;
+    run.sim().state(si, q, v);
+    scene.entities.push_back({w.entity(i).modelPointer(), q, std::nullopt});
+  }
+  if (forces)
+    for (const ContactReport& c : run.sim().contacts())
+      if (c.force.norm() > 1.0)
+        scene.arrows.push_back({c.point, c.force * 0.002, Eigen::Vector4d(1.0, 0.35, 0.1, 1.0)});
+  if (com) {
+    scene.com = centerOfMass(run.robotModel(), run.simData(), run.simQ());
+    for (const auto& p : run.supportHull()) scene.supportPolygon.emplace_back(p.x(), p.y(), 0.0);
+  }
+  return scene;
+}
+
 namespace {
 
 class Snapshots final : public RunObserver {
@@ -40,28 +62,6 @@ class Snapshots final : public RunObserver {
   }
 
  private:
-  Scene scene(Run& run) const {
-    const World& w = run.world();
-    const SnapshotSettings& set = run.scenario().snapshots();
-    Scene scene;
-    for (int i = 0; i < w.numEntities(); ++i) {
-      const int si = run.simIndex(i);
-      if (si < 0 || w.entity(i).model().visuals().empty()) continue;
-      Eigen::VectorXd q, v;
-      run.sim().state(si, q, v);
-      scene.entities.push_back({w.entity(i).modelPointer(), q, std::nullopt});
-    }
-    if (set.forces)
-      for (const ContactReport& c : run.sim().contacts())
-        if (c.force.norm() > 1.0)
-          scene.arrows.push_back({c.point, c.force * 0.002, Eigen::Vector4d(1.0, 0.35, 0.1, 1.0)});
-    if (set.com) {
-      scene.com = centerOfMass(run.robotModel(), run.simData(), run.simQ());
-      for (const auto& p : run.supportHull()) scene.supportPolygon.emplace_back(p.x(), p.y(), 0.0);
-    }
-    return scene;
-  }
-
   void render(Run& run, double t) {
     if (!run.options().snapshots || run.options().out.empty()) return;
     if (!renderer_) renderer_ = std::make_unique<Renderer>();
@@ -73,7 +73,7 @@ class Snapshots final : public RunObserver {
     cam.width = set.width;
     cam.height = set.height;
     const std::filesystem::path file = run.options().out / fmt::format("snapshot_{:06.2f}s.png", t);
-    writePng(file, renderer_->render(scene(run), cam));
+    writePng(file, renderer_->render(simulatedScene(run, set.forces, set.com), cam));
     run.summary().snapshots.push_back(file.string());
   }
 

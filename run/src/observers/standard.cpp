@@ -11,7 +11,7 @@ void addStandardObservers(Run& run) {
   for (auto make :
        {makePushes, makeGrips, makeTelemetry, makeQpDumps, makeTorquePeaks, makeContactLoads,
         makeObjectTracking, makeTaskTracking, makeFalls, makeHeldObjects, makeGrasps, makeSnapshots,
-        makeProgress, makeDemonstration, makeGoals})
+        makeVideo, makeReportSeries, makeProgress, makeDemonstration, makeGoals})
     run.add(make());
 }
 

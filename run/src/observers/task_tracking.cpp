@@ -8,19 +8,20 @@
 #include "observers.hpp"
 
 namespace mrqp::observers {
-namespace {
 
-double errorOf(const Task& task) {
+double taskError(const Task& task) {
   const Eigen::VectorXd& e = task.error();
   if (e.size() == 6 && task.rows().dimensionWeights().head<3>().isZero()) return e.tail<3>().norm();
   return e.size() >= 3 ? e.head<3>().norm() : e.norm();
 }
 
+namespace {
+
 class TaskTracking final : public RunObserver {
  public:
   void afterStep(Run& run) override {
     for (const auto& task : run.qp().tasks()) {
-      const double e = errorOf(*task);
+      const double e = taskError(*task);
       Sums& s = sums_[task->name()];
       s.squares += e * e;
       s.max = std::max(s.max, e);

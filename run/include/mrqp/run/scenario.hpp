@@ -93,6 +93,33 @@ struct SnapshotSettings {
   bool forces = true, com = true;
 };
 
+/// Video settings (YAML `video:`; `mrqp run --video`): the whole run rendered offscreen as
+/// the snapshots are and encoded as H.264 into <out>/video.mp4.
+struct VideoSettings {
+  bool enabled = false;
+  int fps = 25;
+  int width = 640, height = 480;
+  /// "fixed": the snapshots' camera; "follow": the same view, moved with the robot's base.
+  std::string camera = "fixed";
+  bool forces = true;   ///< Contact forces above 1 N as arrows.
+  bool caption = true;  ///< The time, the demonstration's time and the FSM's state.
+  /// Shadows and 4x antialiasing, as the snapshots have: each multiplies the frame's
+  /// rendering time (3.8 ms plain, 13 ms antialiased, 32 ms with both at 640x480 here), so
+  /// they are off by default to keep a video run within 25 % of a run without one.
+  bool shadows = false, antialias = false;
+  /// The human's demonstration as a skeleton beside the robot (demonstration runs), offset
+  /// by `ghostOffset` (world, m) so that the two do not overlap.
+  bool ghost = false;
+  Eigen::Vector3d ghostOffset{0.0, 1.0, 0.0};
+  int crf = 20;  ///< H.264 quality (0 lossless .. 51; 18-23 look clean).
+};
+
+/// Report settings (YAML `report:`): report.html in the output folder.
+struct ReportSettings {
+  bool enabled = true;
+  double period = 0.02;  ///< Sampling period of the report's plots (s).
+};
+
 /// A loaded scenario, ready to run.
 class Scenario {
  public:
@@ -113,6 +140,9 @@ class Scenario {
   const std::vector<Disturbance>& disturbances() const { return disturbances_; }
   const std::vector<Goal>& goals() const { return goals_; }
   const SnapshotSettings& snapshots() const { return snapshots_; }
+  const VideoSettings& video() const { return video_; }
+  VideoSettings& video() { return video_; }
+  const ReportSettings& report() const { return report_; }
   /// Objects that must not be dropped: those named by `holding` goals.
   const std::vector<int>& heldObjects() const { return held_; }
   /// The setup phase: QP-only settling before physics starts (hands onto a box...).
@@ -143,6 +173,8 @@ class Scenario {
   std::vector<Disturbance> disturbances_;
   std::vector<Goal> goals_;
   SnapshotSettings snapshots_;
+  VideoSettings video_;
+  ReportSettings report_;
   std::vector<int> held_;
   std::vector<ConfigNode> telemetry_;
   CheckSettings checks_;

@@ -13,6 +13,7 @@
 
 #include "mrqp/fsm/transition_record.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
+#include "mrqp/run/series.hpp"
 
 namespace mrqp {
 
@@ -108,6 +109,9 @@ struct RunSummary {
     double maxJointErrorTime = 0;  ///< When it was largest (s).
   };
   std::map<std::string, ObjectTracking> objectTracking;  ///< by object name
+  std::string video;                                     ///< The video written (video.mp4), or "".
+  /// The signals report.html draws (report_series.cpp); not written to summary.json.
+  RunSeries series;
 };
 
 /// Writes `summary` as JSON.
