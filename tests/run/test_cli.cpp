@@ -82,6 +82,42 @@ TEST(CliProgress, LinesReachAFileWhileTheRunGoesOn) {
   EXPECT_THAT(text.str(), HasSubstr("/ 40.00 s   base")) << "a progress line: " << text.str();
 }
 
+// --video and the report: a short stand leaves video.mp4 and report.html (said on stdout),
+// --no-report leaves none; an odd frame size is refused naming the key; a video that cannot be
+// written ends the video, not the run, and the run's events say why.
+TEST(CliVideoAndReport, OutputsAreWrittenSaidAndRefusedClearly) {
+  TempFolder tmp("mrqp_cli_video");
+  const std::string stand = "run " + (kConfigs / "stand.yaml").string() +
+                            " --no-snapshots --set duration=0.5 --set video.width=160 --set "
+                            "video.height=120";
+  Result r = mrqp(stand + " --video --out " + (tmp.path / "a").string(), tmp.path / "err");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("  video: " + (tmp.path / "a" / "video.mp4").string()));
+  EXPECT_THAT(r.out, HasSubstr("  report: " + (tmp.path / "a" / "report.html").string()));
+  EXPECT_GT(fs::file_size(tmp.path / "a" / "video.mp4"), 1000u);
+  EXPECT_GT(fs::file_size(tmp.path / "a" / "report.html"), 1000u);
+
+  r = mrqp(stand + " --no-report --out " + (tmp.path / "b").string(), tmp.path / "err");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_FALSE(fs::exists(tmp.path / "b" / "report.html"));
+  EXPECT_FALSE(fs::exists(tmp.path / "b" / "video.mp4"));
+
+  r = mrqp(stand + " --video --set video.width=161 --out " + (tmp.path / "c").string(),
+           tmp.path / "err");
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("video.width"));
+  EXPECT_THAT(r.err, HasSubstr("H.264 needs an even width and height"));
+
+  // A folder named video.mp4 stands where the file would go.
+  fs::create_directories(tmp.path / "d" / "video.mp4");
+  r = mrqp(stand + " --video --out " + (tmp.path / "d").string(), tmp.path / "err");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  std::stringstream summary;
+  summary << std::ifstream(tmp.path / "d" / "summary.json").rdbuf();
+  EXPECT_THAT(summary.str(), HasSubstr("video not written: "));
+  EXPECT_THAT(summary.str(), HasSubstr("video.mp4"));
+}
+
 // Durations and periods no run can have, and output folders that cannot be made, are input
 // errors naming the key or the folder (exit 2), not a run that "succeeds" in 0 s or an
 // internal error.

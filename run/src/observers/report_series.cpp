@@ -1,8 +1,8 @@
 // Report series: the signals report.html draws, sampled every `report.period` of simulated
 // time into RunSummary::series — each joint's applied torque as a fraction of its limit, each
 // robot contact's planned and simulated normal force, the CoM's support margin, every task's
-// error, and each object's plan against the simulated object (a door's hinge angle, a box's
-// height).
+// error, and each simulated object against the controller's plan of it (a door's hinge angle,
+// a box's height).
 
 #include <cmath>
 
@@ -67,23 +67,20 @@ class ReportSeries final : public RunObserver {
     }
   }
 
-  // The controller's object (integrated to the tick's end) against the simulated one.
+  // The simulated object, and the controller's (integrated to the tick's end) while the QP
+  // plans it: a box the single-robot baseline leaves out is still seen falling.
   void object(Run& run, int entity, RunSeries& s) {
     const Entity& e = run.world().entity(entity);
-    if (!e.inQp() || !run.simState().read(entity, q_, v_)) return;
+    if (!run.simState().read(entity, q_, v_)) return;
     const Model& m = e.model();
     const std::string prefix = "/" + e.name() + "/";
-    if (m.hasFloatingBase()) {
-      s.set("object_planned" + prefix + "height", "m", e.q()[2]);
-      s.set("object_sensed" + prefix + "height", "m", q_[2]);
-    }
-    for (int b = 1; b < static_cast<int>(m.bodies().size()); ++b) {
-      const Body& body = m.bodies()[static_cast<std::size_t>(b)];
-      if (body.nq != 1) continue;
-      const char* unit = isRevolute(body.jointType) ? "rad" : "m";
-      s.set("object_planned" + prefix + body.jointName, unit, e.q()[body.idxQ]);
-      s.set("object_sensed" + prefix + body.jointName, unit, q_[body.idxQ]);
-    }
+    const auto set = [&](const std::string& name, const char* unit, int index) {
+      s.set("object_sensed" + prefix + name, unit, q_[index]);
+      if (e.inQp()) s.set("object_planned" + prefix + name, unit, e.q()[index]);
+    };
+    if (m.hasFloatingBase()) set("height", "m", 2);
+    for (const Body& body : m.bodies())
+      if (body.nq == 1) set(body.jointName, isRevolute(body.jointType) ? "rad" : "m", body.idxQ);
   }
 
   double next_ = 0;

@@ -89,20 +89,19 @@ std::string torquePlot(const RunSummary& s, const std::vector<Span>& spans) {
   return report::svgPlot(p);
 }
 
-// Planned (solid) against sensed (dashed) for every name under the two prefixes.
-std::string plannedVsSensed(const RunSummary& s, const std::vector<Span>& spans,
+// Planned (solid) against sensed (dashed) for the largest names under `base` (one of the two
+// prefixes), each with whichever of the two exists.
+std::string plannedVsSensed(const RunSummary& s, const std::string& base,
                             const std::string& planned, const std::string& sensed,
                             report::PlotSpec p, std::size_t maxLines) {
-  const std::vector<std::string> names = largest(s.series, planned, maxLines);
+  const std::vector<std::string> names = largest(s.series, base, maxLines);
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const RunSeries::Signal* a = s.series.find(planned + names[i]);
-    const RunSeries::Signal* b = s.series.find(sensed + names[i]);
-    p.lines.push_back({names[i] + " planned", &s.series.time, &a->values, report::lineColor(i)});
-    if (b)
+    if (const RunSeries::Signal* a = s.series.find(planned + names[i]))
+      p.lines.push_back({names[i] + " planned", &s.series.time, &a->values, report::lineColor(i)});
+    if (const RunSeries::Signal* b = s.series.find(sensed + names[i]))
       p.lines.push_back(
           {names[i] + " sensed", &s.series.time, &b->values, report::lineColor(i), true});
   }
-  (void)spans;
   return p.lines.empty() ? "" : report::svgPlot(p);
 }
 
@@ -114,11 +113,11 @@ std::string plots(const RunSummary& s) {
       "lines: when each began.</p>\n";
   html += torquePlot(s, spans);
   html += plannedVsSensed(
-      s, spans, "force_planned/", "force_sensed/",
+      s, "force_planned/", "force_planned/", "force_sensed/",
       basePlot(s, spans, "plot-forces",
                "Contact normal forces: planned (solid) and simulated (dashed)", "normal force (N)"),
       5);
-  html += plannedVsSensed(s, spans, "object_planned/", "object_sensed/",
+  html += plannedVsSensed(s, "object_sensed/", "object_planned/", "object_sensed/",
                           basePlot(s, spans, "plot-objects",
                                    "Objects: the controller's plan (solid) and the simulated "
                                    "object (dashed)",

@@ -102,11 +102,14 @@ std::string bandsAndMarkers(const PlotSpec& spec, const Frame& f) {
   for (std::size_t i = 0; i < spec.markers.size(); ++i) {
     const PlotMarker& m = spec.markers[i];
     if (m.x < f.x.lo || m.x > f.x.hi) continue;
-    // Labels alternate between three heights so that close events stay legible.
+    // Labels alternate between three heights so that close events stay legible; in the
+    // right third of the plot they go left of their line, so that they stay inside it.
+    const bool left = f.px(m.x) > kLeft + 0.67 * f.w;
     s += fmt::format(
         R"(<line x1="{0:.1f}" x2="{0:.1f}" y1="{1}" y2="{2}" stroke="#57606a" stroke-dasharray="4 3"/>)"
-        R"(<text x="{3:.1f}" y="{4}" font-size="10" fill="#57606a">{5}</text>)",
-        f.px(m.x), kTop, kTop + f.h, f.px(m.x) + 3, kTop + 11 + 11 * static_cast<double>(i % 3),
+        R"(<text x="{3:.1f}" y="{4}" font-size="10" fill="#57606a"{5}>{6}</text>)",
+        f.px(m.x), kTop, kTop + f.h, f.px(m.x) + (left ? -3 : 3),
+        kTop + 11 + 11 * static_cast<double>(i % 3), left ? R"( text-anchor="end")" : "",
         escape(m.label));
   }
   if (spec.limit)
@@ -140,11 +143,17 @@ std::string line(const PlotLine& l, const Frame& f) {
   return s;
 }
 
+// Room for a legend entry: its stroke and its label at about 7.5 px per character of an
+// 11 px sans-serif (upper case is wider than lower case; err wide).
+double legendWidth(const PlotLine& l) {
+  return 40 + 7.5 * static_cast<double>(l.label.size());
+}
+
 std::string legend(const PlotSpec& spec, const Frame& f) {
   std::string s;
   double x = kLeft, y = kTop + f.h + kBottom + 4;
   for (const PlotLine& l : spec.lines) {
-    const double w = 34 + 6.5 * static_cast<double>(l.label.size());
+    const double w = legendWidth(l);
     if (x + w > spec.width) x = kLeft, y += kLegendRow;
     s += fmt::format(
         R"(<line x1="{0:.0f}" x2="{1:.0f}" y1="{2:.0f}" y2="{2:.0f}" stroke="{3}" stroke-width="2"{4}/>)"
@@ -160,7 +169,7 @@ int legendRows(const PlotSpec& spec) {
   int rows = spec.lines.empty() ? 0 : 1;
   double x = kLeft;
   for (const PlotLine& l : spec.lines) {
-    const double w = 34 + 6.5 * static_cast<double>(l.label.size());
+    const double w = legendWidth(l);
     if (x + w > spec.width) x = kLeft, ++rows;
     x += w;
   }
