@@ -96,9 +96,16 @@ void BM_NonLinearEffects(benchmark::State& s) {
 void BM_ComAndJacobian(benchmark::State& s) {
   run(s, [](Fixture& f, std::size_t i) { jacobianCenterOfMass(f.model, *f.data, f.q[i]); });
 }
+// The articulated-body algorithm (forwardDynamics), the random a standing in for τ.
 void BM_ForwardDynamics(benchmark::State& s) {
   run(s,
       [](Fixture& f, std::size_t i) { forwardDynamics(f.model, *f.data, f.q[i], f.v[i], f.a[i]); });
+}
+// The mass-matrix route it replaced (nonLinearEffects + crba + Cholesky), for comparison.
+void BM_ForwardDynamicsCrba(benchmark::State& s) {
+  run(s, [](Fixture& f, std::size_t i) {
+    forwardDynamicsCrba(f.model, *f.data, f.q[i], f.v[i], f.a[i]);
+  });
 }
 void BM_ComputeAllTerms(benchmark::State& s) {
   run(s, [](Fixture& f, std::size_t i) { computeAllTerms(f.model, *f.data, f.q[i], f.v[i]); });
@@ -114,6 +121,7 @@ MRQP_BENCH(BM_Rnea);
 MRQP_BENCH(BM_NonLinearEffects);
 MRQP_BENCH(BM_ComAndJacobian);
 MRQP_BENCH(BM_ForwardDynamics);
+MRQP_BENCH(BM_ForwardDynamicsCrba);
 MRQP_BENCH(BM_ComputeAllTerms);
 
 }  // namespace

@@ -23,6 +23,7 @@ set(MRQP_CORE_SOURCES
   src/model/data.cpp
   src/model/kinematics.cpp
   src/model/dynamics.cpp
+  src/model/aba.cpp
   src/model/configuration.cpp
   src/model/urdf.cpp
   src/model/objects.cpp

@@ -1,11 +1,17 @@
 // Physics identities of the rigid-body algorithms, checked at random states on the
 // project's humanoid, on JVRC-1 (when ../shared is present) and on random trees.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "allocation_counter.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/urdf.hpp"
 #include "test_models.hpp"
@@ -114,6 +120,148 @@ TEST_P(Dynamics, ForwardDynamicsInvertsInverseDynamics) {
     const Eigen::VectorXd qdd = forwardDynamics(model_, data, q, v, tau);
     ASSERT_LE((qdd - a).norm(), 1e-8 * std::max(1.0, a.norm())) << "state " << s;
   }
+}
+
+// Random torques of the size the joints see: N(0, 20).
+Eigen::VectorXd randomTorques(std::mt19937& rng, int nv) {
+  std::normal_distribution<double> g(0, 20);
+  return Eigen::VectorXd::NullaryExpr(nv, [&] { return g(rng); });
+}
+
+// The articulated-body algorithm against the mass-matrix route, each on its own Data.
+void expectAbaMatchesCrba(const Model& model, int states, unsigned seed) {
+  Data dAba(model), dCrba(model);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  double worst = 0;
+  for (int s = 0; s < states; ++s) {
+    const Eigen::VectorXd q = randomConfiguration(model, rng);
+    const Eigen::VectorXd v = Eigen::VectorXd::NullaryExpr(model.nv(), [&] { return g(rng); });
+    const Eigen::VectorXd tau = randomTorques(rng, model.nv());
+    const Eigen::VectorXd& ref = forwardDynamicsCrba(model, dCrba, q, v, tau);
+    const Eigen::VectorXd qdd = aba(model, dAba, q, v, tau);
+    worst = std::max(worst, (qdd - ref).norm() / ref.norm());
+    ASSERT_LE((qdd - ref).norm(), 1e-9 * ref.norm()) << "state " << s;
+    const Eigen::VectorXd& fd = forwardDynamics(model, dAba, q, v, tau);
+    ASSERT_EQ(&fd, &dAba.qdd());
+    ASSERT_TRUE(fd == qdd) << "forwardDynamics is aba";
+  }
+  ::testing::Test::RecordProperty("worst_relative_difference", fmt::format("{:.1e}", worst));
+}
+
+TEST_P(Dynamics, AbaAgreesWithForwardDynamicsThroughTheMassMatrix) {
+  expectAbaMatchesCrba(model_, 4 * kStates, 11);
+}
+
+TEST_P(Dynamics, AbaSatisfiesTheEquationsOfMotion) {
+  Data data(model_);
+  std::mt19937 rng(12);
+  Eigen::VectorXd q, v, a;
+  for (int s = 0; s < kStates; ++s) {
+    randomState(rng, q, v, a);
+    const Eigen::VectorXd tau = randomTorques(rng, model_.nv());
+    const Eigen::VectorXd qdd = aba(model_, data, q, v, tau);
+    const Eigen::VectorXd nle = nonLinearEffects(model_, data, q, v);
+    const Eigen::MatrixXd& M = crba(model_, data, q);
+    ASSERT_LE((M * qdd + nle - tau).norm(), 1e-9 * std::max(1.0, tau.norm())) << "state " << s;
+    // And the inverse dynamics of its result gives the torques back.
+    ASSERT_LE((rnea(model_, data, q, v, qdd) - tau).norm(), 1e-9 * std::max(1.0, tau.norm()));
+  }
+}
+
+TEST_P(Dynamics, AbaLeavesThePlacementsAndTwistsOfForwardKinematics) {
+  Data data(model_), fk(model_);
+  std::mt19937 rng(13);
+  Eigen::VectorXd q, v, a;
+  randomState(rng, q, v, a);
+  aba(model_, data, q, v, randomTorques(rng, model_.nv()));
+  forwardKinematics(model_, fk, q, v);
+  for (int i = 1; i < model_.numBodies(); ++i) {
+    EXPECT_TRUE(data.bodyPlacement(i).isApprox(fk.bodyPlacement(i), 1e-14)) << "body " << i;
+    EXPECT_LE((data.bodyVelocity(i) - fk.bodyVelocity(i)).norm(), 1e-14) << "body " << i;
+  }
+}
+
+TEST_P(Dynamics, AbaAllocatesNothing) {
+  Data data(model_);
+  std::mt19937 rng(14);
+  Eigen::VectorXd q, v, a;
+  randomState(rng, q, v, a);
+  const Eigen::VectorXd tau = randomTorques(rng, model_.nv());
+  aba(model_, data, q, v, tau);
+  {
+    testing::AllocationCounter probe;  // the counter is live in this binary
+    const Eigen::VectorXd e = Eigen::VectorXd::Zero(10);
+    ASSERT_EQ(probe.count(), 1);
+  }
+  testing::AllocationCounter counter;
+  for (int s = 0; s < 10; ++s) {
+    aba(model_, data, q, v, tau);
+    forwardDynamics(model_, data, q, v, tau);
+  }
+  EXPECT_EQ(counter.count(), 0);
+}
+
+// A fixed-base arm with every joint kind: along each frame axis (revolute, prismatic,
+// continuous), about negative and oblique axes, with turned joint frames and offset CoMs.
+Model armWithEveryJointKind() {
+  ModelBuilder b("arm_every_joint_kind");
+  b.setRoot("base", Inertia::box(5, Eigen::Vector3d(0.3, 0.3, 0.1)), false);
+  const std::vector<std::pair<JointKind, Eigen::Vector3d>> joints{
+      {JointKind::Revolute, Eigen::Vector3d::UnitZ()},
+      {JointKind::Revolute, Eigen::Vector3d::UnitY()},
+      {JointKind::Prismatic, Eigen::Vector3d::UnitX()},
+      {JointKind::Continuous, Eigen::Vector3d::UnitX()},
+      {JointKind::Prismatic, Eigen::Vector3d::UnitY()},
+      {JointKind::Revolute, -Eigen::Vector3d::UnitY()},
+      {JointKind::Prismatic, Eigen::Vector3d::UnitZ()},
+      {JointKind::Revolute, Eigen::Vector3d(1, 2, -1).normalized()},
+      {JointKind::Prismatic, Eigen::Vector3d(-1, 1, 3).normalized()},
+      {JointKind::Continuous, Eigen::Vector3d(0, 1, 1).normalized()},
+  };
+  std::string parent = "base";
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    JointSpec j;
+    j.name = "joint" + std::to_string(i);
+    j.kind = joints[i].first;
+    j.axis = joints[i].second;
+    j.origin = SE3::fromRpyXyz(Eigen::Vector3d(0.1 * i, -0.2, 0.3), Eigen::Vector3d(0, 0.05, 0.2));
+    if (j.kind == JointKind::Prismatic) {
+      j.lower = -0.1;
+      j.upper = 0.1;
+    } else if (j.kind == JointKind::Revolute) {
+      j.lower = -2;
+      j.upper = 2;
+    }
+    const Inertia box = Inertia::box(2.0 - 0.1 * i, Eigen::Vector3d(0.05, 0.06, 0.2));
+    const std::string link = "link" + std::to_string(i);
+    b.addLink(link, parent, j,
+              Inertia(box.mass(), Eigen::Vector3d(0.01, -0.02, 0.1), box.inertiaAboutCom()));
+    parent = link;
+  }
+  return b.build();
+}
+
+TEST(Aba, AgreesWithTheMassMatrixRouteOnAFixedBaseArmWithEveryJointKind) {
+  const Model model = armWithEveryJointKind();
+  for (auto t : {JointType::RevoluteX, JointType::RevoluteY, JointType::RevoluteZ,
+                 JointType::Revolute, JointType::PrismaticX, JointType::PrismaticY,
+                 JointType::PrismaticZ, JointType::Prismatic}) {
+    EXPECT_TRUE(std::any_of(model.bodies().begin(), model.bodies().end(),
+                            [&](const Body& b) { return b.jointType == t; }));
+  }
+  expectAbaMatchesCrba(model, 400, 15);
+  expectAbaMatchesCrba(testing::pendulumChain(7), 100, 16);
+}
+
+// A free body: the base's acceleration is gravity plus the applied wrench through its inertia.
+TEST(Aba, FreeBodyFallsWithGravity) {
+  const Model model = testing::ball(2.0, 0.1);
+  Data data(model);
+  Eigen::VectorXd q = model.neutralConfiguration(), v = Eigen::VectorXd::Zero(6);
+  const Eigen::VectorXd& qdd = aba(model, data, q, v, Eigen::VectorXd::Zero(6));
+  EXPECT_LE((qdd.head<3>() - model.gravity()).norm(), 1e-14);
+  EXPECT_LE(qdd.tail<3>().norm(), 1e-14);
 }
 
 // World placement of frame f at q, from scratch.

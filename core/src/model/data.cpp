@@ -18,6 +18,12 @@ Data::Data(const Model& model) {
   worldMass_.assign(nb, 0.0);
   worldH_.assign(nb, Eigen::Vector3d::Zero());
   worldI_.assign(nb, Eigen::Matrix3d::Zero());
+  abaIa_.assign(nb, Matrix6d::Zero());
+  abaPa_.assign(nb, Vector6d::Zero());
+  abaC_.assign(nb, Vector6d::Zero());
+  abaU_.assign(nb, Vector6d::Zero());
+  abaDinv_.setZero(nv);
+  abaUtau_.setZero(nv);
   J_.setZero(6, nv);
   M_.setZero(nv, nv);
   nle_.setZero(nv);

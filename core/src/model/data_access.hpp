@@ -18,6 +18,12 @@ struct DataAccess {
   static std::vector<double>& worldMass(Data& d) { return d.worldMass_; }
   static std::vector<Eigen::Vector3d>& worldH(Data& d) { return d.worldH_; }
   static std::vector<Eigen::Matrix3d>& worldI(Data& d) { return d.worldI_; }
+  static std::vector<Matrix6d>& abaIa(Data& d) { return d.abaIa_; }
+  static std::vector<Vector6d>& abaPa(Data& d) { return d.abaPa_; }
+  static std::vector<Vector6d>& abaC(Data& d) { return d.abaC_; }
+  static std::vector<Vector6d>& abaU(Data& d) { return d.abaU_; }
+  static Eigen::VectorXd& abaDinv(Data& d) { return d.abaDinv_; }
+  static Eigen::VectorXd& abaUtau(Data& d) { return d.abaUtau_; }
   static Matrix6Xd& J(Data& d) { return d.J_; }
   static Eigen::MatrixXd& M(Data& d) { return d.M_; }
   static Eigen::VectorXd& nle(Data& d) { return d.nle_; }

@@ -193,6 +193,12 @@ const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::VectorX
 
 const Eigen::VectorXd& forwardDynamics(const Model& model, Data& data, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& v, const Eigen::VectorXd& tau) {
+  return aba(model, data, q, v, tau);
+}
+
+const Eigen::VectorXd& forwardDynamicsCrba(const Model& model, Data& data, const Eigen::VectorXd& q,
+                                           const Eigen::VectorXd& v, const Eigen::VectorXd& tau) {
+  assert(tau.size() == model.nv());
   nonLinearEffects(model, data, q, v);
   crba(model, data, q);
   auto& rhs = DataAccess::rhs(data);

@@ -84,9 +84,20 @@ const Eigen::VectorXd& computeGeneralizedGravity(const Model& model, Data& data,
 /// check for contact events, not for the control tick.
 Eigen::VectorXd staticTorques(const Model& model, Data& data, const Eigen::VectorXd& q,
                               const std::vector<int>& frames);
-/// Forward dynamics a = M⁻¹ (τ − N) (Cholesky of the CRBA matrix).
+/// Forward dynamics a = M⁻¹ (τ − N), by the articulated-body algorithm (aba) into
+/// Data::qdd. Leaves body placements and twists as forwardKinematics(q, v) would; M and N
+/// are not formed.
 const Eigen::VectorXd& forwardDynamics(const Model& model, Data& data, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& v, const Eigen::VectorXd& tau);
+/// Featherstone's articulated-body algorithm, O(nv): a = M⁻¹ (τ − N) into Data::qdd, in
+/// three passes (twists and bias forces, articulated inertias from the leaves, accelerations
+/// from the root), with gravity. Leaves body placements and twists as forwardKinematics(q, v).
+const Eigen::VectorXd& aba(const Model& model, Data& data, const Eigen::VectorXd& q,
+                           const Eigen::VectorXd& v, const Eigen::VectorXd& tau);
+/// Forward dynamics through the mass matrix: N by nonLinearEffects, M by crba (both left in
+/// Data), then a Cholesky solve into Data::qdd. The reference aba is checked against; slower.
+const Eigen::VectorXd& forwardDynamicsCrba(const Model& model, Data& data, const Eigen::VectorXd& q,
+                                           const Eigen::VectorXd& v, const Eigen::VectorXd& tau);
 
 /// Centre of mass (and its velocity / acceleration when v / a are given; with a = 0 the
 /// acceleration is the CoM bias acceleration `Jcom_dot v`).

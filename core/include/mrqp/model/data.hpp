@@ -44,7 +44,7 @@ class Data {
   const Eigen::VectorXd& gravityTorques() const { return g_; }
   /// Joint torques (after rnea).
   const Eigen::VectorXd& tau() const { return tau_; }
-  /// Joint accelerations (after forwardDynamics).
+  /// Joint accelerations (after forwardDynamics, aba or forwardDynamicsCrba).
   const Eigen::VectorXd& qdd() const { return qdd_; }
   /// Centre of mass, its velocity, and its acceleration (after centerOfMass); the
   /// acceleration computed with a = 0 is the CoM bias acceleration.
@@ -68,6 +68,12 @@ class Data {
   std::vector<double> worldMass_;           // for world-frame CRBA: m, m c, I about origin
   std::vector<Eigen::Vector3d> worldH_;
   std::vector<Eigen::Matrix3d> worldI_;
+  // Articulated-body algorithm (aba.cpp), body frames: articulated inertias, bias forces,
+  // velocity-product accelerations c = v × S q̇, U = Ia S per 1-DoF joint; D⁻¹ and
+  // u = τ − Sᵀ pA by velocity index.
+  std::vector<Matrix6d> abaIa_;
+  std::vector<Vector6d> abaPa_, abaC_, abaU_;
+  Eigen::VectorXd abaDinv_, abaUtau_;
   Matrix6Xd J_;
   Eigen::MatrixXd M_;
   Eigen::VectorXd nle_, g_, tau_, qdd_, rhs_, zeroV_;
