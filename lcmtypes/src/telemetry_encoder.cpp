@@ -36,6 +36,8 @@ std::int8_t toLcmStatus(QpStatus status) {
       return mrqp_lcm::solver_stats_t::STATUS_NUMERICAL_FAILURE;
     case QpStatus::InvalidInput:
       return mrqp_lcm::solver_stats_t::STATUS_INVALID_INPUT;
+    case QpStatus::Inaccurate:
+      return mrqp_lcm::solver_stats_t::STATUS_INACCURATE;
   }
   return mrqp_lcm::solver_stats_t::STATUS_INVALID_INPUT;
 }

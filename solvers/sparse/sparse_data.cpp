@@ -519,6 +519,7 @@ KktResiduals SparseQpData::residuals(const Eigen::VectorXd& x, const Eigen::Vect
     r.primalEquality =
         (kx.head(me) - lo.head(me)).lpNorm<Eigen::Infinity>() / (1.0 + std::max(normAx, normB));
   }
+  double gap = 0.0;  // Σ y · (side − value): the duality gap, with stationarity
   for (int row = me; row < m; ++row) {
     double v = kx[row];
     double l = lo[row];
@@ -530,17 +531,22 @@ KktResiduals SparseQpData::residuals(const Eigen::VectorXd& x, const Eigen::Vect
     r.primalInequality = std::max(r.primalInequality, viol / scale);
     double yr = y[row];
     if (yr > 0) {
-      if (u == kInf)
+      if (u == kInf) {
         r.dualSign = std::max(r.dualSign, yr);
-      else
+      } else {
         r.complementarity = std::max(r.complementarity, yr * std::abs(u - v) / scale);
+        gap += yr * (u - v);
+      }
     } else if (yr < 0) {
-      if (l == -kInf)
+      if (l == -kInf) {
         r.dualSign = std::max(r.dualSign, -yr);
-      else
+      } else {
         r.complementarity = std::max(r.complementarity, -yr * std::abs(v - l) / scale);
+        gap += yr * (l - v);
+      }
     }
   }
+  r.dualityGap = std::abs(gap) / (1.0 + std::abs(0.5 * x.dot(hx) + q.dot(x)));
   return r;
 }
 

@@ -42,6 +42,7 @@ bool SparseQpSolver::Impl::buildStructure() {
   polKx.setZero(m);
   candX.setZero(n);
   candY.setZero(m);
+  certY.setZero(m);
   active.assign(m, Act::Inactive);
   activeRows.reserve(m);
   activePos.assign(m, -1);
@@ -261,6 +262,27 @@ void SparseQpSolver::Impl::writeConflict(QpSolution& sol) {
   for (int r : rows) sol.conflict.push_back(data.rowRef(r, dy[r] > 0));
 }
 
+// The KKT residuals of `sol` on the problem as given: the unscaled data, with the multipliers
+// laid out by row as the solver stacks them (the measure of kktResiduals, without its dense
+// products or allocations).
+KktResiduals SparseQpSolver::Impl::certify(const QpSolution& sol) {
+  for (int r = 0; r < data.m; ++r) {
+    const int o = data.origin[r];
+    switch (data.kind[r]) {
+      case RowKind::Equality:
+        certY[r] = sol.yEq[o];
+        break;
+      case RowKind::Inequality:
+        certY[r] = sol.yIneq[o];
+        break;
+      case RowKind::Bound:
+        certY[r] = sol.yBound[o];
+        break;
+    }
+  }
+  return data.residuals(sol.x, certY);
+}
+
 void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
   stats = Stats{};
   const long solvesBefore = admmKkt.solves() + polishKkt.solves();
@@ -330,6 +352,11 @@ void SparseQpSolver::Impl::solve(const QpProblem& qp, QpSolution& sol) {
         !(std::isfinite(sol.objective) && sol.x.allFinite() && sol.yEq.allFinite() &&
           sol.yIneq.allFinite() && sol.yBound.allFinite()))
       status = QpStatus::NumericalFailure;
+    // Judged on the problem as given, not on the equilibrated copy the iterations saw: a
+    // residual that is small after scaling can hide a point far from the optimum.
+    stats.kkt = status == QpStatus::Optimal ? certify(sol) : KktResiduals{};
+    if (status == QpStatus::Optimal && !(stats.kkt.max() <= opt.kktTolerance))
+      status = QpStatus::Inaccurate;
     sol.status = status;
     stats.rho = rhoBar;
     stats.solves = admmKkt.solves() + polishKkt.solves() - solvesBefore;
@@ -514,7 +541,14 @@ const Binding<SparseQpSolver::Options>& SparseQpSolver::Options::binding() {
           .field("reuse_factorization", &O::reuseFactorization,
                  {.doc = "warm starts first try the previous polishing factorization"})
           .field("scaling_iterations", &O::scalingIterations,
-                 {.doc = "Ruiz equilibration passes (0: none)", .min = 0.0}));
+                 {.doc = "Ruiz equilibration passes (0: none)", .min = 0.0})
+          .field("kkt_tolerance", &O::kktTolerance,
+                 {.doc = "optimal only when every KKT residual of the problem as given (relative: "
+                         "stationarity, rows, signs, complementarity, duality gap) is at most "
+                         "this, otherwise inaccurate; with polish off, raise it to what ADMM's "
+                         "eps gives (about 1e-3)",
+                  .min = 0.0,
+                  .exclusiveMin = true}));
   return b;
 }
 

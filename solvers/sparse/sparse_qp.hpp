@@ -42,6 +42,11 @@ class SparseQpSolver final : public QpSolver {
     int scalingIterations = 5;          ///< Ruiz equilibration passes (0: no scaling).
     double epsPrimalInfeasible = 1e-4;  ///< Tolerance of the infeasibility certificate.
     double epsDualInfeasible = 1e-4;    ///< Tolerance of the unboundedness certificate.
+    /// A solution is reported Optimal only when every KKT residual of the problem as given
+    /// (kktResiduals: stationarity, primal rows, multiplier signs, complementarity, duality
+    /// gap, each relative to the magnitudes it compares) is at most this; otherwise Inaccurate.
+    /// Polished solutions reach round-off; ADMM alone (polish off) reaches about eps_abs.
+    double kktTolerance = 1e-7;
 
     /// Reads the keys of binding(); absent keys keep their defaults. Throws ConfigError on
     /// unknown keys and out-of-range values.
@@ -62,6 +67,9 @@ class SparseQpSolver final : public QpSolver {
     bool fallback = false;         ///< The interior-point fallback ran.
     int interiorIterations = 0;    ///< Iterations of the interior-point fallback.
     double rho = 0.0;              ///< ρ at the end of the solve.
+    /// The returned point's KKT residuals on the problem as given (what Optimal is judged by;
+    /// Inaccurate says they exceed Options::kktTolerance).
+    KktResiduals kkt;
   };
 
   /// A solver with default options.

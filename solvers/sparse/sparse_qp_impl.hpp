@@ -35,8 +35,8 @@ inline constexpr double kFirstPolishLevel = 1e-2;
 // The active-set guess at residual level L ignores multipliers below kGuessMargin·L·‖y‖∞.
 inline constexpr double kGuessMargin = 0.3;
 // Regularization of the reduced KKT system; iterative refinement removes its effect.
-inline constexpr double kPolishDelta = 1e-7;
-inline constexpr int kPolishRefinements = 12;
+inline constexpr double kPolishDelta = 1e-8;
+inline constexpr int kPolishRefinements = 100;
 // Refinement stops at this residual relative to the right-hand side (or when it stalls).
 inline constexpr double kRefineTolerance = 1e-14;
 // Residual a reused (stale) factorization must reach by refinement to be kept.
@@ -129,6 +129,7 @@ struct SparseQpSolver::Impl {
   Eigen::VectorXd bestPolishX, bestPolishY;
   std::vector<Act> bestActive;
   Eigen::VectorXd polRhs, polSol, polRes, polDiag, polKx, candX, candY;
+  Eigen::VectorXd certY;  // certify(): the returned multipliers by stacked row
 
   // Interior-point workspace: slacks, multipliers and their steps per side of each row.
   Eigen::VectorXd ipSL, ipSU, ipLL, ipLU, ipDSL, ipDSU, ipDLL, ipDLU, ipDiag, ipKdx;
@@ -160,6 +161,8 @@ struct SparseQpSolver::Impl {
   void borderedSolve(Eigen::VectorXd& rhs);
   bool interiorPoint();
   bool fallback(QpSolution& sol);
+  // The KKT residuals of the returned point on the problem as given (what Optimal means).
+  KktResiduals certify(const QpSolution& sol);
   void reducedApply(const Eigen::VectorXd& s, Eigen::VectorXd& out);
   void writeSolution(const Eigen::VectorXd& xu, const Eigen::VectorXd& yu, QpSolution& sol);
   void writeAdmmSolution(QpSolution& sol);

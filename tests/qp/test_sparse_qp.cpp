@@ -61,13 +61,19 @@ void solveFamily(const Family& f) {
     QpProblem qp = testing::randomFeasibleQp(rng, o, optimum);
     solver.reset();
     solver.solve(qp, sol);
+    const KktResiduals& kr = solver.stats().kkt;
     ASSERT_EQ(sol.status, QpStatus::Optimal)
-        << "problem " << k << ": n=" << o.n << " me=" << o.numEq << " mi=" << o.numIneq;
+        << "problem " << k << ": n=" << o.n << " me=" << o.numEq << " mi=" << o.numIneq << " ("
+        << toString(sol.status) << ": stationarity " << kr.stationarity << ", equality "
+        << kr.primalEquality << ", inequality " << kr.primalInequality << ", sign " << kr.dualSign
+        << ", complementarity " << kr.complementarity << ", gap " << kr.dualityGap << "; polished "
+        << solver.stats().polished << ", fallback " << solver.stats().fallback << ")";
     const double r = kkt(qp, sol);
     ASSERT_LE(r, 1e-6) << "problem " << k << ": n=" << o.n << " me=" << o.numEq
                        << " mi=" << o.numIneq;
     const double best = objectiveAt(qp, optimum);
-    EXPECT_LE(sol.objective - best, 1e-6 * (1.0 + std::abs(best))) << "problem " << k;
+    // Optimal means the optimum: the objective within 1e-7 (relative) of the known one.
+    EXPECT_LE(std::abs(sol.objective - best), 1e-7 * (1.0 + std::abs(best))) << "problem " << k;
     EXPECT_NEAR(sol.objective, objectiveAt(qp, sol.x), 1e-9 * (1.0 + std::abs(best)));
     ASSERT_EQ(sol.yBound.size(), qp.numVariables());
     ASSERT_EQ(sol.yEq.size(), qp.numEqualities());
@@ -534,6 +540,7 @@ TEST(SparseQp, WithoutPolishingAdmmMeetsItsTolerance) {
   SparseQpSolver::Options o;
   o.polish = false;
   o.epsAbs = o.epsRel = 1e-6;
+  o.kktTolerance = 1e-3;  // what ADMM alone is held to (Optimal is judged on the given problem)
   o.maxIterations = 20000;
   SparseQpSolver solver(o);
   QpSolution sol;
@@ -550,6 +557,39 @@ TEST(SparseQp, WithoutPolishingAdmmMeetsItsTolerance) {
     EXPECT_FALSE(solver.stats().polished);
     EXPECT_LE(kkt(qp, sol), 1e-3);
   }
+}
+
+// ADMM alone reaches its own tolerance in its scaled terms; judged on the problem as given
+// with the default tolerance, that is not the optimum, and the status says so.
+TEST(SparseQp, AnUnpolishedPointIsInaccurateNotOptimal) {
+  std::mt19937 rng(31);
+  SparseQpSolver::Options o;
+  o.polish = false;
+  SparseQpSolver solver(o);
+  QpSolution sol;
+  int inaccurate = 0;
+  for (int k = 0; k < 20; ++k) {
+    RandomQpOptions ro;
+    ro.n = 30;
+    ro.numEq = 4;
+    ro.numIneq = 40;
+    ro.conditionNumber = 1e2;
+    QpProblem qp = testing::randomFeasibleQp(rng, ro);
+    solver.reset();
+    solver.solve(qp, sol);
+    ASSERT_TRUE(sol.status == QpStatus::Optimal || sol.status == QpStatus::Inaccurate)
+        << toString(sol.status);
+    const double r = kkt(qp, sol);
+    if (sol.status == QpStatus::Inaccurate) {
+      ++inaccurate;
+      EXPECT_GT(r, o.kktTolerance);
+      EXPECT_NEAR(solver.stats().kkt.max(), r, 1e-12 + 1e-9 * r);
+    } else {
+      EXPECT_LE(r, o.kktTolerance);
+    }
+  }
+  EXPECT_GT(inaccurate, 10);
+  EXPECT_STREQ(toString(QpStatus::Inaccurate), "inaccurate");
 }
 
 TEST(SparseQp, IterationLimitIsReported) {

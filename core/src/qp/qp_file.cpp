@@ -85,8 +85,9 @@ struct Reader {
 };
 
 QpStatus statusFromString(const Reader& r, const std::string& s) {
-  for (QpStatus st : {QpStatus::Optimal, QpStatus::Infeasible, QpStatus::MaxIterations,
-                      QpStatus::NotConvex, QpStatus::NumericalFailure, QpStatus::InvalidInput})
+  for (QpStatus st :
+       {QpStatus::Optimal, QpStatus::Infeasible, QpStatus::MaxIterations, QpStatus::NotConvex,
+        QpStatus::NumericalFailure, QpStatus::InvalidInput, QpStatus::Inaccurate})
     if (s == toString(st)) return st;
   r.fail("solution.status", fmt::format("unknown status '{}'", s));
 }

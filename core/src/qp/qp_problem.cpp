@@ -31,30 +31,40 @@ const char* toString(QpStatus status) {
       return "numerical-failure";
     case QpStatus::InvalidInput:
       return "invalid-input";
+    case QpStatus::Inaccurate:
+      return "inaccurate";
   }
   return "unknown";
 }
 
 double KktResiduals::max() const {
-  return std::max({stationarity, primalEquality, primalInequality, dualSign, complementarity});
+  return std::max(
+      {stationarity, primalEquality, primalInequality, dualSign, complementarity, dualityGap});
 }
 
 namespace {
 
 // Violation and complementarity of one two-sided row value `v` with multiplier `y`.
-void sideResiduals(double v, double lo, double hi, double y, double scale, KktResiduals& r) {
+// Violation and complementarity of one two-sided row value `v` with multiplier `y`; adds
+// the row's share of the duality gap, y · (side − v), to `gap`.
+void sideResiduals(double v, double lo, double hi, double y, double scale, KktResiduals& r,
+                   double& gap) {
   double viol = std::max({0.0, lo - v, v - hi});
   r.primalInequality = std::max(r.primalInequality, viol / scale);
   if (y > 0) {
-    if (hi == kInf)
+    if (hi == kInf) {
       r.dualSign = std::max(r.dualSign, y);
-    else
+    } else {
       r.complementarity = std::max(r.complementarity, y * std::abs(hi - v) / scale);
+      gap += y * (hi - v);
+    }
   } else if (y < 0) {
-    if (lo == -kInf)
+    if (lo == -kInf) {
       r.dualSign = std::max(r.dualSign, -y);
-    else
+    } else {
       r.complementarity = std::max(r.complementarity, -y * std::abs(v - lo) / scale);
+      gap += y * (lo - v);
+    }
   }
 }
 
@@ -62,6 +72,7 @@ void sideResiduals(double v, double lo, double hi, double y, double scale, KktRe
 
 KktResiduals kktResiduals(const QpProblem& qp, const QpSolution& s) {
   KktResiduals r;
+  double gap = 0.0;
   const Eigen::VectorXd& x = s.x;
   Eigen::VectorXd Hx = qp.H * x;
   Eigen::VectorXd grad = Hx + qp.g;
@@ -83,7 +94,7 @@ KktResiduals kktResiduals(const QpProblem& qp, const QpSolution& s) {
       double scale = 1.0 + std::abs(cx[i]);
       if (std::isfinite(qp.l[i])) scale = std::max(scale, 1.0 + std::abs(qp.l[i]));
       if (std::isfinite(qp.u[i])) scale = std::max(scale, 1.0 + std::abs(qp.u[i]));
-      sideResiduals(cx[i], qp.l[i], qp.u[i], s.yIneq[i], scale, r);
+      sideResiduals(cx[i], qp.l[i], qp.u[i], s.yIneq[i], scale, r, gap);
     }
   }
   if (s.yBound.size() == x.size()) {
@@ -95,9 +106,11 @@ KktResiduals kktResiduals(const QpProblem& qp, const QpSolution& s) {
     if (std::isfinite(qp.xl[i])) scale = std::max(scale, 1.0 + std::abs(qp.xl[i]));
     if (std::isfinite(qp.xu[i])) scale = std::max(scale, 1.0 + std::abs(qp.xu[i]));
     double y = s.yBound.size() == x.size() ? s.yBound[i] : 0.0;
-    sideResiduals(x[i], qp.xl[i], qp.xu[i], y, scale, r);
+    sideResiduals(x[i], qp.xl[i], qp.xu[i], y, scale, r, gap);
   }
   r.stationarity = grad.lpNorm<Eigen::Infinity>() / scaleStat;
+  const double objective = 0.5 * x.dot(Hx) + qp.g.dot(x);
+  r.dualityGap = std::abs(gap) / (1.0 + std::abs(objective));
   return r;
 }
 

@@ -44,6 +44,9 @@ enum class QpStatus : std::uint8_t {
   NotConvex,         ///< H is not positive (semi-)definite as the solver requires.
   NumericalFailure,  ///< Factorization broke down; the problem may be too ill-conditioned.
   InvalidInput,      ///< Sizes disagree, NaN/Inf in data, or l > u.
+  /// A point was found, but the KKT conditions of the problem as given (not the solver's
+  /// scaled copy) do not hold to the solver's tolerance: `x` is not the optimum.
+  Inaccurate,
 };
 
 /// Human-readable name of a status ("optimal", "infeasible", ...).
@@ -79,6 +82,9 @@ struct KktResiduals {
   double primalInequality = 0.0;  ///< worst violation of l ≤ Cx ≤ u and bounds / scale
   double dualSign = 0.0;          ///< worst multiplier with the wrong sign for its side
   double complementarity = 0.0;   ///< worst |y_i| · slack of the side it claims
+  /// |Σ y_i · slack_i| / (1 + |objective|): with stationarity, the gap between the objective
+  /// and the dual's value — how far from the optimum the objective may be, relatively.
+  double dualityGap = 0.0;
   /// Largest of all the above.
   double max() const;
 };
