@@ -30,7 +30,8 @@ TEST_P(SparseOnControllerQps, OptimalMeansTheDenseSolversObjective) {
   const Shape shape = GetParam();
   auto s = testing::multiRobotScene(shape.robots, shape.boxes, true);
   std::vector<Task*> sway;
-  for (int k = 0; k < shape.robots; ++k) sway.push_back(s->qp->findTask("sway" + std::to_string(k)));
+  for (int k = 0; k < shape.robots; ++k)
+    sway.push_back(s->qp->findTask("sway" + std::to_string(k)));
   std::vector<Eigen::Vector3d> start;
   for (Task* t : sway) {
     s->qp->tick();
