@@ -35,6 +35,9 @@ void runBoxLift(benchmark::State& state) {
     state.ResumeTiming();
     const RunSummary s = runScenario(*scenario, o);
     benchmark::DoNotOptimize(s.simulatedTime);
+    // The video run must have written its video (a benchmark that silently skipped it would
+    // measure nothing).
+    if (video && s.video.empty()) state.SkipWithError("no video was written");
   }
   state.counters["sim_s"] = seconds;
   state.SetLabel(video ? "video 640x480 25 fps" : "no video");
@@ -44,7 +47,7 @@ BENCHMARK(runBoxLift)
     ->Arg(0)
     ->Arg(1)
     ->Iterations(1)
-    ->Repetitions(mrqp::bench::smoke() ? 1 : 3)
+    ->Repetitions(mrqp::bench::smoke() ? 1 : 5)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
