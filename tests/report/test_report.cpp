@@ -124,11 +124,18 @@ void expectDoorAngleAndGripperForcePlannedAgainstSensed(const DoorRun& r) {
   const std::string forces = svgElement(r.html, "plot-forces");
   EXPECT_TRUE(holds(forces, gripper + " planned</text>"));
   EXPECT_TRUE(holds(forces, gripper + " sensed</text>"));
-  // The events: a labelled line where the grasp began, in both plots.
+  // The events: a numbered line where the grasp began, in both plots, the number the FSM
+  // timeline gives the grasp, and its span named.
   const std::string grasp = "make-contact " + gripper.substr(0, gripper.find('/'));
+  const std::string timeline = r.html.substr(r.html.find("<svg id=\"timeline\""));
+  const auto at = timeline.find(grasp);
+  ASSERT_NE(at, std::string::npos) << "the grasp is not in the FSM timeline";
+  const std::string number =
+      timeline.substr(timeline.rfind('>', at) + 1, at - timeline.rfind('>', at) - 3);
   for (const std::string& plot : {objects, forces}) {
     EXPECT_TRUE(holds(plot, "stroke-dasharray=\"4 3\""));
-    EXPECT_TRUE(holds(plot, grasp));
+    EXPECT_TRUE(holds(plot, "fill=\"#57606a\">" + number + "</text>"));
+    EXPECT_TRUE(holds(plot, "<title>" + number + " " + grasp));
   }
   EXPECT_TRUE(holds(r.html, "id=\"outcome\" class=\"success\""));
   EXPECT_TRUE(holds(r.html, "id=\"timeline\""));

@@ -51,9 +51,14 @@ report::PlotSpec basePlot(const RunSummary& s, const std::vector<Span>& spans, s
   p.id = std::move(id);
   p.title = std::move(title);
   p.yLabel = std::move(yLabel);
-  for (const Span& sp : spans) {
-    p.bands.push_back({sp.start, std::max(sp.end, sp.start + s.series.period), sp.label});
-    p.markers.push_back({sp.start, sp.label});
+  // Transitions close in time would pile their names up over the curves: the lines carry
+  // the transition's number in the FSM timeline, the shaded spans its name (as a tooltip).
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    const Span& sp = spans[i];
+    const std::string number = std::to_string(i + 1);
+    p.bands.push_back(
+        {sp.start, std::max(sp.end, sp.start + s.series.period), number + " " + sp.label});
+    p.markers.push_back({sp.start, number});
   }
   return p;
 }
@@ -110,7 +115,7 @@ std::string plots(const RunSummary& s) {
   const std::vector<Span> spans = transitionSpans(s);
   std::string html =
       "<h2>Plots</h2>\n<p class=\"meta\">Shaded: the FSM's transitions; dashed "
-      "lines: when each began.</p>\n";
+      "lines: when each began, numbered as in the FSM timeline.</p>\n";
   html += torquePlot(s, spans);
   html += plannedVsSensed(
       s, "force_planned/", "force_planned/", "force_sensed/",
@@ -164,26 +169,31 @@ std::string header(const RunSummary& s) {
 std::string timeline(const RunSummary& s) {
   const std::vector<Span> spans = transitionSpans(s);
   if (spans.empty() && s.transitions.empty()) return "";
-  std::string html = "<h2>FSM timeline</h2>\n";
-  const double end = std::max(s.simulatedTime, 1e-3), width = 960, left = 260, row = 18;
-  html += fmt::format(
-      R"(<svg id="timeline" xmlns="http://www.w3.org/2000/svg" width="{}" height="{}">)", width,
-      row * static_cast<double>(spans.size()) + 24);
+  // The same time axis as the plots below (their margins), so that a bar sits above the
+  // span it shades there; each label beside its bar, on the side with room.
+  const double end = std::max(s.simulatedTime, 1e-3), left = 70, right = 944, row = 18;
+  const double scale = (right - left) / end, height = row * static_cast<double>(spans.size());
+  std::string html = fmt::format(
+      "<h2>FSM timeline</h2>\n"
+      R"(<svg id="timeline" xmlns="http://www.w3.org/2000/svg" width="960" height="{}">)",
+      height + 24);
   for (std::size_t i = 0; i < spans.size(); ++i) {
     const Span& sp = spans[i];
-    const double y = row * static_cast<double>(i) + 4, scale = (width - left - 10) / end;
+    const double y = row * static_cast<double>(i) + 4, x0 = left + sp.start * scale;
+    const double w = std::max(2.0, (sp.end - sp.start) * scale);
+    const bool after = x0 < left + 0.6 * (right - left);
     html += fmt::format(
-        R"(<text x="{}" y="{}" font-size="11" text-anchor="end">{}</text>)"
-        R"(<rect x="{:.1f}" y="{}" width="{:.1f}" height="{}" fill="{}"><title>{:.2f} - {:.2f} s</title></rect>)",
-        left - 6, y + 12, escape(sp.label), left + sp.start * scale, y + 2,
-        std::max(2.0, (sp.end - sp.start) * scale), row - 5, sp.failed ? "#c5221f" : "#0969da",
-        sp.start, sp.end);
+        R"(<rect x="{:.1f}" y="{}" width="{:.1f}" height="{}" fill="{}"><title>{:.2f} - {:.2f} s</title></rect>)"
+        R"(<text x="{:.1f}" y="{}" font-size="11"{}>{}</text>)",
+        x0, y + 2, w, row - 5, sp.failed ? "#c5221f" : "#0969da", sp.start, sp.end,
+        after ? x0 + w + 4 : x0 - 4, y + 12, after ? "" : R"( text-anchor="end")",
+        escape(fmt::format("{}  {}", i + 1, sp.label)));
   }
-  html +=
-      fmt::format(R"(<text x="{}" y="{}" font-size="11">0 s</text>)"
-                  R"(<text x="{}" y="{}" font-size="11" text-anchor="end">{:.2f} s</text></svg>)",
-                  left, row * static_cast<double>(spans.size()) + 18, width - 10,
-                  row * static_cast<double>(spans.size()) + 18, end);
+  html += fmt::format(
+      R"(<line x1="{0}" x2="{1}" y1="{2}" y2="{2}" stroke="#8c959f"/>)"
+      R"(<text x="{0}" y="{3}" font-size="11">0 s</text>)"
+      R"(<text x="{1}" y="{3}" font-size="11" text-anchor="end">{4:.2f} s</text></svg>)",
+      left, right, height + 6, height + 20, end);
   return html + "\n";
 }
 

@@ -102,14 +102,11 @@ std::string bandsAndMarkers(const PlotSpec& spec, const Frame& f) {
   for (std::size_t i = 0; i < spec.markers.size(); ++i) {
     const PlotMarker& m = spec.markers[i];
     if (m.x < f.x.lo || m.x > f.x.hi) continue;
-    // Labels alternate between three heights so that close events stay legible; in the
-    // right third of the plot they go left of their line, so that they stay inside it.
-    const bool left = f.px(m.x) > kLeft + 0.67 * f.w;
+    // Labels alternate between two heights so that the numbers of close events stay apart.
     s += fmt::format(
         R"(<line x1="{0:.1f}" x2="{0:.1f}" y1="{1}" y2="{2}" stroke="#57606a" stroke-dasharray="4 3"/>)"
-        R"(<text x="{3:.1f}" y="{4}" font-size="10" fill="#57606a"{5}>{6}</text>)",
-        f.px(m.x), kTop, kTop + f.h, f.px(m.x) + (left ? -3 : 3),
-        kTop + 11 + 11 * static_cast<double>(i % 3), left ? R"( text-anchor="end")" : "",
+        R"(<text x="{3:.1f}" y="{4}" font-size="10" fill="#57606a">{5}</text>)",
+        f.px(m.x), kTop, kTop + f.h, f.px(m.x) + 2, kTop + 10 + 10 * static_cast<double>(i % 2),
         escape(m.label));
   }
   if (spec.limit)
