@@ -205,14 +205,14 @@ Browser openInChromium(const fs::path& html, int width, int height) {
   Browser b;
   const fs::path dir = tempDir("chromium");
   const fs::path png = dir / (html.stem().string() + ".png"), log = dir / "stderr.txt";
-  const std::string cmd = "timeout 120 " + chromium() +
-                          " --headless --no-sandbox --disable-gpu --hide-scrollbars"
-                          " --enable-logging=stderr --v=0 --virtual-time-budget=5000"
-                          " --user-data-dir=" +
-                          (dir / "profile").string() + " --window-size=" + std::to_string(width) +
-                          "," + std::to_string(height) + " --screenshot=" + png.string() +
-                          " file://" + fs::absolute(html).string() + " 2> " + log.string() +
-                          " > /dev/null";
+  const std::string cmd =
+      "timeout 120 " + chromium() +
+      " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --hide-scrollbars"
+      " --enable-logging=stderr --v=0 --virtual-time-budget=5000"
+      " --user-data-dir=" +
+      (dir / "profile").string() + " --window-size=" + std::to_string(width) + "," +
+      std::to_string(height) + " --screenshot=" + png.string() + " file://" +
+      fs::absolute(html).string() + " 2> " + log.string() + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(log);
   for (std::string line; std::getline(in, line);)
