@@ -16,7 +16,6 @@
 
 #include "bench_support.hpp"
 #include "dense_active_set.hpp"
-#include "mrqp/model/spatial.hpp"
 #include "scenes.hpp"
 #include "sparse_qp.hpp"
 
@@ -31,21 +30,9 @@ const std::vector<QpProblem>& sequence(int robots, int boxes) {
   auto& seq = cache[{robots, boxes}];
   if (!seq.empty()) return seq;
   auto s = testing::multiRobotScene(robots, boxes, true);
-  std::vector<Task*> sway;
-  std::vector<Eigen::Vector3d> start;
-  for (int k = 0; k < robots; ++k) sway.push_back(s->qp->findTask("sway" + std::to_string(k)));
-  for (Task* t : sway) {
-    s->qp->tick();
-    start.push_back(t->error().head<3>());
-  }
+  testing::SwayingHands sway(*s, robots);
   for (int tick = 0; tick < 50; ++tick) {
-    const double t = 0.005 * tick;
-    for (int k = 0; k < robots; ++k)
-      sway[static_cast<std::size_t>(k)]->setTargetPose(
-          SE3(Eigen::Matrix3d::Identity(),
-              start[static_cast<std::size_t>(k)] +
-                  Eigen::Vector3d(0, 0.02 * std::sin(t + k), 0.01 * std::cos(t))),
-          Vector6d::Zero(), Vector6d::Zero());
+    sway.apply(0.005 * tick);
     s->qp->tick();
     seq.push_back(s->qp->assembler().problem());
     s->qp->integrate(0.005);
@@ -53,12 +40,7 @@ const std::vector<QpProblem>& sequence(int robots, int boxes) {
   return seq;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
+using bench::percentile;
 
 template <class Solver>
 void run(benchmark::State& state, Solver& solver, bool warm) {

@@ -14,6 +14,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "dense_active_set.hpp"
 #include "random_qp.hpp"
 
@@ -61,12 +62,7 @@ const std::vector<QpProblem>& blockSequence(int entities, int perEntity) {
   return it->second;
 }
 
-double percentile(std::vector<double>& v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
+using mrqp::bench::percentile;
 
 // Solves the problems of `seq` in order, cycling; the wrap-around solve (a large jump) and
 // the very first solve (sizes the workspace) are not timed. Each problem is first copied into

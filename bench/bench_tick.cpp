@@ -112,23 +112,11 @@ void BM_MultiRobotSolve(benchmark::State& state, const std::string& solver) {
   const int boxes = static_cast<int>(state.range(1));
   auto s = multiRobotScene(state, solver);
   if (!s) return;
-  std::vector<Task*> sway;
-  for (int k = 0; k < robots; ++k) sway.push_back(s->qp->findTask("sway" + std::to_string(k)));
-  std::vector<Eigen::Vector3d> start;
-  for (Task* t : sway) {
-    s->qp->tick();
-    start.push_back(t->error().head<3>());  // the hand's offset from the origin target
-  }
+  testing::SwayingHands sway(*s, robots);
   SolveLog log;
   long tick = 0;
   for (auto _ : state) {
-    const double t = 0.005 * static_cast<double>(tick++);
-    for (int k = 0; k < robots; ++k)
-      sway[static_cast<std::size_t>(k)]->setTargetPose(
-          SE3(Eigen::Matrix3d::Identity(),
-              start[static_cast<std::size_t>(k)] +
-                  Eigen::Vector3d(0, 0.02 * std::sin(t + k), 0.01 * std::cos(t))),
-          Vector6d::Zero(), Vector6d::Zero());
+    sway.apply(0.005 * static_cast<double>(tick++));
     log.add(s->qp->tick());
     s->qp->integrate(0.005);
   }

@@ -15,8 +15,10 @@ void RunSeries::sample(double t) {
 void RunSeries::set(std::string_view name, std::string_view unit, double value) {
   if (time.empty()) return;
   auto it = signals.find(name);
-  if (it == signals.end())
+  if (it == signals.end()) {
     it = signals.emplace(std::string(name), Signal{std::string(unit), {}}).first;
+    it->second.values.reserve(time.capacity());  // as many samples as the run reserved
+  }
   std::vector<double>& v = it->second.values;
   // A signal that appears late (a contact made at 4 s) is NaN before; set twice in one sample,
   // the last value wins.

@@ -13,7 +13,6 @@
 #include <cstdio>
 
 #include "dense_active_set.hpp"
-#include "mrqp/model/spatial.hpp"
 #include "scenes.hpp"
 #include "sparse_qp.hpp"
 
@@ -29,27 +28,14 @@ class SparseOnControllerQps : public ::testing::TestWithParam<Shape> {};
 TEST_P(SparseOnControllerQps, OptimalMeansTheDenseSolversObjective) {
   const Shape shape = GetParam();
   auto s = testing::multiRobotScene(shape.robots, shape.boxes, true);
-  std::vector<Task*> sway;
-  for (int k = 0; k < shape.robots; ++k)
-    sway.push_back(s->qp->findTask("sway" + std::to_string(k)));
-  std::vector<Eigen::Vector3d> start;
-  for (Task* t : sway) {
-    s->qp->tick();
-    start.push_back(t->error().head<3>());
-  }
+  testing::SwayingHands sway(*s, shape.robots);
   SparseQpSolver sparse;
   QpSolution sol;
   double worst = 0;
   int optimal = 0, inaccurate = 0, worstTick = -1;
   const int ticks = 60;
   for (int tick = 0; tick < ticks; ++tick) {
-    const double t = 0.005 * tick;
-    for (int k = 0; k < shape.robots; ++k)
-      sway[static_cast<std::size_t>(k)]->setTargetPose(
-          SE3(Eigen::Matrix3d::Identity(),
-              start[static_cast<std::size_t>(k)] +
-                  Eigen::Vector3d(0, 0.02 * std::sin(t + k), 0.01 * std::cos(t))),
-          Vector6d::Zero(), Vector6d::Zero());
+    sway.apply(0.005 * tick);
     const TickReport& r = s->qp->tick();
     ASSERT_EQ(r.status, QpStatus::Optimal) << r.failure;
     const QpProblem& qp = s->qp->assembler().problem();

@@ -535,6 +535,17 @@ TEST(SparseQp, OptionsFromConfig) {
                ConfigError);
 }
 
+// A random feasible QP of 30 variables, 4 equalities and 40 inequalities, κ(H) = 100: one
+// that ADMM alone solves to its tolerance.
+QpProblem smallWellConditionedQp(std::mt19937& rng) {
+  RandomQpOptions ro;
+  ro.n = 30;
+  ro.numEq = 4;
+  ro.numIneq = 40;
+  ro.conditionNumber = 1e2;
+  return testing::randomFeasibleQp(rng, ro);
+}
+
 TEST(SparseQp, WithoutPolishingAdmmMeetsItsTolerance) {
   std::mt19937 rng(31);
   SparseQpSolver::Options o;
@@ -545,12 +556,7 @@ TEST(SparseQp, WithoutPolishingAdmmMeetsItsTolerance) {
   SparseQpSolver solver(o);
   QpSolution sol;
   for (int k = 0; k < 20; ++k) {
-    RandomQpOptions ro;
-    ro.n = 30;
-    ro.numEq = 4;
-    ro.numIneq = 40;
-    ro.conditionNumber = 1e2;
-    QpProblem qp = testing::randomFeasibleQp(rng, ro);
+    const QpProblem qp = smallWellConditionedQp(rng);
     solver.reset();
     solver.solve(qp, sol);
     ASSERT_EQ(sol.status, QpStatus::Optimal);
@@ -569,12 +575,7 @@ TEST(SparseQp, AnUnpolishedPointIsInaccurateNotOptimal) {
   QpSolution sol;
   int inaccurate = 0;
   for (int k = 0; k < 20; ++k) {
-    RandomQpOptions ro;
-    ro.n = 30;
-    ro.numEq = 4;
-    ro.numIneq = 40;
-    ro.conditionNumber = 1e2;
-    QpProblem qp = testing::randomFeasibleQp(rng, ro);
+    const QpProblem qp = smallWellConditionedQp(rng);
     solver.reset();
     solver.solve(qp, sol);
     ASSERT_TRUE(sol.status == QpStatus::Optimal || sol.status == QpStatus::Inaccurate)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <vector>
 
 #include "mrqp/model/algorithms.hpp"
@@ -160,6 +161,23 @@ std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
   addController(*s, 0.005, solver);
   for (const std::string& t : tasks) s->addTask(t);
   return s;
+}
+
+SwayingHands::SwayingHands(Scene& scene, int robots) {
+  for (int k = 0; k < robots; ++k) sway_.push_back(scene.qp->findTask("sway" + std::to_string(k)));
+  for (Task* t : sway_) {
+    scene.qp->tick();
+    start_.push_back(t->error().head<3>());  // the hand's offset from the origin target
+  }
+}
+
+void SwayingHands::apply(double t) {
+  for (std::size_t k = 0; k < sway_.size(); ++k)
+    sway_[k]->setTargetPose(
+        SE3(Eigen::Matrix3d::Identity(),
+            start_[k] + Eigen::Vector3d(0, 0.02 * std::sin(t + static_cast<double>(k)),
+                                        0.01 * std::cos(t))),
+        Vector6d::Zero(), Vector6d::Zero());
 }
 
 }  // namespace mrqp::testing

@@ -3,8 +3,10 @@
 /// Worlds for formulation tests and benchmarks: the humanoid standing on the ground with the
 /// default tasks and constraints, plus objects.
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mrqp/control/controller.hpp"
 #include "mrqp/control/world.hpp"
@@ -55,5 +57,20 @@ std::unique_ptr<Scene> boxHoldScene(double dt, const std::string& solver = "dens
 /// generator weights per foot and per hand contact.
 std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
                                        const std::string& solver = "dense-active-set");
+
+/// The hand targets `sway<k>` of a multiRobotScene moved as a control loop would see them:
+/// each hand swaying 2 cm sideways and 1 cm up and down about where it started (what
+/// bench_tick's BM_MultiRobotSolve, bench_controller_qps and the sparse cross-check share).
+class SwayingHands {
+ public:
+  /// Ticks the scene's controller once per robot to read where each hand starts.
+  SwayingHands(Scene& scene, int robots);
+  /// Sets every target for time `t` (s).
+  void apply(double t);
+
+ private:
+  std::vector<Task*> sway_;
+  std::vector<Eigen::Vector3d> start_;
+};
 
 }  // namespace mrqp::testing

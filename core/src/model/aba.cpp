@@ -97,19 +97,7 @@ void abaKinematicsPass(const Model& model, Data& data, const Eigen::VectorXd& q,
       vi = Eigen::Map<const Vector6d>(v.data() + b.idxV);
       c[i].setZero();  // v × v = 0
     } else {
-      if (b.parent == 0)
-        vi.setZero();
-      else
-        vi = liMi[i].actInvMotion(vel[p]);
-      const Eigen::Vector3d sq = b.axis * v[b.idxV];
-      // v_i already holding S q̇ changes nothing: the self-cross of S q̇ is zero.
-      if (isPrismatic(b.jointType)) {
-        c[i] << vi.tail<3>().cross(sq), Eigen::Vector3d::Zero();
-        vi.head<3>() += sq;
-      } else {
-        c[i] << vi.head<3>().cross(sq), vi.tail<3>().cross(sq);
-        vi.tail<3>() += sq;
-      }
+      detail::jointTwist(b, liMi[i], b.parent == 0 ? nullptr : &vel[p], v[b.idxV], vi, c[i]);
     }
     inertiaMatrix(b.inertia, Ia[i]);
     pA[i] = crossForce(vi, b.inertia * vi);

@@ -51,19 +51,9 @@ void rneaPass(const Model& model, Data& data, const Eigen::VectorXd& q, const Ei
       else
         ai.tail<3>() += b.axis * aj[0];
       if constexpr (withVelocity) {
-        const double qd = v[b.idxV];
-        vi = b.parent == 0 ? Vector6d::Zero() : Vector6d(liMi[i].actInvMotion(vel[p]));
-        // a += v_i × (S qd), with v_i already including S qd (whose self-cross is zero).
-        if (prism) {
-          const Eigen::Vector3d sq = b.axis * qd;
-          ai.head<3>() += vi.tail<3>().cross(sq);
-          vi.head<3>() += sq;
-        } else {
-          const Eigen::Vector3d sq = b.axis * qd;
-          ai.head<3>() += vi.head<3>().cross(sq);
-          ai.tail<3>() += vi.tail<3>().cross(sq);
-          vi.tail<3>() += sq;
-        }
+        Vector6d c;
+        detail::jointTwist(b, liMi[i], b.parent == 0 ? nullptr : &vel[p], v[b.idxV], vi, c);
+        ai += c;  // a += v_i × (S q̇)
       }
     }
     const Inertia& I = b.inertia;

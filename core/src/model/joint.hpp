@@ -70,4 +70,23 @@ inline Vector6d motionSubspace(const Body& b) {
   return S;
 }
 
+/// The twist of a 1-DoF body from its parent's (`vParent`, null for the universe):
+/// `vi = ⁱXₚ vₚ + S q̇`, and its velocity-product acceleration `c = vi × S q̇` (what RNEA
+/// and ABA both add to the body's acceleration; vi's own S q̇ part crosses to zero).
+inline void jointTwist(const Body& b, const SE3& liMi, const Vector6d* vParent, double qd,
+                       Vector6d& vi, Vector6d& c) {
+  if (vParent)
+    vi = liMi.actInvMotion(*vParent);
+  else
+    vi.setZero();
+  const Eigen::Vector3d sq = b.axis * qd;
+  if (isPrismatic(b.jointType)) {
+    c << vi.tail<3>().cross(sq), Eigen::Vector3d::Zero();
+    vi.head<3>() += sq;
+  } else {
+    c << vi.head<3>().cross(sq), vi.tail<3>().cross(sq);
+    vi.tail<3>() += sq;
+  }
+}
+
 }  // namespace mrqp::detail

@@ -45,6 +45,8 @@ double taskError(const Task& task);
 /// The simulated scene as snapshots and the video draw it: every entity with visuals at its
 /// simulated state, with contact forces above 1 N as arrows and the CoM over the support.
 Scene simulatedScene(Run& run, bool forces, bool com);
+/// The snapshots' camera (`snapshots.camera`) with an image of `width` x `height`.
+Camera snapshotCamera(const SnapshotSettings& set, int width, int height);
 
 /// Distance from `p` to the nearest surface of the robot at configuration `q` (m).
 double distanceToRobot(const Model& robot, Data& data, const Eigen::VectorXd& q,

@@ -35,7 +35,7 @@ class ReportSeries final : public RunObserver {
     if (!run.supportHull().empty())
       s.set("support_margin", "m", polygonMargin(run.supportHull(), run.simCom().head<2>()));
     for (const auto& task : run.qp().tasks())
-      s.set("task_error/" + task->name(), "m", taskError(*task));
+      set(s, "task_error/", task->name(), "m", taskError(*task));
     for (int e : objects_) object(run, e, s);
   }
 
@@ -45,25 +45,34 @@ class ReportSeries final : public RunObserver {
   }
 
  private:
-  static void torques(Run& run, RunSeries& s) {
+  // Signal `prefix` + `name`, the key built in a buffer kept between samples: the run's
+  // loop builds no string per signal and sample once the buffer has grown.
+  void set(RunSeries& s, std::string_view prefix, std::string_view name, std::string_view unit,
+           double value) {
+    key_.assign(prefix);
+    key_ += name;
+    s.set(key_, unit, value);
+  }
+
+  void torques(Run& run, RunSeries& s) {
     const Model& m = run.robotModel();
     const Eigen::VectorXd tau = run.sim().appliedTorques(run.simIndex(run.robot()));
     const int first = m.firstActuatedDof();
     for (Eigen::Index j = 0; j < tau.size() && first + j < m.nv(); ++j) {
       const int dof = first + static_cast<int>(j);
       const double limit = m.effortLimit()[dof];
-      if (limit > 0) s.set("torque/" + m.dofName(dof), "of limit", std::abs(tau[j]) / limit);
+      if (limit > 0) set(s, "torque/", m.dofName(dof), "of limit", std::abs(tau[j]) / limit);
     }
   }
 
-  static void contacts(Run& run, RunSeries& s) {
+  void contacts(Run& run, RunSeries& s) {
     const World& w = run.world();
     const std::vector<ContactReport> reports = run.sim().contacts();
     for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci) {
       const Contact& c = w.contact(ci);
       if (c.entityA != run.robot()) continue;
-      s.set("force_planned/" + c.name, "N", plannedNormalForce(run, ci));
-      s.set("force_sensed/" + c.name, "N", sensedNormalForce(run, ci, reports));
+      set(s, "force_planned/", c.name, "N", plannedNormalForce(run, ci));
+      set(s, "force_sensed/", c.name, "N", sensedNormalForce(run, ci, reports));
     }
   }
 
@@ -73,16 +82,22 @@ class ReportSeries final : public RunObserver {
     const Entity& e = run.world().entity(entity);
     if (!run.simState().read(entity, q_, v_)) return;
     const Model& m = e.model();
-    const std::string prefix = "/" + e.name() + "/";
-    const auto set = [&](const std::string& name, const char* unit, int index) {
-      s.set("object_sensed" + prefix + name, unit, q_[index]);
-      if (e.inQp()) s.set("object_planned" + prefix + name, unit, e.q()[index]);
+    const auto both = [&](std::string_view coordinate, const char* unit, int index) {
+      for (const bool sensed : {true, false}) {
+        if (!sensed && !e.inQp()) continue;
+        key_.assign(sensed ? "object_sensed/" : "object_planned/");
+        key_ += e.name();
+        key_ += '/';
+        key_ += coordinate;
+        s.set(key_, unit, sensed ? q_[index] : e.q()[index]);
+      }
     };
-    if (m.hasFloatingBase()) set("height", "m", 2);
+    if (m.hasFloatingBase()) both("height", "m", 2);
     for (const Body& body : m.bodies())
-      if (body.nq == 1) set(body.jointName, isRevolute(body.jointType) ? "rad" : "m", body.idxQ);
+      if (body.nq == 1) both(body.jointName, isRevolute(body.jointType) ? "rad" : "m", body.idxQ);
   }
 
+  std::string key_;
   double next_ = 0;
   std::vector<int> objects_;
   Eigen::VectorXd q_, v_;

@@ -14,6 +14,16 @@
 
 namespace mrqp::observers {
 
+Camera snapshotCamera(const SnapshotSettings& set, int width, int height) {
+  Camera cam;
+  cam.eye = set.eye;
+  cam.target = set.target;
+  cam.fovYDegrees = set.fovY;
+  cam.width = width;
+  cam.height = height;
+  return cam;
+}
+
 Scene simulatedScene(Run& run, bool forces, bool com) {
   const World& w = run.world();
   Scene scene;
@@ -66,12 +76,7 @@ class Snapshots final : public RunObserver {
     if (!run.options().snapshots || run.options().out.empty()) return;
     if (!renderer_) renderer_ = std::make_unique<Renderer>();
     const SnapshotSettings& set = run.scenario().snapshots();
-    Camera cam;
-    cam.eye = set.eye;
-    cam.target = set.target;
-    cam.fovYDegrees = set.fovY;
-    cam.width = set.width;
-    cam.height = set.height;
+    const Camera cam = snapshotCamera(set, set.width, set.height);
     const std::filesystem::path file = run.options().out / fmt::format("snapshot_{:06.2f}s.png", t);
     writePng(file, renderer_->render(simulatedScene(run, set.forces, set.com), cam));
     run.summary().snapshots.push_back(file.string());

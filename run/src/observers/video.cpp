@@ -159,14 +159,8 @@ class Video final : public RunObserver {
   }
 
   Camera camera(Run& run) const {
-    const SnapshotSettings& snap = run.scenario().snapshots();
     const VideoSettings& set = run.scenario().video();
-    Camera cam;
-    cam.eye = snap.eye;
-    cam.target = snap.target;
-    cam.fovYDegrees = snap.fovY;
-    cam.width = set.width;
-    cam.height = set.height;
+    Camera cam = snapshotCamera(run.scenario().snapshots(), set.width, set.height);
     if (set.camera == "follow" && run.robotModel().hasFloatingBase()) {
       const Eigen::Vector3d shift = Eigen::Vector3d(run.simQ()[0], run.simQ()[1], 0.0) - base0_;
       cam.eye += shift;
