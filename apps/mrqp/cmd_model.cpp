@@ -25,6 +25,7 @@ struct ModelOptions {
   std::string posture;
   bool json = false;
   bool selfCheck = false;
+  bool strict = false;
   int states = 20;
 };
 
@@ -61,17 +62,17 @@ Eigen::Vector3d rpy(const Eigen::Matrix3d& R) {
 }
 
 Model load(const ModelOptions& o, std::string* label) {
-  std::vector<std::filesystem::path> pkg(o.packagePaths.begin(), o.packagePaths.end());
+  UrdfOptions opt;
+  opt.packagePaths.assign(o.packagePaths.begin(), o.packagePaths.end());
+  opt.strict = o.strict;
   const std::filesystem::path file(o.file);
   const std::string ext = file.extension().string();
   if (ext == ".yaml" || ext == ".yml") {
     RobotModule mod;
-    Model m = loadRobotModule(file, &mod, pkg);
+    Model m = loadRobotModule(file, opt, &mod);
     if (label) *label = mod.defaultPosture;
     return m;
   }
-  UrdfOptions opt;
-  opt.packagePaths = pkg;
   return loadUrdf(file, opt);
 }
 
@@ -242,6 +243,7 @@ nlohmann::json toJson(const Model& m, const Data& d, const Eigen::VectorXd& q,
   j["nq"] = m.nq();
   j["nv"] = m.nv();
   j["total_mass"] = m.totalMass();
+  j["warnings"] = m.loadWarnings();
   j["configuration"] = label;
   j["q"] = std::vector<double>(q.data(), q.data() + q.size());
   j["com"] = vec(d.com());
@@ -289,6 +291,7 @@ nlohmann::json toJson(const Model& m, const Data& d, const Eigen::VectorXd& q,
 int run(const ModelOptions& o) {
   std::string label;
   const Model m = load(o, &label);
+  for (const std::string& w : m.loadWarnings()) std::cerr << "mrqp model: warning: " << w << "\n";
   const Eigen::VectorXd q = configuration(m, o, label);
   Data d(m);
   centerOfMass(m, d, q);
@@ -364,6 +367,9 @@ void addModelCommand(CLI::App& app, Action& action) {
                   "--posture) configuration");
   cmd->add_option("--posture", o->posture, "Named posture of a robot module (e.g. half_sitting)");
   cmd->add_flag("--json", o->json, "Print JSON instead of text");
+  cmd->add_flag("--strict", o->strict,
+                "Refuse what is otherwise loaded with a warning (an inertia off the triangle "
+                "inequality by CAD rounding)");
   cmd->add_flag("--self-check", o->selfCheck,
                 "Also check the dynamics at random states (M SPD, RNEA = M a + N, Jacobians vs "
                 "finite differences)");

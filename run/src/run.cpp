@@ -81,6 +81,10 @@ bool Run::setUp() {
   summary_.backend = scenario_.sim().backend;
   for (const PluginRegistry::LoadFailure& f : scenario_.registry().loadFailures())
     summary_.events.push_back("plugin library skipped (plugin_errors: skip): " + f.message);
+  const World& world = scenario_.world();
+  for (int e = 0; e < world.numEntities(); ++e)
+    for (const std::string& w : world.entity(e).model().loadWarnings())
+      summary_.events.push_back(fmt::format("{}: model warning: {}", world.entity(e).name(), w));
   try {
     if (!options_.out.empty()) {
       std::error_code ec;

@@ -111,19 +111,18 @@ double lowestSurfacePoint(const Model& m, const Eigen::VectorXd& q,
 // The robot's model from its module or URDF, and the module's default posture.
 std::shared_ptr<const Model> robotModel(const ConfigNode& n, const RobotSection& r,
                                         std::string& defaultPosture) {
-  std::vector<fs::path> pkg;
-  for (const std::string& p : r.packagePaths) pkg.push_back(n.resolvePath(p));
+  UrdfOptions opt;
+  for (const std::string& p : r.packagePaths) opt.packagePaths.push_back(n.resolvePath(p));
+  opt.strict = r.strict;
   try {
     if (!r.module.empty()) {
       RobotModule mod;
       auto model =
-          std::make_shared<const Model>(loadRobotModule(n.resolvePath(r.module), &mod, pkg));
+          std::make_shared<const Model>(loadRobotModule(n.resolvePath(r.module), opt, &mod));
       defaultPosture = mod.defaultPosture;
       return model;
     }
     if (r.urdf.empty()) n.fail("expected 'module' (a robot module YAML) or 'urdf'");
-    UrdfOptions opt;
-    opt.packagePaths = pkg;
     opt.base = BaseKind::Floating;
     if (!r.surfaces.empty()) opt.surfacesFile = n.resolvePath(r.surfaces);
     return std::make_shared<const Model>(loadUrdf(n.resolvePath(r.urdf), opt));

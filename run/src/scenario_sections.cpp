@@ -70,6 +70,10 @@ const Binding<RobotSection>& robotBinding() {
             {.doc = "contact-surface YAML for `urdf` (a module names its own)", .format = "path"})
         .field("package_paths", &R::packagePaths,
                {.doc = "folders package:// URIs are found in", .format = "path"})
+        .field("strict", &R::strict,
+               {.doc = "refuse a URDF the loader accepts with a warning (an inertia off the "
+                       "triangle inequality by CAD rounding); the warnings are in the run's "
+                       "events either way"})
         .field("posture", &R::posture,
                {.doc = "a named posture of the model",
                 .defaultText = "the module's default (`urdf`: the neutral configuration)"})

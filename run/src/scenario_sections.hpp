@@ -17,6 +17,7 @@ struct RobotSection {
   std::string name = "robot";
   std::string module, urdf, surfaces;
   std::vector<std::string> packagePaths;
+  bool strict = false;                   ///< Refuse what the URDF loader would warn about.
   std::string posture;                   ///< Empty: the module's default posture.
   std::map<std::string, double> joints;  ///< Joint -> position, over the posture.
   std::vector<std::string> stance{"LeftFoot", "RightFoot"};

@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
@@ -84,6 +87,58 @@ TEST(ModelLoading, Jvrc1KeepsMassAndComThroughFixedJointMerging) {
   auto p = testing::jvrc1Urdf();
   if (!p) GTEST_SKIP() << testing::sharedDataSkipReason();
   checkMergedMassAndCom(*p);
+}
+
+// TALOS as Pinocchio 4.1.0 loads it (free flyer): nq 39, nv 38, 90.272192 kg, and the CoM
+// at the neutral configuration; massless sensor frames and example-robot-data's mesh URIs
+// (package://example-robot-data/robots/talos_data/...) load from ../shared as they are.
+TEST(ModelLoading, TalosMatchesPinocchiosMassAndCom) {
+  auto p = testing::talosUrdf();
+  if (!p) GTEST_SKIP() << testing::sharedDataSkipReason();
+  const Model m = loadUrdf(*p);
+  EXPECT_EQ(m.nq(), 39);
+  EXPECT_EQ(m.nv(), 38);
+  EXPECT_NEAR(m.totalMass(), 90.272192, 1e-6);
+  Data d(m);
+  const Eigen::Vector3d com = centerOfMass(m, d, m.neutralConfiguration());
+  EXPECT_NEAR(com.x(), -0.02404194, 1e-6);
+  EXPECT_NEAR(com.y(), 0.00122989, 1e-6);
+  EXPECT_NEAR(com.z(), -0.15523772, 1e-6);
+  for (const char* f : {"rgbd_depth_frame", "imu_link", "left_sole_link"})
+    EXPECT_TRUE(m.findFrame(f)) << f;
+  checkMergedMassAndCom(*p);
+}
+
+// Inverse dynamics of the real robots against the project's own identities: RNEA(q, v, a)
+// = M(q) a + N(q, v) with M from CRBA, M symmetric positive definite, and at rest the base
+// rows carry the whole weight.
+TEST(ModelLoading, RealRobotsInverseDynamicsMatchCrbaAndWeight) {
+  std::vector<fs::path> files;
+  for (auto p : {testing::talosUrdf(), testing::jvrc1Urdf()})
+    if (p) files.push_back(*p);
+  if (files.empty()) GTEST_SKIP() << testing::sharedDataSkipReason();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.filename().string());
+    const Model m = loadUrdf(file);
+    Data d(m);
+    for (int s = 0; s < 10; ++s) {
+      const Eigen::VectorXd q = randomConfiguration(m, rng);
+      Eigen::VectorXd v(m.nv()), a(m.nv());
+      for (int i = 0; i < m.nv(); ++i) v[i] = normal(rng), a[i] = normal(rng);
+      const Eigen::VectorXd tau = rnea(m, d, q, v, a);
+      const Eigen::VectorXd n = nonLinearEffects(m, d, q, v);
+      const Eigen::MatrixXd M = crba(m, d, q);
+      EXPECT_LE((tau - (M * a + n)).norm(), 1e-9 * (1 + tau.norm()));
+      EXPECT_LE((M - M.transpose()).norm(), 1e-12 * M.norm());
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues()[0], 0);
+      const Eigen::VectorXd g =
+          rnea(m, d, q, Eigen::VectorXd::Zero(m.nv()), Eigen::VectorXd::Zero(m.nv()));
+      // Base linear force in the base frame: the weight, whatever the posture.
+      EXPECT_NEAR(g.head<3>().norm(), m.totalMass() * 9.81, 1e-9 * m.totalMass());
+    }
+  }
 }
 
 TEST(ModelLoading, HumanoidIsAnHrp4ClassRobot) {
@@ -184,12 +239,12 @@ TEST_F(BadUrdf, JointWithoutLimitsNamesTheJointAndLine) {
               AllOf(HasSubstr("nolimit.urdf:9"), HasSubstr("joint 'elbow'"), HasSubstr("<limit>")));
 }
 
-TEST_F(BadUrdf, NonPositiveMassNamesTheLink) {
+TEST_F(BadUrdf, NegativeMassNamesTheLink) {
   fs::path p = write("mass.urdf", robot(link("arm", "-2") +
                                         "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
                                         "<child link=\"arm\"/></joint>\n"));
   EXPECT_THAT(error(p), AllOf(HasSubstr("mass.urdf:6"), HasSubstr("link 'arm'"),
-                              HasSubstr("mass must be positive")));
+                              HasSubstr("mass must not be negative, got -2")));
 }
 
 // NaN and inf are not masses or moments of inertia: named with the text written, where it is.
@@ -241,12 +296,132 @@ TEST_F(BadUrdf, DeeplyNestedXmlIsRefusedWithItsLine) {
   EXPECT_THAT(error(p), AllOf(HasSubstr("deep.urdf:2"), HasSubstr("nested more than 64")));
 }
 
-TEST_F(BadUrdf, InertiaViolatingTriangleInequalityNamesTheLink) {
+// 0.1 + 0.1 against 0.5: 60 % short, no CAD rounding: refused.
+TEST_F(BadUrdf, InertiaFarOffTheTriangleInequalityNamesTheLink) {
   fs::path p = write("tri.urdf", robot(link("arm", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.5\"") +
                                        "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
                                        "<child link=\"arm\"/></joint>\n"));
   EXPECT_THAT(error(p), AllOf(HasSubstr("tri.urdf:6"), HasSubstr("link 'arm'"),
-                              HasSubstr("triangle inequality")));
+                              HasSubstr("triangle inequality"), HasSubstr("60 % short"),
+                              HasSubstr("beyond the 25 %")));
+}
+
+// The hand link of the issue: 2.30e-6 + 3.49e-6 < 7.27e-6 (20 % short, a CAD export) loads
+// with a warning naming the file, its line and the link; strict loading refuses it.
+TEST_F(BadUrdf, InertiaOffTheTriangleInequalityByCadRoundingLoadsWithAWarning) {
+  const fs::path p = write(
+      "cad.urdf", robot(link("hand", "0.2", "ixx=\"2.30e-6\" iyy=\"3.49e-6\" izz=\"7.27e-6\"") +
+                        "  <joint name=\"j\" type=\"revolute\"><parent link=\"base\"/>"
+                        "<child link=\"hand\"/><axis xyz=\"0 0 1\"/>"
+                        "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n"));
+  const Model m = loadUrdf(p);
+  ASSERT_EQ(m.loadWarnings().size(), 1u);
+  EXPECT_THAT(m.loadWarnings()[0],
+              AllOf(HasSubstr("cad.urdf:6"), HasSubstr("link 'hand'"),
+                    HasSubstr("triangle inequality"), HasSubstr("20 % short")));
+  // Loaded as given: the joint's inertia is the link's izz.
+  Data d(m);
+  EXPECT_NEAR(crba(m, d, m.neutralConfiguration())(6, 6), 7.27e-6, 1e-15);
+  UrdfOptions strict;
+  strict.strict = true;
+  try {
+    loadUrdf(p, strict);
+    ADD_FAILURE() << "strict loading accepted the inertia";
+  } catch (const ModelError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("link 'hand'"), HasSubstr("strict")));
+  }
+}
+
+// Sensor and tool frames (<mass value="0"/>, zero inertia) load as frames; so does a point
+// mass (the inertia is zero), and a tiny negative moment from rounding (-1.8e-22) is zero.
+TEST_F(BadUrdf, MasslessFrameLinksAndPointMassesLoadWithoutWarnings) {
+  const std::string fixed =
+      "  <joint name=\"{0}_joint\" type=\"fixed\"><parent link=\"base\"/>"
+      "<child link=\"{0}\"/><origin xyz=\"0.1 0 0\"/></joint>\n";
+  const fs::path p =
+      write("frames.urdf",
+            robot(link("imu", "0", "ixx=\"0\" iyy=\"0\" izz=\"0\"") +
+                  fmt::format(fmt::runtime(fixed), "imu") +
+                  link("tool", "0.5", "ixx=\"0\" iyy=\"0\" izz=\"0\"") +
+                  fmt::format(fmt::runtime(fixed), "tool") +
+                  link("pad", "0.1", "ixx=\"-1.8e-22\" iyy=\"1e-5\" izz=\"1e-5\"") +
+                  fmt::format(fmt::runtime(fixed), "pad") + "  <link name=\"ee_link\"/>\n" +
+                  fmt::format(fmt::runtime(fixed), "ee_link")));
+  const Model m = loadUrdf(p);
+  EXPECT_TRUE(m.loadWarnings().empty());
+  EXPECT_NEAR(m.totalMass(), 1.6, 1e-12);
+  for (const char* f : {"imu", "tool", "pad", "ee_link"}) EXPECT_TRUE(m.findFrame(f)) << f;
+  Data d(m);
+  EXPECT_NEAR(centerOfMass(m, d, m.neutralConfiguration()).x(), 0.6 * 0.1 / 1.6, 1e-12);
+}
+
+// A movable joint must move some mass or inertia, else the mass matrix is singular.
+TEST_F(BadUrdf, JointMovingOnlyMasslessLinksIsRefusedNamingTheJoint) {
+  const std::string joint =
+      "  <joint name=\"{}\" type=\"revolute\"><parent link=\"{}\"/><child link=\"{}\"/>"
+      "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"
+      "</joint>\n";
+  const fs::path empty = write(
+      "massless.urdf", robot(link("finger", "0", "ixx=\"0\" iyy=\"0\" izz=\"0\"") +
+                             fmt::format(fmt::runtime(joint), "finger_joint", "base", "finger") +
+                             "  <link name=\"tip\"/>\n" +
+                             fmt::format(fmt::runtime(joint), "tip_joint", "finger", "tip")));
+  EXPECT_THAT(error(empty), AllOf(HasSubstr("massless.urdf:"), HasSubstr("joint 'finger_joint'"),
+                                  HasSubstr("mass matrix is singular")));
+  // A point mass on the joint's axis has no inertia about it either.
+  const fs::path onAxis =
+      write("on_axis.urdf", robot(link("spin", "1", "ixx=\"0\" iyy=\"0\" izz=\"0\"") +
+                                  fmt::format(fmt::runtime(joint), "spin_joint", "base", "spin")));
+  EXPECT_THAT(error(onAxis), HasSubstr("joint 'spin_joint'"));
+}
+
+// "Unlimited" written as +-1e16 rad (a drone's rotors): random configurations stay within a
+// turn, where finite differences (mrqp model --self-check) mean something.
+TEST_F(BadUrdf, HugeJointRangesAreSampledOverOneTurn) {
+  const fs::path p = write(
+      "rotor.urdf",
+      robot(
+          link("rotor") +
+          "  <joint name=\"spin\" type=\"revolute\"><parent link=\"base\"/><child link=\"rotor\"/>"
+          "<axis xyz=\"0 0 1\"/><limit lower=\"-1e16\" upper=\"1e16\" effort=\"0\" velocity=\"0\"/>"
+          "</joint>\n" +
+          link("flap") +
+          "  <joint name=\"flap\" type=\"revolute\"><parent link=\"base\"/><child link=\"flap\"/>"
+          "<axis xyz=\"0 1 0\"/><limit lower=\"4\" upper=\"1e16\" effort=\"1\" velocity=\"1\"/>"
+          "</joint>\n"));
+  const Model m = loadUrdf(p);
+  std::mt19937 rng(5);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::VectorXd q = randomConfiguration(m, rng);
+    EXPECT_LE(std::abs(q[m.body(*m.findBodyOfLink("rotor")).idxQ]), std::numbers::pi);
+    const double flap = q[m.body(*m.findBodyOfLink("flap")).idxQ];
+    EXPECT_GE(flap, 4);
+    EXPECT_LE(flap, 4 + 2 * std::numbers::pi);
+  }
+}
+
+// A package copied without its outer folders (example-robot-data's robots/talos_data kept
+// as talos_data) is found by the rest of the mesh's path, said once in the warnings.
+TEST_F(BadUrdf, MeshOfAMovedPackageIsFoundByTheRestOfItsPath) {
+  fs::create_directories(dir_ / "talos_data/meshes");
+  std::ofstream(dir_ / "talos_data/meshes/arm.stl") << "solid arm\nendsolid arm\n";
+  const std::string mesh =
+      "    <visual><geometry><mesh filename=\"package://example-robot-data/robots/talos_data/"
+      "meshes/arm.stl\"/></geometry></visual>\n";
+  fs::create_directories(dir_ / "talos_data/robots");
+  const fs::path p = write("talos_data/robots/moved.urdf",
+                           robot(link("arm", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\"", mesh) +
+                                 link("arm2", "1", "ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\"", mesh) +
+                                 "  <joint name=\"j\" type=\"fixed\"><parent link=\"base\"/>"
+                                 "<child link=\"arm\"/></joint>\n"
+                                 "  <joint name=\"j2\" type=\"fixed\"><parent link=\"arm\"/>"
+                                 "<child link=\"arm2\"/></joint>\n"));
+  const Model m = loadUrdf(p);
+  ASSERT_EQ(m.visuals().size(), 2u);
+  EXPECT_TRUE(fs::equivalent(m.visuals()[0].meshFile, dir_ / "talos_data/meshes/arm.stl"));
+  ASSERT_EQ(m.loadWarnings().size(), 1u);
+  EXPECT_THAT(m.loadWarnings()[0], AllOf(HasSubstr("package 'example-robot-data' not found"),
+                                         HasSubstr("talos_data/meshes/arm.stl")));
 }
 
 TEST_F(BadUrdf, MissingMeshNamesTheLinkAndTheUri) {

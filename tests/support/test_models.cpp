@@ -118,6 +118,13 @@ std::optional<std::filesystem::path> jvrc1Urdf() {
   return std::nullopt;
 }
 
+std::optional<std::filesystem::path> talosUrdf() {
+  std::filesystem::path p = std::filesystem::path(MRQP_SHARED_DIR) /
+                            "data/robots/talos/talos_data/robots/talos_reduced.urdf";
+  if (std::filesystem::exists(p)) return p;
+  return std::nullopt;
+}
+
 std::string sharedDataSkipReason() {
   return fmt::format(
       "{} is absent: the real models and data in ../shared/data are only for "

@@ -30,6 +30,8 @@ Model loadHumanoid();
 
 /// JVRC-1's URDF in ../shared/data, or nullopt when the folder is absent (tests skip then).
 std::optional<std::filesystem::path> jvrc1Urdf();
+/// TALOS's `talos_reduced.urdf` in ../shared/data, or nullopt when absent (tests skip then).
+std::optional<std::filesystem::path> talosUrdf();
 /// The message tests print when they skip for lack of ../shared.
 std::string sharedDataSkipReason();
 

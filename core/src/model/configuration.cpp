@@ -70,10 +70,20 @@ Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng) {
       Eigen::Vector4d quat(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
       q.segment<4>(b.idxQ + 3) = quat.normalized();
     } else {
+      // A range wider than a turn (infinite, or +-1e16 as some URDFs write "unlimited") is
+      // sampled over one turn around 0 (or from its nearer end): huge angles are the same
+      // postures, and finite differences at 1e16 rad are noise.
       double l = lo[b.idxQ], h = hi[b.idxQ];
-      if (!std::isfinite(l) || !std::isfinite(h)) {
-        l = -std::numbers::pi;
-        h = std::numbers::pi;
+      if (!(h - l <= 2 * std::numbers::pi)) {
+        const double l0 = std::max(l, -std::numbers::pi), h0 = std::min(h, std::numbers::pi);
+        if (l0 < h0) {
+          l = l0;
+          h = h0;
+        } else if (std::isfinite(l)) {
+          h = l + 2 * std::numbers::pi;
+        } else {
+          l = h - 2 * std::numbers::pi;
+        }
       }
       q[b.idxQ] = l + (h - l) * (0.5 + 0.5 * unit(rng));
     }

@@ -229,7 +229,9 @@ ModelBuilder& ModelBuilder::addLink(const std::string& link, const std::string& 
     f.body = pf.body;
     f.placement = pf.placement * joint.origin;
     Body& b = model_.bodies_[static_cast<std::size_t>(pf.body)];
-    if (inertia.mass() > 0) b.inertia += inertia.transformedBy(f.placement);
+    // A massless link may still carry a rotational inertia (kept, as Pinocchio does).
+    if (inertia.mass() > 0 || !inertia.inertiaAboutCom().isZero(0))
+      b.inertia += inertia.transformedBy(f.placement);
   } else {
     double n = joint.axis.norm();
     if (!(n > 1e-9))
@@ -312,6 +314,11 @@ ModelBuilder& ModelBuilder::setGravity(const Eigen::Vector3d& gravity) {
 
 ModelBuilder& ModelBuilder::setSourceFile(std::string file) {
   model_.sourceFile_ = std::move(file);
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::addWarning(std::string warning) {
+  model_.loadWarnings_.push_back(std::move(warning));
   return *this;
 }
 

@@ -13,12 +13,15 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "../xml_depth.hpp"
 #include "mrqp/config/config.hpp"
 #include "mrqp/config/search_path.hpp"
 #include "mrqp/error.hpp"
+#include "mrqp/model/algorithms.hpp"
+#include "mrqp/model/data.hpp"
 
 namespace fs = std::filesystem;
 
@@ -50,6 +53,7 @@ std::mutex& consoleMutex() {
 // itself reports none).
 struct XmlIndex {
   std::map<std::string, int> linkRow, jointRow;
+  bool unnamed = false;  // <robot> without a name (xacro output often is)
 };
 
 std::string readFile(const fs::path& file) {
@@ -144,6 +148,7 @@ XmlIndex checkXml(const fs::path& file, const std::string& text) {
         fmt::format("{}: not a URDF: the root element must be <robot>", file.string()));
   checkTreeDepth(file, robot);
   XmlIndex idx;
+  idx.unnamed = attr(robot, "name").empty();
   for (const TiXmlElement* e = robot->FirstChildElement("link"); e;
        e = e->NextSiblingElement("link")) {
     idx.linkRow[attr(e, "name")] = e->Row();
@@ -186,30 +191,95 @@ SE3 toSE3(const urdf::Pose& p) {
              Eigen::Vector3d(p.position.x, p.position.y, p.position.z));
 }
 
-Inertia toInertia(const fs::path& file, const XmlIndex& idx, const urdf::Link& link) {
+// What the loader carries through the tree: the file, its line index, the options and what
+// it has to say about accepted but doubtful input.
+struct LoadContext {
+  const fs::path& file;
+  const XmlIndex& idx;
+  const UrdfOptions& opt;
+  std::vector<std::string> warnings;
+  std::set<std::string> movedPackages;  // packages found by the rest of their path (said once)
+  std::map<std::string, std::string> offLinks;  // link -> what is wrong with its inertia
+};
+
+// What is wrong with a rotational inertia as a rigid body's, "" when nothing: an indefinite
+// matrix beyond rounding, or principal moments off the triangle inequality (`shortfall`: by
+// how much the two smaller ones miss the largest, relative to it).
+std::string inertiaDefect(const Eigen::Matrix3d& I, double& shortfall, bool& indefinite) {
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  // Rounding: relative to the largest moment, and 1e-12 kg m2 (a gram at a millimetre) below
+  // which every moment is noise (e.g. -1.4e-20 on a link exported with zero inertia).
+  const double tol = 1e-9 * ev.cwiseAbs().maxCoeff() + 1e-12;
+  shortfall = 0;
+  indefinite = ev[0] < -tol;
+  if (indefinite)
+    return fmt::format(
+        "inertia is not positive semi-definite (principal moments {:.6g}, {:.6g}, "
+        "{:.6g})",
+        ev[0], ev[1], ev[2]);
+  if (ev[0] + ev[1] >= ev[2] - tol) return "";
+  shortfall = 1 - (ev[0] + ev[1]) / ev[2];
+  return fmt::format(
+      "inertia violates the triangle inequality (principal moments {:.6g} + {:.6g} < {:.6g}, "
+      "{:.0f} % short)",
+      ev[0], ev[1], ev[2], 100 * shortfall);
+}
+
+Inertia toInertia(LoadContext& ctx, const urdf::Link& link) {
   if (!link.inertial) return Inertia::zero();
   const urdf::Inertial& in = *link.inertial;
-  const std::string loc = where(file, idx.linkRow, link.name);
-  if (!(in.mass > 0))
-    throw ModelError(fmt::format("{}: link '{}': <inertial> mass must be positive, got {}", loc,
-                                 link.name, in.mass));
+  if (in.mass < 0)
+    throw ModelError(fmt::format("{}: link '{}': <inertial> mass must not be negative, got {}",
+                                 where(ctx.file, ctx.idx.linkRow, link.name), link.name, in.mass));
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
-  Eigen::Vector3d ev = es.eigenvalues();  // ascending
-  const double tol = 1e-9 * std::max(1e-12, ev.cwiseAbs().maxCoeff());
-  if (ev[0] < -tol)
-    throw ModelError(fmt::format(
-        "{}: link '{}': inertia is not positive semi-definite (principal moments {:.6g}, {:.6g}, "
-        "{:.6g})",
-        loc, link.name, ev[0], ev[1], ev[2]));
-  if (ev[0] + ev[1] < ev[2] - tol)
-    throw ModelError(fmt::format(
-        "{}: link '{}': inertia violates the triangle inequality (principal moments {:.6g} + "
-        "{:.6g} < {:.6g}); no rigid body has such an inertia",
-        loc, link.name, ev[0], ev[1], ev[2]));
+  // A massless link (a sensor or tool frame) with no rotational inertia is a frame.
+  if (in.mass == 0 && I.isZero(0)) return Inertia::zero();
+  double shortfall = 0;
+  bool indefinite = false;
+  if (std::string d = inertiaDefect(I, shortfall, indefinite); !d.empty())
+    ctx.offLinks[link.name] = std::move(d);  // judged on its body (checkBodyInertias)
   const SE3 o = toSE3(in.origin);
   return Inertia(in.mass, o.translation(), o.rotation() * I * o.rotation().transpose());
+}
+
+// The dynamics see bodies (links on fixed joints merged), so a link's inertia is judged on
+// its body: a sensor link's placeholder inertia (0.001, 0.001, 0.01) fixed to a valid base is
+// a warning; a body that is indefinite, or off the triangle inequality by more than
+// UrdfOptions::inertiaTolerance (CAD rounding), is refused, and strict loading refuses both.
+void checkBodyInertias(LoadContext& ctx, const Model& model) {
+  std::map<int, std::vector<std::string>> offByBody;
+  for (const Frame& f : model.frames())
+    if (f.kind == FrameKind::Link && ctx.offLinks.count(f.name))
+      offByBody[f.body].push_back(f.name);
+  for (const auto& [body, links] : offByBody) {
+    const Body& b = model.body(body);
+    double shortfall = 0;
+    bool indefinite = false;
+    const std::string defect = inertiaDefect(b.inertia.inertiaAboutCom(), shortfall, indefinite);
+    for (const std::string& l : links) {
+      const std::string what = fmt::format("{}: link '{}': {}", where(ctx.file, ctx.idx.linkRow, l),
+                                           l, ctx.offLinks.at(l));
+      if (ctx.opt.strict)
+        throw ModelError(what + "; no rigid body has such an inertia (refused: strict loading)");
+      if (indefinite)
+        throw ModelError(fmt::format(
+            "{}; no rigid body has such an inertia{}", what,
+            l == b.name ? "" : fmt::format(" (nor body '{}', which it is fixed to)", b.name)));
+      if (defect.empty())
+        ctx.warnings.push_back(
+            fmt::format("{}; {} a valid rigid body: loaded as given", what,
+                        l == b.name ? "with the links fixed to it, it is"
+                                    : fmt::format("body '{}', which it is fixed to, is", b.name)));
+      else if (shortfall > ctx.opt.inertiaTolerance)
+        throw ModelError(fmt::format(
+            "{}; no rigid body has such an inertia, and its body '{}' is {:.0f} % short, beyond "
+            "the {:.0f} % accepted for CAD rounding",
+            what, b.name, 100 * shortfall, 100 * ctx.opt.inertiaTolerance));
+      else
+        ctx.warnings.push_back(fmt::format("{}; loaded as given (CAD rounding?)", what));
+    }
+  }
 }
 
 std::vector<fs::path> packageSearchPath(const fs::path& urdf, const UrdfOptions& opt) {
@@ -232,32 +302,50 @@ std::vector<fs::path> packageSearchPath(const fs::path& urdf, const UrdfOptions&
   return dirs;
 }
 
-std::string resolveMesh(const fs::path& urdf, const UrdfOptions& opt, const std::string& uri,
-                        std::vector<fs::path>* searched) {
+// A mesh URI's file: `package://NAME/SUB` in a folder NAME of the package search path (or
+// the folder itself when it is NAME), else -- a package copied without its outer folders,
+// e.g. example-robot-data's `robots/talos_data/...` kept as `talos_data/...` -- SUB with its
+// leading folders dropped one by one (at least a folder and the file kept); `file://` and
+// relative paths from the URDF's folder. Every candidate tried goes to `searched`.
+std::string resolveMesh(LoadContext& ctx, const std::string& uri, std::vector<fs::path>* searched) {
   const std::string pkg = "package://", file = "file://";
+  auto found = [&](const fs::path& cand) {
+    if (searched) searched->push_back(cand);
+    return fs::exists(cand);
+  };
   if (uri.rfind(pkg, 0) == 0) {
-    std::string rest = uri.substr(pkg.size());
-    std::size_t slash = rest.find('/');
-    std::string name = rest.substr(0, slash);
-    std::string sub = slash == std::string::npos ? "" : rest.substr(slash + 1);
-    for (const fs::path& d : packageSearchPath(urdf, opt)) {
-      for (const fs::path& cand : {d / name / sub, d.filename() == name ? d / sub : fs::path()}) {
-        if (cand.empty()) continue;
-        if (searched) searched->push_back(cand);
-        if (fs::exists(cand)) return cand.string();
-      }
+    const std::string rest = uri.substr(pkg.size());
+    const std::size_t slash = rest.find('/');
+    const std::string name = rest.substr(0, slash);
+    const fs::path sub = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    const std::vector<fs::path> dirs = packageSearchPath(ctx.file, ctx.opt);
+    for (const fs::path& d : dirs) {
+      if (found(d / name / sub)) return (d / name / sub).string();
+      if (d.filename() == name && found(d / sub)) return (d / sub).string();
+    }
+    std::vector<fs::path> parts(sub.begin(), sub.end());
+    for (std::size_t k = 1; k + 2 <= parts.size(); ++k) {
+      fs::path tail;
+      for (std::size_t i = k; i < parts.size(); ++i) tail /= parts[i];
+      for (const fs::path& d : dirs)
+        if (found(d / tail)) {
+          if (ctx.movedPackages.insert(name).second)
+            ctx.warnings.push_back(fmt::format(
+                "{}: package '{}' not found on the package path; its meshes are taken by the "
+                "rest of their path (e.g. {})",
+                ctx.file.string(), name, (d / tail).string()));
+          return (d / tail).string();
+        }
     }
     return "";
   }
   fs::path p = uri.rfind(file, 0) == 0 ? fs::path(uri.substr(file.size())) : fs::path(uri);
-  if (p.is_relative()) p = fs::absolute(urdf).parent_path() / p;
-  if (searched) searched->push_back(p);
-  return fs::exists(p) ? p.string() : "";
+  if (p.is_relative()) p = fs::absolute(ctx.file).parent_path() / p;
+  return found(p) ? p.string() : "";
 }
 
-Geometry toGeometry(const fs::path& file, const XmlIndex& idx, const UrdfOptions& opt,
-                    const urdf::Link& link, const urdf::Geometry& g, const urdf::Pose& origin,
-                    const char* what) {
+Geometry toGeometry(LoadContext& ctx, const urdf::Link& link, const urdf::Geometry& g,
+                    const urdf::Pose& origin, const char* what) {
   Geometry out;
   out.link = link.name;
   out.origin = toSE3(origin);
@@ -286,13 +374,13 @@ Geometry toGeometry(const fs::path& file, const XmlIndex& idx, const UrdfOptions
       out.meshUri = m.filename;
       out.scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
       std::vector<fs::path> searched;
-      out.meshFile = resolveMesh(file, opt, m.filename, &searched);
-      if (out.meshFile.empty() && opt.requireMeshes) {
+      out.meshFile = resolveMesh(ctx, m.filename, &searched);
+      if (out.meshFile.empty() && ctx.opt.requireMeshes) {
         std::string list;
         for (std::size_t i = 0; i < searched.size() && i < 6; ++i)
           list += (i ? ", " : "") + searched[i].string();
         throw ModelError(fmt::format("{}: link '{}': {} mesh '{}' not found (looked at: {}{})",
-                                     where(file, idx.linkRow, link.name), link.name, what,
+                                     where(ctx.file, ctx.idx.linkRow, link.name), link.name, what,
                                      m.filename, list, searched.size() > 6 ? ", ..." : ""));
       }
       break;
@@ -332,12 +420,11 @@ JointSpec toJointSpec(const urdf::Joint& j) {
   return s;
 }
 
-void addGeometry(const fs::path& file, const XmlIndex& idx, const UrdfOptions& opt,
-                 const urdf::ModelInterface& urdfModel, const urdf::Link& link,
+void addGeometry(LoadContext& ctx, const urdf::ModelInterface& urdfModel, const urdf::Link& link,
                  ModelBuilder& builder) {
   for (const auto& v : link.visual_array) {
     if (!v || !v->geometry) continue;
-    Geometry g = toGeometry(file, idx, opt, link, *v->geometry, v->origin, "visual");
+    Geometry g = toGeometry(ctx, link, *v->geometry, v->origin, "visual");
     urdf::MaterialSharedPtr mat = v->material;
     if (!mat && !v->material_name.empty()) mat = urdfModel.getMaterial(v->material_name);
     if (mat) {
@@ -348,45 +435,81 @@ void addGeometry(const fs::path& file, const XmlIndex& idx, const UrdfOptions& o
   }
   for (const auto& c : link.collision_array) {
     if (!c || !c->geometry) continue;
-    builder.addCollision(toGeometry(file, idx, opt, link, *c->geometry, c->origin, "collision"));
+    builder.addCollision(toGeometry(ctx, link, *c->geometry, c->origin, "collision"));
   }
 }
 
-void addSubtree(const fs::path& file, const XmlIndex& idx, const UrdfOptions& opt,
-                const urdf::ModelInterface& urdfModel, const urdf::Link& link,
+void addSubtree(LoadContext& ctx, const urdf::ModelInterface& urdfModel, const urdf::Link& link,
                 ModelBuilder& builder) {
   // urdfdom keeps children sorted by name; the file's order is the author's (HRP-4 order).
   std::vector<urdf::LinkSharedPtr> children = link.child_links;
   auto row = [&](const urdf::LinkSharedPtr& l) {
-    auto it = idx.jointRow.find(l->parent_joint->name);
-    return it == idx.jointRow.end() ? 0 : it->second;
+    auto it = ctx.idx.jointRow.find(l->parent_joint->name);
+    return it == ctx.idx.jointRow.end() ? 0 : it->second;
   };
   std::stable_sort(children.begin(), children.end(),
                    [&](const auto& a, const auto& b) { return row(a) < row(b); });
   for (const auto& child : children) {
     const urdf::Joint& j = *child->parent_joint;
+    const std::string loc = where(ctx.file, ctx.idx.jointRow, j.name);
     JointSpec spec = toJointSpec(j);
     if (spec.kind != JointKind::Fixed && spec.kind != JointKind::Continuous &&
         !(spec.lower <= spec.upper))
-      throw ModelError(fmt::format("{}: joint '{}': lower limit {} is above upper limit {}",
-                                   where(file, idx.jointRow, j.name), j.name, spec.lower,
-                                   spec.upper));
+      throw ModelError(fmt::format("{}: joint '{}': lower limit {} is above upper limit {}", loc,
+                                   j.name, spec.lower, spec.upper));
     if (spec.kind != JointKind::Fixed && !(spec.axis.allFinite() && spec.axis.norm() > 1e-12))
-      throw ModelError(fmt::format(
-          "{}: joint '{}': <axis xyz> must be a non-zero direction, got "
-          "({} {} {})",
-          where(file, idx.jointRow, j.name), j.name, spec.axis.x(), spec.axis.y(), spec.axis.z()));
-    builder.addLink(child->name, link.name, spec, toInertia(file, idx, *child));
-    addGeometry(file, idx, opt, urdfModel, *child, builder);
-    addSubtree(file, idx, opt, urdfModel, *child, builder);
+      throw ModelError(
+          fmt::format("{}: joint '{}': <axis xyz> must be a non-zero direction, got "
+                      "({} {} {})",
+                      loc, j.name, spec.axis.x(), spec.axis.y(), spec.axis.z()));
+    builder.addLink(child->name, link.name, spec, toInertia(ctx, *child));
+    addGeometry(ctx, urdfModel, *child, builder);
+    addSubtree(ctx, urdfModel, *child, builder);
   }
+}
+
+// A joint that moves nothing with mass or inertia (its subtree massless, or all of its mass on
+// its axis) makes the mass matrix singular: forward dynamics and the QP's dynamics fail.
+// Checked through the mass matrix's diagonal at the neutral configuration.
+void checkMovedInertia(const LoadContext& ctx, const Model& model) {
+  Data data(model);
+  const Eigen::MatrixXd& M = crba(model, data, model.neutralConfiguration());
+  const double scale = std::max(1.0, M.diagonal().cwiseAbs().maxCoeff());
+  for (int iv = 0; iv < model.nv(); ++iv) {
+    if (M(iv, iv) > 1e-12 * scale) continue;
+    const Body& b = model.body(model.dofBody(iv));
+    if (b.jointType == JointType::FreeFlyer)
+      throw ModelError(
+          fmt::format("{}: the robot has no mass: a floating base needs links with <inertial>",
+                      ctx.file.string()));
+    throw ModelError(fmt::format(
+        "{}: joint '{}' moves nothing with mass or inertia (the links below it are massless): "
+        "the mass matrix is singular; give a link below it an <inertial>, or make it fixed",
+        where(ctx.file, ctx.idx.jointRow, b.jointName), b.jointName));
+  }
+}
+
+// urdfdom refuses a <robot> without a name; the file's stem names it.
+std::string namedAfterTheFile(const fs::path& file, const std::string& text) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  doc.FirstChildElement("robot")->SetAttribute("name", file.stem().string());
+  TiXmlPrinter printer;
+  doc.Accept(&printer);
+  return printer.CStr();
 }
 
 }  // namespace
 
 Model loadUrdf(const fs::path& file, const UrdfOptions& options) {
-  const std::string text = readFile(file);
+  std::string text = readFile(file);
   const XmlIndex idx = checkXml(file, text);
+  std::vector<std::string> early;
+  if (idx.unnamed) {
+    text = namedAfterTheFile(file, text);
+    early.push_back(fmt::format("{}: <robot> has no name; named '{}' after the file", file.string(),
+                                file.stem().string()));
+  }
   urdf::ModelInterfaceSharedPtr urdfModel;
   {
     std::lock_guard<std::mutex> lock(consoleMutex());
@@ -404,11 +527,12 @@ Model loadUrdf(const fs::path& file, const UrdfOptions& options) {
 
   bool floating = options.base == BaseKind::Floating;
   if (options.base == BaseKind::Auto) floating = !(root->name == "world" && !root->inertial);
+  LoadContext ctx{file, idx, options, std::move(early), {}, {}};
   ModelBuilder builder(urdfModel->getName());
   builder.setSourceFile(fs::absolute(file).string());
-  builder.setRoot(root->name, toInertia(file, idx, *root), floating);
-  addGeometry(file, idx, options, *urdfModel, *root, builder);
-  addSubtree(file, idx, options, *urdfModel, *root, builder);
+  builder.setRoot(root->name, toInertia(ctx, *root), floating);
+  addGeometry(ctx, *urdfModel, *root, builder);
+  addSubtree(ctx, *urdfModel, *root, builder);
 
   fs::path surfaces = options.surfacesFile;
   if (surfaces.empty()) {
@@ -423,12 +547,22 @@ Model loadUrdf(const fs::path& file, const UrdfOptions& options) {
   if (!surfaces.empty()) loadSurfaces(surfaces, builder);
   // The builder checks what no reader above does (e.g. a kinematic loop of fixed frames):
   // its errors name the model; the file is added so the user knows which one.
-  try {
-    return builder.build();
-  } catch (const ModelError& e) {
-    if (std::string_view(e.what()).find(file.string()) != std::string_view::npos) throw;
-    throw ModelError(fmt::format("{}: {}", file.string(), e.what()));
+  Model model = [&] {
+    try {
+      return builder.build();
+    } catch (const ModelError& e) {
+      if (std::string_view(e.what()).find(file.string()) != std::string_view::npos) throw;
+      throw ModelError(fmt::format("{}: {}", file.string(), e.what()));
+    }
+  }();
+  checkMovedInertia(ctx, model);
+  checkBodyInertias(ctx, model);
+  if (!ctx.warnings.empty()) {
+    // Said after build() (the bodies are judged there): rebuilt with the warnings.
+    for (std::string& w : ctx.warnings) builder.addWarning(std::move(w));
+    model = builder.build();
   }
+  return model;
 }
 
 namespace {
@@ -483,6 +617,12 @@ void loadSurfaces(const fs::path& file, ModelBuilder& builder) {
 
 Model loadRobotModule(const fs::path& file, RobotModule* moduleOut,
                       const std::vector<fs::path>& packagePaths) {
+  UrdfOptions opt;
+  opt.packagePaths = packagePaths;
+  return loadRobotModule(file, opt, moduleOut);
+}
+
+Model loadRobotModule(const fs::path& file, const UrdfOptions& options, RobotModule* moduleOut) {
   ConfigNode root;
   try {
     root = ConfigNode::loadFile(file);
@@ -499,8 +639,7 @@ Model loadRobotModule(const fs::path& file, RobotModule* moduleOut,
   } catch (const ConfigError& e) {
     throw ModelError(e.what());
   }
-  UrdfOptions opt;
-  opt.packagePaths = packagePaths;
+  UrdfOptions opt = options;
   opt.surfacesFile = mod.surfaces;
   Model model = loadUrdf(mod.urdf, opt);
   // Postures are checked against the loaded joints; rebuild through a builder-free path.

@@ -132,7 +132,8 @@ void difference(const Model& model, const Eigen::VectorXd& q0, const Eigen::Vect
                 Eigen::VectorXd& vOut);
 /// Normalizes the base quaternion of q in place.
 void normalize(const Model& model, Eigen::VectorXd& q);
-/// A random configuration: joints uniform in their limits (±π when unlimited), base
+/// A random configuration: joints uniform in their limits (over at most one turn, around 0
+/// when the range allows: ±π when unlimited), base
 /// position in [−1, 1]³ and a uniformly random orientation.
 Eigen::VectorXd randomConfiguration(const Model& model, std::mt19937& rng);
 

@@ -110,6 +110,9 @@ class Model {
   const std::string& name() const { return name_; }
   /// The file the model was loaded from ("" when built in code).
   const std::string& sourceFile() const { return sourceFile_; }
+  /// What the loader accepted but said (e.g. an inertia off the triangle inequality within
+  /// tolerance), one sentence each naming the file and the link; empty for a clean model.
+  const std::vector<std::string>& loadWarnings() const { return loadWarnings_; }
   int nq() const { return nq_; }
   int nv() const { return nv_; }
   /// Number of bodies including the universe.
@@ -182,6 +185,7 @@ class Model {
 
   std::string name_;
   std::string sourceFile_;
+  std::vector<std::string> loadWarnings_;
   int nq_ = 0;
   int nv_ = 0;
   bool floating_ = false;
@@ -240,6 +244,8 @@ class ModelBuilder {
   ModelBuilder& addPosture(const std::string& name, std::map<std::string, double> joints);
   ModelBuilder& setGravity(const Eigen::Vector3d& gravity);
   ModelBuilder& setSourceFile(std::string file);
+  /// Records a loader warning (Model::loadWarnings).
+  ModelBuilder& addWarning(std::string warning);
   /// Whether `link` has been added.
   bool hasLink(const std::string& link) const;
   /// Names of the links added so far (for messages).
