@@ -178,6 +178,20 @@ TEST(ModelLoading, Jvrc1LoadsWithMeshesThroughPackageUris) {
   EXPECT_GT(meshes, 20);
 }
 
+// A robot module may take its postures from an SRDF's group states (TALOS's half_sitting);
+// the YAML's joints go over them.
+TEST(ModelLoading, TalosModuleTakesHalfSittingFromItsSrdf) {
+  if (!testing::talosUrdf()) GTEST_SKIP() << testing::sharedDataSkipReason();
+  RobotModule mod;
+  const Model m = loadRobotModule(fs::path(MRQP_SOURCE_DIR) / "configs/talos/robot.yaml", &mod);
+  EXPECT_EQ(mod.defaultPosture, "half_sitting");
+  const auto& hs = m.postures().at("half_sitting");
+  // Its 30 joints (all but the grippers' two); the root's 7 numbers are left out.
+  EXPECT_EQ(hs.size(), 30u);
+  EXPECT_DOUBLE_EQ(hs.at("leg_left_4_joint"), 0.859395);
+  EXPECT_DOUBLE_EQ(hs.at("arm_right_1_joint"), -0.25847);
+}
+
 // --- bad input -----------------------------------------------------------------------------
 
 class BadUrdf : public ::testing::Test {
@@ -373,6 +387,41 @@ TEST_F(BadUrdf, JointMovingOnlyMasslessLinksIsRefusedNamingTheJoint) {
       write("on_axis.urdf", robot(link("spin", "1", "ixx=\"0\" iyy=\"0\" izz=\"0\"") +
                                   fmt::format(fmt::runtime(joint), "spin_joint", "base", "spin")));
   EXPECT_THAT(error(onAxis), HasSubstr("joint 'spin_joint'"));
+}
+
+// SRDF postures: joints the model lacks are left out; a non-number is named with its line; a
+// state naming none of the model's joints is an error.
+TEST_F(BadUrdf, SrdfPosturesNameTheirErrors) {
+  write("arm.urdf",
+        robot(link("arm") + "  <joint name=\"elbow\" type=\"revolute\"><parent link=\"base\"/>"
+                            "<child link=\"arm\"/><axis xyz=\"0 1 0\"/><limit lower=\"-2\" "
+                            "upper=\"2\" effort=\"1\" velocity=\"1\"/></joint>\n"));
+  auto module = [&](const std::string& srdf) {
+    write("arm.srdf", "<robot name=\"bad\">\n" + srdf + "</robot>\n");
+    const fs::path p = write("arm.yaml", "name: arm\nurdf: arm.urdf\nsrdf: arm.srdf\n");
+    return p;
+  };
+  const Model m = loadRobotModule(
+      module("  <group_state name=\"bent\" group=\"all\"><joint name=\"elbow\" value=\"1.5\"/>"
+             "<joint name=\"finger\" value=\"0.3\"/></group_state>\n"));
+  EXPECT_DOUBLE_EQ(m.postures().at("bent").at("elbow"), 1.5);
+  EXPECT_FALSE(m.postures().at("bent").count("finger"));
+  try {
+    loadRobotModule(
+        module("  <group_state name=\"bent\">\n    <joint name=\"elbow\" value=\"x\"/>\n"
+               "  </group_state>\n"));
+    ADD_FAILURE() << "a non-number was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("arm.srdf:3"), HasSubstr("'elbow'"), HasSubstr("\"x\"")));
+  }
+  try {
+    loadRobotModule(module(
+        "  <group_state name=\"other\"><joint name=\"wheel\" value=\"1\"/></group_state>\n"));
+    ADD_FAILURE() << "a state of another robot was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_THAT(e.what(),
+                AllOf(HasSubstr("arm.srdf:2"), HasSubstr("group_state 'other' names none")));
+  }
 }
 
 // "Unlimited" written as +-1e16 rad (a drone's rotors): random configurations stay within a

@@ -622,11 +622,54 @@ Model loadRobotModule(const fs::path& file, RobotModule* moduleOut,
   return loadRobotModule(file, opt, moduleOut);
 }
 
+namespace {
+
+// The reference postures of an SRDF (MoveIt's `<group_state name=...><joint name= value=/>`,
+// e.g. TALOS's half_sitting): one posture per group state, of the joints the model has with
+// one coordinate. Joints it lacks (a full model's fingers in a reduced URDF) and the root's
+// 7-number value are left out; a state naming none of the model's joints is an error.
+std::map<std::string, std::map<std::string, double>> srdfPostures(const fs::path& srdf,
+                                                                  const Model& model) {
+  const std::string text = readFile(srdf);
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  if (doc.Error())
+    throw ModelError(fmt::format("{}:{}:{}: XML syntax error: {}", srdf.string(), doc.ErrorRow(),
+                                 doc.ErrorCol(), doc.ErrorDesc()));
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw ModelError(fmt::format("{}: not an SRDF: no <robot>", srdf.string()));
+  std::map<std::string, std::map<std::string, double>> out;
+  for (const TiXmlElement* gs = robot->FirstChildElement("group_state"); gs;
+       gs = gs->NextSiblingElement("group_state")) {
+    std::map<std::string, double>& joints = out[attr(gs, "name")];
+    for (const TiXmlElement* j = gs->FirstChildElement("joint"); j;
+         j = j->NextSiblingElement("joint")) {
+      const auto body = model.findJoint(attr(j, "name"));
+      if (!body || model.body(*body).nq != 1) continue;
+      const std::string v = attr(j, "value");
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || (end && *end) || !std::isfinite(x))
+        throw ModelError(
+            fmt::format("{}:{}: group_state '{}': joint '{}' value \"{}\" is not "
+                        "a finite number",
+                        srdf.string(), j->Row(), attr(gs, "name"), attr(j, "name"), v));
+      joints[attr(j, "name")] = x;
+    }
+    if (joints.empty())
+      throw ModelError(fmt::format("{}:{}: group_state '{}' names none of the joints of {}",
+                                   srdf.string(), gs->Row(), attr(gs, "name"), model.name()));
+  }
+  return out;
+}
+
+}  // namespace
+
 Model loadRobotModule(const fs::path& file, const UrdfOptions& options, RobotModule* moduleOut) {
   ConfigNode root;
   try {
     root = ConfigNode::loadFile(file);
-    root.checkKeys({"name", "urdf", "surfaces", "postures", "default_posture"});
+    root.checkKeys({"name", "urdf", "surfaces", "srdf", "postures", "default_posture"});
   } catch (const ConfigError& e) {
     throw ModelError(e.what());
   }
@@ -643,8 +686,11 @@ Model loadRobotModule(const fs::path& file, const UrdfOptions& options, RobotMod
   opt.surfacesFile = mod.surfaces;
   Model model = loadUrdf(mod.urdf, opt);
   // Postures are checked against the loaded joints; rebuild through a builder-free path.
+  // The SRDF's reference postures first; the YAML's joints go over them.
   std::map<std::string, std::map<std::string, double>> postures;
   try {
+    if (root.has("srdf"))
+      postures = srdfPostures(root.resolvePath(root.get<std::string>("srdf")), model);
     ConfigNode p = root["postures"];
     for (const std::string& name : p.keys()) {
       ConfigNode joints = p[name];

@@ -59,7 +59,8 @@ struct RobotModule {
   std::string defaultPosture;
 };
 
-/// Loads a robot module YAML (name, urdf, surfaces, postures, default_posture) and its model.
+/// Loads a robot module YAML (name, urdf, surfaces, srdf, postures, default_posture) and its
+/// model; `srdf` names an SRDF whose group states become postures (the YAML's go over them).
 Model loadRobotModule(const std::filesystem::path& file, RobotModule* moduleOut = nullptr,
                       const std::vector<std::filesystem::path>& packagePaths = {});
 /// The same with the URDF loaded under `options` (package paths, strictness); its
