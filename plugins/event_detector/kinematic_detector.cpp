@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -34,14 +35,71 @@ constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
 // Thresholds of the detector (docs/mocap.md, "Detecting contact events").
 struct Params {
-  double height = 0.02;      // m: a contact makes within this distance of a surface...
-  double speed = 0.1;        // m/s: ... when the link is slower than this
-  double minDuration = 0.1;  // s: a change must last this long to count
-  double hysteresis = 1.5;   // a contact breaks beyond hysteresis * height or * speed
-  double onsetSpeed = 0.02;  // m/s: events are dated when the link is at rest
-  double maxTilt = 0.5;      // rad: sole/palm normal against the surface normal
-  double gripWidth = 0.06;   // m: surfaces narrower than this are grasped by grippers
+  double height = 0.02;       // m: a contact makes within this distance of a surface...
+  double speed = 0.1;         // m/s: ... when the link is slower than this
+  double minDuration = 0.1;   // s: a change must last this long to count
+  double hysteresis = 1.5;    // a contact breaks beyond hysteresis * height or * speed
+  double onsetSpeed = 0.02;   // m/s: events are dated when the link is at rest
+  double maxTilt = 0.5;       // rad: sole/palm normal against the surface normal
+  double gripWidth = 0.06;    // m: surfaces narrower than this are grasped by grippers
+  double speedWindow = 0.05;  // s: links' speeds are taken over this window (centred)
+  double minFlight = 0.3;     // s: a shorter time with no support is the detector's lag
 };
+
+// Each link's speed at every frame, over a window centred on it (real recordings jitter by
+// millimetres per frame: one frame's difference reads 0.1-0.3 m/s on a foot at rest).
+std::vector<std::vector<double>> linkSpeeds(const std::vector<std::vector<SE3>>& poses,
+                                            const std::vector<double>& times, double window) {
+  const std::size_t n = times.size();
+  const double rate = n > 1 ? static_cast<double>(n - 1) / std::max(1e-9, times.back()) : 1.0;
+  const std::size_t k =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window * rate / 2)));
+  std::vector<std::vector<double>> out(poses.size(), std::vector<double>(n, 0.0));
+  for (std::size_t l = 0; l < poses.size(); ++l)
+    for (std::size_t i = 1; i < n; ++i) {
+      const std::size_t a = i >= k ? i - k : 0, b = std::min(n - 1, i + k);
+      out[l][i] = (poses[l][b].translation() - poses[l][a].translation()).norm() /
+                  std::max(1e-9, times[b] - times[a]);
+    }
+  return out;
+}
+
+// The robot's supports over the events (robot-environment contacts): every interval with
+// none. A gap shorter than minFlight is the detector's lag between a foot coming down and
+// the other lifting (a step): the break is moved just after the make that ends it. Longer
+// ones are flight phases, said in the notes with their times (a robot cannot follow them).
+void closeSupportGaps(ContactEventFile& out, double minFlight) {
+  auto support = [](const ContactEvent& e) { return e.pair == ContactPair::RobotEnvironment; };
+  int count = static_cast<int>(std::count_if(out.initial.begin(), out.initial.end(), support));
+  for (std::size_t i = 0; i < out.events.size(); ++i) {
+    const ContactEvent& e = out.events[i];
+    if (!support(e)) continue;
+    count += e.type == ContactEventType::Make ? 1 : -1;
+    if (count > 0 || e.type != ContactEventType::Break) continue;
+    std::size_t j = i + 1;
+    while (j < out.events.size() &&
+           !(support(out.events[j]) && out.events[j].type == ContactEventType::Make))
+      ++j;
+    const double end = j < out.events.size() ? out.events[j].time : -1;
+    if (end >= 0 && end - e.time < minFlight) {
+      ContactEvent moved = e;
+      moved.time = end;
+      out.events.insert(out.events.begin() + static_cast<std::ptrdiff_t>(j) + 1, moved);
+      out.events.erase(out.events.begin() + static_cast<std::ptrdiff_t>(i));
+      --i;
+      ++count;  // the break now comes after the make: support never drops to none
+      continue;
+    }
+    out.notes.push_back(
+        end >= 0 ? fmt::format("flight phase from {:.3f} to {:.3f} s: no foot or hand on the "
+                               "environment for {:.2f} s (a robot cannot follow it; mrqp run "
+                               "refuses it at that break)",
+                               e.time, end, end - e.time)
+                 : fmt::format("from {:.3f} s to the end the human touches no environment "
+                               "surface (a robot cannot follow it)",
+                               e.time));
+  }
+}
 
 // A boolean that changes only when its raw value stays changed for minDuration; the change
 // is dated at the first frame of the run.
@@ -74,6 +132,27 @@ class Debounced {
   bool pending_ = false;
   std::size_t start_ = 0;
 };
+
+// The nearest any link came to an environment surface (for the error when none touched).
+struct Closest {
+  double distance = std::numeric_limits<double>::infinity();
+  double time = 0;
+  std::string link, entity;
+  void update(double d, double t, const std::string& l, const std::string& e) {
+    if (d < distance) distance = d, time = t, link = l, entity = e;
+  }
+};
+
+// A recording in which nothing touches anything is a mapping (or a scene) that does not fit
+// the recording: said with how near the nearest link came.
+mrqp::DataError noContact(const mrqp::HumanMotion& motion, const Closest& c) {
+  return mrqp::DataError(fmt::format(
+      "{}: no contact found: no sole or palm ever comes to rest on a surface of the scene "
+      "(nearest: {} {:.3f} m from {} at {:.2f} s); check the mapping's orientation offsets "
+      "(calibration, rpy) and floor, or the scene (mrqp mocap-info prints the soles' and palms' "
+      "heights over time)",
+      motion.name(), c.link.empty() ? "no link" : c.link, c.distance, c.entity, c.time));
+}
 
 // The robot surfaces the detector watches, in robotSurfaceNames() order.
 enum class LinkKind { Sole, Palm, Grip };
@@ -237,14 +316,30 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
     std::vector<Found> found;
     ContactEventFile out;
     out.notes = std::move(notes);
+    std::vector<std::vector<SE3>> linkPoses;
+    for (const Link& l : links) linkPoses.push_back(l.poses);
+    const std::vector<std::vector<double>> speeds = linkSpeeds(linkPoses, times, p_.speedWindow);
     std::vector<double> linkSpeed(links.size(), 0.0);
+    Closest closest;
+    // Events are dated where the link was at rest: slower than onset_speed, or than twice its
+    // jitter in a real recording (the quarter of its frames it is slowest), else the dating
+    // walks back over a whole stance of millimetre noise.
+    // Likewise a sole rests on the floor below `speed`, or three times its jitter (a real
+    // stance foot rolls and slides by centimetres per second).
+    std::vector<double> onset(links.size(), p_.onsetSpeed), rest(links.size(), p_.speed);
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      std::vector<double> v = speeds[l];
+      auto q = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 4);
+      std::nth_element(v.begin(), q, v.end());
+      onset[l] = std::max(p_.onsetSpeed, 2 * *q);
+      rest[l] = std::max(p_.speed, 3 * *q);
+    }
+    auto onsetOf = [&](const PairTrack& t) {
+      return t.link >= 0 ? onset[static_cast<std::size_t>(t.link)] : p_.onsetSpeed;
+    };
     for (std::size_t i = 0; i < n; ++i) {
       const double dt = i > 0 ? std::max(1e-9, times[i] - times[i - 1]) : 1.0;
-      for (std::size_t l = 0; l < links.size(); ++l)
-        linkSpeed[l] =
-            i > 0 ? (links[l].poses[i].translation() - links[l].poses[i - 1].translation()).norm() /
-                        dt
-                  : 0.0;
+      for (std::size_t l = 0; l < links.size(); ++l) linkSpeed[l] = speeds[l][i];
       // 1. Where the objects are now, from the contacts committed so far.
       for (std::size_t o = 0; o < objects.size(); ++o) {
         const Vector3d before = objects[o].pose.translation();
@@ -289,9 +384,12 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
           t.activity[i] = linkSpeed[static_cast<std::size_t>(t.link)];
           const SE3 s = ent.pose * t.surface->pose;
           const double d = rectangleDistance(c.translation(), s, t.surface->size);
+          closest.update(d, times[i], link.name, ent.name);
           if (t.on.state()) {
-            raw[k] = d < p_.hysteresis * p_.height && t.activity[i] < p_.hysteresis * p_.speed;
-          } else if (d < p_.height && t.activity[i] < p_.speed && facing(link, c, s)) {
+            const double v = rest[static_cast<std::size_t>(t.link)];
+            raw[k] = d < p_.hysteresis * p_.height && t.activity[i] < p_.hysteresis * v;
+          } else if (d < p_.height && t.activity[i] < rest[static_cast<std::size_t>(t.link)] &&
+                     facing(link, c, s)) {
             makeDistance[k] = d;
           }
           continue;
@@ -362,7 +460,7 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
         const auto start = t.on.update(raw[k], i, times[i], times, p_.minDuration);
         if (!start) {
           // A make is dated when the link comes to rest on the surface, as annotators do.
-          if (t.on.state() && t.undated != kNone && t.activity[i] < p_.onsetSpeed) {
+          if (t.on.state() && t.undated != kNone && t.activity[i] < onsetOf(t)) {
             found[t.undated].time = found[t.undated].event.time = times[i];
             t.madeAt = i;
             t.undated = kNone;
@@ -374,7 +472,7 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
           onMake(k, pairs, objects, links, i);
           t.undated = found.size();
           for (std::size_t j = at; j <= i && t.undated != kNone; ++j)
-            if (t.activity[j] < p_.onsetSpeed) {
+            if (t.activity[j] < onsetOf(t)) {
               at = j;
               t.undated = kNone;
             }
@@ -382,7 +480,7 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
         } else {
           t.undated = kNone;
           // Thresholds trip after the motion began: date the break at its onset.
-          while (at > t.madeAt + 1 && t.activity[at - 1] > p_.onsetSpeed) --at;
+          while (at > t.madeAt + 1 && t.activity[at - 1] > onsetOf(t)) --at;
           onBreak(k, pairs, objects, links, i);
         }
         found.push_back(
@@ -395,6 +493,8 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
       return a.time < b.time || (a.time == b.time && a.order < b.order);
     });
     for (Found& f : found) out.events.push_back(std::move(f.event));
+    if (out.initial.empty() && out.events.empty()) throw noContact(motion, closest);
+    closeSupportGaps(out, p_.minFlight);
     return out;
   }
 
@@ -597,7 +697,16 @@ const mrqp::Binding<Params>& binding() {
           .field("grip_width", &Params::gripWidth,
                  mrqp::nonNegative("surfaces narrower than this are grasped by grippers, others by "
                                    "palms",
-                                   "m")));
+                                   "m"))
+          .field("speed_window", &Params::speedWindow,
+                 mrqp::nonNegative("links' speeds are taken over this window, centred (real "
+                                   "recordings jitter frame to frame)",
+                                   "s"))
+          .field("min_flight", &Params::minFlight,
+                 mrqp::nonNegative("a time with no support shorter than this is closed (the "
+                                   "break moved after the next make); longer ones are flight "
+                                   "phases, said in the notes",
+                                   "s")));
   return b;
 }
 

@@ -1,5 +1,5 @@
 mrqp_add_test(test_mocap test_mocap.cpp test_bvh.cpp test_mvnx.cpp test_demos.cpp
-              test_contact_events.cpp test_event_detector.cpp LIBS mrqp_test_support
+              test_contact_events.cpp test_event_detector.cpp test_recordings.cpp LIBS mrqp_test_support
               mrqp_test_allocations mrqp_demo_gen)
 target_compile_definitions(test_mocap PRIVATE
   MRQP_MOCAP_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")

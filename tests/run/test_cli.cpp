@@ -233,6 +233,40 @@ TEST(CliModel, QValuesAreFiniteAndWithinTheJointsRange) {
   }
 }
 
+// A recording as a user brings it: `mrqp mapping --propose` writes a mapping that loads,
+// `mrqp mocap-info` prints the soles through it, and a file of another rig's names is refused
+// by mocap-play (it used to send frames with no segment) pointing at --propose.
+TEST(CliRecordings, ProposeInspectAndRefuseAnUnmappedRig) {
+  TempFolder tmp("mrqp_cli_recordings");
+  const fs::path demo = fs::path(MRQP_SOURCE_DIR) / "demos/box_lift.bvh";
+  const Result p =
+      mrqp("mapping --propose " + demo.string() + " --out " + (tmp.path / "m.yaml").string(),
+           tmp.path / "err");
+  EXPECT_EQ(p.status, 0) << p.err;
+  EXPECT_THAT(p.err, HasSubstr("orientation offsets from frame 0, an N-pose"));
+  const Result info = mrqp(
+      "mocap-info " + demo.string() + " --mapping " + (tmp.path / "m.yaml").string() + " --every 5",
+      tmp.path / "err");
+  EXPECT_EQ(info.status, 0) << info.err;
+  EXPECT_THAT(info.out, HasSubstr("LeftFoot"));
+  EXPECT_THAT(info.out, HasSubstr("segments: Pelvis, L5"));
+  EXPECT_THAT(info.out, Not(HasSubstr("nan")));
+  // The demonstration under another rig's names.
+  std::stringstream text;
+  text << std::ifstream(demo).rdbuf();
+  std::string renamed = text.str();
+  for (const std::string key : {"JOINT ", "ROOT "})
+    for (std::size_t at = 0; (at = renamed.find(key, at)) != std::string::npos; at += key.size())
+      renamed.insert(at + key.size(), "X_");
+  std::ofstream(tmp.path / "other.bvh") << renamed;
+  const Result play = mrqp("mocap-play " + (tmp.path / "other.bvh").string() +
+                               " --no-realtime --url 'udpm://239.255.76.67:7698?ttl=0' --quiet",
+                           tmp.path / "err");
+  EXPECT_EQ(play.status, 2);
+  EXPECT_THAT(play.err, HasSubstr("no joint of the file"));
+  EXPECT_THAT(play.err, HasSubstr("mrqp mapping --propose"));
+}
+
 // SIGINT during `mrqp run`: the run stops at the next tick, writes summary.json marked
 // interrupted (never one that looks complete) and a readable LCM log, and exits 130. While it
 // runs, a second run into the same --out is refused (a lock), not interleaved with it.

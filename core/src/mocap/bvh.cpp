@@ -6,10 +6,12 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "mrqp/error.hpp"
+#include "mrqp/mocap/human_model.hpp"
 
 namespace mrqp {
 namespace {
@@ -415,15 +417,62 @@ Eigen::Vector3d matrixToEuler(const std::array<BvhChannel, 3>& order, const Eige
   return a;
 }
 
+namespace {
+
+BvhMapping::Entry parseMappingEntry(const ConfigNode& e) {
+  BvhMapping::Entry entry;
+  entry.location = e.location();
+  if (e.isScalar()) {
+    entry.joint = e.as<std::string>();
+  } else if (e.isMap()) {
+    e.checkKeys({"joint", "rpy", "xyz"});
+    entry.joint = e.get<std::string>("joint");
+    if (e.has("rpy")) {
+      entry.offset =
+          SE3::fromRpyXyz(e["rpy"].as<Eigen::Vector3d>(), Eigen::Vector3d::Zero()).rotation();
+      entry.hasOffset = true;
+    }
+    if (e.has("xyz")) entry.position = e["xyz"].as<Eigen::Vector3d>();
+  } else {
+    e.fail("expected a joint name or {joint: NAME, rpy: [r, p, y], xyz: [x, y, z]}");
+  }
+  if (entry.joint.empty()) e.fail("expected a non-empty joint name");
+  return entry;
+}
+
+}  // namespace
+
 BvhMapping parseBvhMapping(const ConfigNode& node) {
-  node.checkKeys({"up_axis", "units", "heading", "segments"});
+  node.checkKeys({"up_axis", "units", "heading", "calibration", "floor", "segments"});
   BvhMapping m;
   m.source = node.file();
   m.upAxis = node.getChoice("up_axis", {"y", "z"}, "z") == "y" ? BvhMapping::UpAxis::Y
                                                                : BvhMapping::UpAxis::Z;
   const std::string units = node.getChoice("units", {"m", "cm", "mm"}, "m");
   m.scale = units == "cm" ? 0.01 : units == "mm" ? 0.001 : 1.0;
-  m.heading = node.get<double>("heading", 0.0);
+  if (node.has("heading") && node["heading"].isScalar() &&
+      node["heading"].as<std::string>() == "auto")
+    m.autoHeading = true;
+  else
+    m.heading = node.get<double>("heading", 0.0);
+  if (node.has("calibration")) {
+    const ConfigNode c = node["calibration"];
+    c.checkKeys({"frame", "pose"});
+    BvhMapping::Calibration cal;
+    cal.location = c.location();
+    cal.frame = c.get<int>("frame", 0);
+    if (cal.frame < 0) c["frame"].fail("expected a frame index >= 0");
+    cal.pose = c.getChoice("pose", {"n-pose", "t-pose"}) == "t-pose"
+                   ? BvhMapping::CalibrationPose::TPose
+                   : BvhMapping::CalibrationPose::NPose;
+    m.calibration = cal;
+  }
+  if (node.has("floor")) {
+    if (node["floor"].isScalar() && node["floor"].as<std::string>() == "auto")
+      m.autoFloor = true;
+    else
+      m.floor = node.get<double>("floor");
+  }
   const ConfigNode segs = node.required("segments");
   if (!segs.isMap()) segs.fail("expected a map from segment names to BVH joint names");
   for (const std::string& key : segs.keys()) {
@@ -435,21 +484,7 @@ BvhMapping parseBvhMapping(const ConfigNode& node) {
         names += fmt::format("{}{}", names.empty() ? "" : ", ", segmentName(x));
       e.fail(fmt::format("unknown segment '{}' (segments: {})", key, names));
     }
-    BvhMapping::Entry entry;
-    entry.location = e.location();
-    if (e.isScalar()) {
-      entry.joint = e.as<std::string>();
-    } else if (e.isMap()) {
-      e.checkKeys({"joint", "rpy"});
-      entry.joint = e.get<std::string>("joint");
-      if (e.has("rpy"))
-        entry.offset =
-            SE3::fromRpyXyz(e["rpy"].as<Eigen::Vector3d>(), Eigen::Vector3d::Zero()).rotation();
-    } else {
-      e.fail("expected a joint name or {joint: NAME, rpy: [r, p, y]}");
-    }
-    if (entry.joint.empty()) e.fail("expected a non-empty joint name");
-    m.segments[static_cast<std::size_t>(*s)] = std::move(entry);
+    m.segments[static_cast<std::size_t>(*s)] = parseMappingEntry(e);
   }
   return m;
 }
@@ -471,28 +506,160 @@ BvhMapping xsensBvhMapping() {
   return m;
 }
 
-HumanMotion toHumanMotion(const BvhData& data, const BvhMapping& mapping, std::string name) {
+namespace {
+
+// The BVH joint of each mapped segment (-1: not mapped), refusing a mapping that maps nothing
+// of this file: a skeleton of other names would otherwise give frames with no segment.
+std::array<int, kNumSegments> mappedJoints(const BvhData& data, const BvhMapping& mapping) {
   std::array<int, kNumSegments> jointOf{};
   jointOf.fill(-1);
+  std::string names;
+  for (const auto& joint : data.joints)
+    names += fmt::format("{}{}", names.empty() ? "" : ", ", joint.name);
   for (std::size_t s = 0; s < kNumSegments; ++s) {
     if (!mapping.segments[s]) continue;
     const auto& e = *mapping.segments[s];
     const int j = data.jointIndex(e.joint);
     if (j < 0 && e.optional) continue;
-    if (j < 0) {
-      std::string names;
-      for (const auto& joint : data.joints)
-        names += fmt::format("{}{}", names.empty() ? "" : ", ", joint.name);
+    if (j < 0)
       throw ConfigError(fmt::format("{}: segments.{}: no joint '{}' in {} (joints: {})", e.location,
                                     segmentName(static_cast<Segment>(s)), e.joint, data.source,
                                     names));
-    }
     jointOf[s] = j;
   }
-  // File axes to world axes (a proper rotation), then the heading about the new vertical.
+  if (std::all_of(jointOf.begin(), jointOf.end(), [](int j) { return j < 0; }))
+    throw DataError(fmt::format(
+        "{}: no joint of the file is a segment of {} (its {} joints: {}{}); give a mapping "
+        "(mrqp mapping --propose {} writes one for the rigs it knows; docs/mocap.md)",
+        data.source, mapping.source, data.joints.size(), names.substr(0, 300),
+        names.size() > 300 ? ", ..." : "", data.source));
+  return jointOf;
+}
+
+// The actor's heading (rad about the world vertical) at a frame, from its thighs' joints: the
+// direction 90 degrees right of the right-to-left hip line.
+double hipHeading(const std::array<int, kNumSegments>& jointOf, const std::vector<SE3>& global,
+                  const Eigen::Matrix3d& A, const std::string& what) {
+  const int l = jointOf[static_cast<std::size_t>(Segment::LeftUpperLeg)];
+  const int r = jointOf[static_cast<std::size_t>(Segment::RightUpperLeg)];
+  if (l < 0 || r < 0)
+    throw ConfigError(fmt::format(
+        "{}: the heading comes from the hips: map LeftUpperLeg and RightUpperLeg", what));
+  const Eigen::Vector3d lateral = A * (global[static_cast<std::size_t>(l)].translation() -
+                                       global[static_cast<std::size_t>(r)].translation());
+  return std::atan2(-lateral.x(), lateral.y());
+}
+
+// A segment's orientation in a calibration pose, the actor facing +x.
+Eigen::Matrix3d calibrationRotation(BvhMapping::CalibrationPose pose, Segment s) {
+  if (pose == BvhMapping::CalibrationPose::NPose) return Eigen::Matrix3d::Identity();
+  const bool left =
+      s == Segment::LeftUpperArm || s == Segment::LeftForeArm || s == Segment::LeftHand;
+  const bool right =
+      s == Segment::RightUpperArm || s == Segment::RightForeArm || s == Segment::RightHand;
+  const double angle = left ? std::numbers::pi / 2 : right ? -std::numbers::pi / 2 : 0.0;
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix();
+}
+
+// The floor's height (world z, m) under `mapping.autoFloor`: where the kinematic human's
+// soles are when it stands, i.e. the median sole-centre height of the feet that are flat
+// (within 20 deg of level) and at rest (slower than 0.1 m/s), its lower half weighed (a
+// foot resting on a step is no floor); without such frames, the lowest heel or toe tip
+// (5th percentile).
+double estimatedFloor(const std::vector<HumanFrame>& frames) {
+  const HumanDimensions d;
+  const Eigen::Vector3d sole((d.ankleToHeel.x() + d.ankleToBall.x() + d.ballToToeTip.x()) / 2, 0,
+                             d.ankleToHeel.z());
+  std::vector<double> standing, lowest;
+  for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
+    const HumanFrame &f = frames[i], &g = frames[i + 1];
+    double z = std::numeric_limits<double>::infinity();
+    for (Segment foot : {Segment::LeftFoot, Segment::RightFoot}) {
+      if (!f.has(foot) || !g.has(foot)) continue;
+      const SE3& p = f.pose(foot);
+      const double dt = std::max(1e-6, g.time - f.time);
+      const double speed = (g.pose(foot).translation() - p.translation()).norm() / dt;
+      if (p.rotation()(2, 2) > std::cos(20 * kDegToRad) && speed < 0.1)
+        standing.push_back(p.actPoint(sole).z());
+      z = std::min(
+          {z, p.actPoint(d.ankleToHeel).z(), p.actPoint(d.ankleToBall + d.ballToToeTip).z()});
+    }
+    if (std::isfinite(z)) lowest.push_back(z);
+  }
+  std::vector<double>& use = standing.empty() ? lowest : standing;
+  if (use.empty()) return 0;
+  auto at = use.begin() + static_cast<std::ptrdiff_t>(use.size() / (standing.empty() ? 20 : 4));
+  std::nth_element(use.begin(), at, use.end());
+  return *at;
+}
+
+// The file's axes turned to the world's (a proper rotation: Y-up files become Z-up).
+Eigen::Matrix3d axisChange(const BvhMapping& mapping) {
   Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
   if (mapping.upAxis == BvhMapping::UpAxis::Y) A << 0, 0, 1, 1, 0, 0, 0, 1, 0;
-  A = Eigen::AngleAxisd(mapping.heading, Eigen::Vector3d::UnitZ()).toRotationMatrix() * A;
+  return A;
+}
+
+// The turn about the world vertical applied after the axis change: mapping.heading, or
+// under autoHeading the one that turns the actor to +x at `frame`.
+Eigen::Matrix3d headingTurn(const BvhData& data, const BvhMapping& mapping,
+                            const std::array<int, kNumSegments>& jointOf, int frame) {
+  double heading = mapping.heading;
+  if (mapping.autoHeading && data.numFrames() > 0) {
+    std::vector<SE3> global;
+    data.globalTransforms(static_cast<std::size_t>(frame), global);
+    heading = -hipHeading(jointOf, global, axisChange(mapping), mapping.source + ": heading: auto");
+  }
+  return Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+void checkFrame(const BvhData& data, int frame, const std::string& location) {
+  if (frame < 0 || static_cast<std::size_t>(frame) >= data.numFrames())
+    throw ConfigError(fmt::format("{}: calibration frame {} is not one of the {} frames of {}",
+                                  location, frame, data.numFrames(), data.source));
+}
+
+}  // namespace
+
+std::array<Eigen::Matrix3d, kNumSegments> calibrationOffsets(const BvhData& data,
+                                                             const BvhMapping& mapping, int frame,
+                                                             BvhMapping::CalibrationPose pose) {
+  const std::array<int, kNumSegments> jointOf = mappedJoints(data, mapping);
+  checkFrame(data, frame, mapping.calibration ? mapping.calibration->location : mapping.source);
+  const Eigen::Matrix3d A = axisChange(mapping);
+  const Eigen::Matrix3d H = headingTurn(data, mapping, jointOf, frame);
+  std::vector<SE3> global;
+  data.globalTransforms(static_cast<std::size_t>(frame), global);
+  // The actor's facing in the world at that frame (none under autoHeading).
+  const Eigen::Matrix3d facing =
+      H * Eigen::AngleAxisd(hipHeading(jointOf, global, A, mapping.source + ": calibration"),
+                            Eigen::Vector3d::UnitZ())
+              .toRotationMatrix();
+  std::array<Eigen::Matrix3d, kNumSegments> offset;
+  for (std::size_t s = 0; s < kNumSegments; ++s) {
+    offset[s] = mapping.segments[s] ? mapping.segments[s]->offset : Eigen::Matrix3d::Identity();
+    if (jointOf[s] >= 0 && !mapping.segments[s]->hasOffset)
+      offset[s] = (H * A * global[static_cast<std::size_t>(jointOf[s])].rotation() * A.transpose())
+                      .transpose() *
+                  facing * calibrationRotation(pose, static_cast<Segment>(s));
+  }
+  return offset;
+}
+
+HumanMotion toHumanMotion(const BvhData& data, const BvhMapping& mapping, std::string name) {
+  const std::array<int, kNumSegments> jointOf = mappedJoints(data, mapping);
+  const int first = mapping.calibration ? mapping.calibration->frame : 0;
+  if (mapping.calibration) checkFrame(data, first, mapping.calibration->location);
+  // A segment's world orientation is H * A * R_joint * A^T * offset: the joint's rotation in
+  // world-aligned local axes (A^T), turned by the heading H on the world side only.
+  const Eigen::Matrix3d A = axisChange(mapping);
+  const Eigen::Matrix3d HA = headingTurn(data, mapping, jointOf, first) * A;
+  std::array<Eigen::Matrix3d, kNumSegments> offset;
+  if (mapping.calibration)
+    offset = calibrationOffsets(data, mapping, first, mapping.calibration->pose);
+  else
+    for (std::size_t s = 0; s < kNumSegments; ++s)
+      offset[s] = mapping.segments[s] ? mapping.segments[s]->offset : Eigen::Matrix3d::Identity();
 
   std::vector<HumanFrame> frames(data.numFrames());
   std::vector<SE3> global;
@@ -504,11 +671,20 @@ HumanMotion toHumanMotion(const BvhData& data, const BvhMapping& mapping, std::s
     for (std::size_t s = 0; s < kNumSegments; ++s) {
       if (jointOf[s] < 0) continue;
       const SE3& g = global[static_cast<std::size_t>(jointOf[s])];
-      f.poses[s] = SE3(A * g.rotation() * A.transpose() * mapping.segments[s]->offset,
-                       mapping.scale * (A * g.translation()));
+      const Eigen::Matrix3d R = HA * g.rotation() * A.transpose() * offset[s];
+      f.poses[s] =
+          SE3(R, mapping.scale * (HA * g.translation()) + R * mapping.segments[s]->position);
       f.valid.set(s);
     }
   }
+  const double floor =
+      mapping.autoFloor ? estimatedFloor(frames) : mapping.scale * mapping.floor.value_or(0.0);
+  if (floor != 0)
+    for (HumanFrame& f : frames)
+      for (std::size_t s = 0; s < kNumSegments; ++s)
+        if (f.valid.test(s))
+          f.poses[s] = SE3(f.poses[s].rotation(),
+                           f.poses[s].translation() - floor * Eigen::Vector3d::UnitZ());
   return HumanMotion(std::move(name), data.frameTime > 0 ? 1.0 / data.frameTime : 0.0,
                      std::move(frames));
 }

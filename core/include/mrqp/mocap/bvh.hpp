@@ -94,17 +94,41 @@ struct BvhMapping {
   struct Entry {
     std::string joint;                                     ///< BVH joint name.
     Eigen::Matrix3d offset = Eigen::Matrix3d::Identity();  ///< Segment frame in the joint frame.
-    std::string location;                                  ///< file:line:column, for messages.
+    bool hasOffset = false;  ///< `rpy` given (a calibration frame then leaves it as it is).
+    /// Segment origin in the segment frame, from the joint (m): e.g. an ankle joint placed
+    /// above the anatomical ankle.
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    std::string location;   ///< file:line:column, for messages.
     bool optional = false;  ///< A missing joint leaves the segment out instead of failing.
+  };
+  /// The pose the actor holds in a calibration frame of the file.
+  enum class CalibrationPose : std::uint8_t { NPose, TPose };
+  /// `calibration: {frame, pose}`: every segment without an `rpy` gets the orientation
+  /// offset that gives it the pose's orientation at that frame (N-pose: all segments
+  /// upright, world-aligned after the heading; T-pose: the arms raised sideways, palms down).
+  struct Calibration {
+    int frame = 0;
+    CalibrationPose pose = CalibrationPose::NPose;
+    std::string location;
   };
   UpAxis upAxis = UpAxis::Z;
   double scale = 1.0;  ///< Metres per file unit (from `units`).
   double heading = 0;  ///< Extra rotation about the world vertical after the axis change (rad).
+  /// `heading: auto`: the actor faces world +x at the calibration frame (or the first one),
+  /// its facing taken from the hips (the thighs' joints).
+  bool autoHeading = false;
+  std::optional<Calibration> calibration;
+  /// `floor: auto`: the floor is at the lowest sole point (heel or toe tip of the kinematic
+  /// human's feet) at its 5th percentile over the frames; `floor: H` (file units): the
+  /// file's floor height. Positions are shifted so that the floor is at z = 0.
+  bool autoFloor = false;
+  std::optional<double> floor;
   std::array<std::optional<Entry>, kNumSegments> segments{};
   std::string source;  ///< Mapping file, for messages.
 };
 
-/// Reads a mapping YAML (keys up_axis, units, heading, segments; see docs/mocap.md).
+/// Reads a mapping YAML (keys up_axis, units, heading, calibration, floor, segments; see
+/// docs/mocap.md).
 /// Throws ConfigError with file and line for unknown keys, segments or bad values.
 BvhMapping parseBvhMapping(const ConfigNode& node);
 /// Reads a mapping file.
@@ -113,8 +137,35 @@ BvhMapping loadBvhMapping(const std::filesystem::path& file);
 /// files this project writes); segments whose joint the file lacks are left out.
 BvhMapping xsensBvhMapping();
 
+/// The orientation offset of each segment that gives it `pose`'s orientation at `frame`
+/// (the actor's facing kept): the mapping's `rpy` where it has one, else computed. What a
+/// `calibration:` entry applies; proposeBvhMapping writes them as `rpy`.
+std::array<Eigen::Matrix3d, kNumSegments> calibrationOffsets(const BvhData& data,
+                                                             const BvhMapping& mapping, int frame,
+                                                             BvhMapping::CalibrationPose pose);
+
+/// A mapping proposed for a BVH file by its rig (proposeBvhMapping).
+struct BvhMappingProposal {
+  std::string rig;     ///< The rig recognised, e.g. "Character Creator / iClone (CC_Base_*)".
+  int found = 0;       ///< How many of its segment joints the file has.
+  std::string upAxis;  ///< "y" or "z", from the pelvis-to-head line.
+  std::string units;   ///< "m", "cm" or "mm", from the pelvis height.
+  std::string pose;    ///< "n-pose", "t-pose", or "" (the frame is neither: `why`).
+  std::string why;     ///< Why the frame is no calibration pose.
+  std::string yaml;    ///< The mapping file, commented.
+};
+
+/// Proposes the mapping of a BVH whose joint names are those of a known rig (Character
+/// Creator `CC_Base_*`, Mixamo `mixamorig:*`, CMU's BVH names, the 23 Xsens segment names),
+/// reading the up axis and the units at `frame`; when the actor stands straight in an N-pose
+/// or a T-pose there, each segment's orientation offset (`rpy`) from it. Throws DataError
+/// naming the file for an unknown rig, a frame it lacks, or an actor not upright in it.
+BvhMappingProposal proposeBvhMapping(const BvhData& data, int frame = 0);
+
 /// The human motion of a BVH file through `mapping`. Throws ConfigError naming the mapping
-/// entry when a mapped joint (not optional) is absent from the file.
+/// entry when a mapped joint (not optional) is absent from the file, a calibration frame
+/// the file does not have, or an automatic heading without both thighs; DataError when no
+/// joint of the file maps to a segment (a skeleton of other names than the mapping's).
 HumanMotion toHumanMotion(const BvhData& data, const BvhMapping& mapping, std::string name);
 
 /// A BVH of the 23-segment tree (joint names = segment names, Z up, metres) holding
