@@ -10,6 +10,7 @@ target_link_libraries(mrqp PRIVATE mrqp_core mrqp_warnings CLI11::CLI11 nlohmann
                                    fmt::fmt)
 if(TARGET mrqp_run)
   target_link_libraries(mrqp PRIVATE mrqp_run)
+  target_compile_definitions(mrqp PRIVATE MRQP_HAVE_SIM=1)  # mrqp model --propose-surfaces
 endif()
 # LCM: mocap-play, inspect and plot (cmd_*.cpp compile to nothing without MRQP_HAVE_LCM).
 if(TARGET mrqp_lcm)

@@ -14,6 +14,9 @@
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/urdf.hpp"
+#if MRQP_HAVE_SIM
+#include "mrqp/sim/surface_proposal.hpp"
+#endif
 
 namespace mrqp::app {
 namespace {
@@ -26,6 +29,7 @@ struct ModelOptions {
   bool json = false;
   bool selfCheck = false;
   bool strict = false;
+  bool proposeSurfaces = false;
   int states = 20;
 };
 
@@ -293,6 +297,20 @@ int run(const ModelOptions& o) {
   const Model m = load(o, &label);
   for (const std::string& w : m.loadWarnings()) std::cerr << "mrqp model: warning: " << w << "\n";
   const Eigen::VectorXd q = configuration(m, o, label);
+#if MRQP_HAVE_SIM
+  if (o.proposeSurfaces) {
+    std::cout << surfacesYaml(
+        proposeSurfaces(m, q),
+        fmt::format(
+            "# Contact surfaces of {} proposed by `mrqp model --propose-surfaces` at '{}'\n"
+            "# from its collision geometry (meshes as their bounds, as the simulators\n"
+            "# collide them); each surface frame's z axis is the outward normal. Review\n"
+            "# them (docs/robots.md): a hand's face is the one that stands out most toward\n"
+            "# the midline, which is not always the one meant to touch.\n",
+            m.name(), label));
+    return kExitSuccess;
+  }
+#endif
   Data d(m);
   centerOfMass(m, d, q);
   updateFramePlacements(m, d);
@@ -367,6 +385,11 @@ void addModelCommand(CLI::App& app, Action& action) {
                   "--posture) configuration");
   cmd->add_option("--posture", o->posture, "Named posture of a robot module (e.g. half_sitting)");
   cmd->add_flag("--json", o->json, "Print JSON instead of text");
+#if MRQP_HAVE_SIM
+  cmd->add_flag("--propose-surfaces", o->proposeSurfaces,
+                "Print a surfaces YAML proposed from the collision geometry (soles: the lowest "
+                "faces of the feet; palms: the hands' faces toward the midline) at the posture");
+#endif
   cmd->add_flag("--strict", o->strict,
                 "Refuse what is otherwise loaded with a warning (an inertia off the triangle "
                 "inequality by CAD rounding)");

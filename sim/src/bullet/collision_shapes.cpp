@@ -1,13 +1,10 @@
 #include "collision_shapes.hpp"
 
-#include <assimp/config.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cstdio>
 #include <limits>
+
+#include "mrqp/sim/mesh_bounds.hpp"
 
 namespace mrqp::bullet {
 
@@ -70,28 +67,13 @@ bool ShapeFactory::meshBounds(const std::string& file, Eigen::Vector3d& lower,
   }
   lower = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   upper = -lower;
-  Assimp::Importer importer;
-  // URDF meshes are expressed in the link frame as written: without this assimp turns a
-  // Collada Z_UP file (JVRC-1's meshes) into its own Y-up convention, a quarter turn off.
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  // Baking the node transforms puts every vertex in the file's root frame, which is the
-  // frame the URDF places.
-  const aiScene* scene =
-      file.empty() ? nullptr : importer.ReadFile(file, aiProcess_PreTransformVertices);
-  if (scene) {
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-      const aiMesh* mesh = scene->mMeshes[m];
-      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-        const aiVector3D& p = mesh->mVertices[v];
-        const Eigen::Vector3d x(p.x, p.y, p.z);
-        lower = lower.cwiseMin(x);
-        upper = upper.cwiseMax(x);
-      }
-    }
+  if (auto box = file.empty() ? std::nullopt : mrqp::meshBounds(file)) {
+    lower = box->min();
+    upper = box->max();
+  } else {
+    std::fprintf(stderr, "mrqp bullet: cannot read mesh '%s'; colliding with a %.0f mm box\n",
+                 file.c_str(), kPlaceholderMeshBox * 1000);
   }
-  if (!(lower.x() <= upper.x()))
-    std::fprintf(stderr, "mrqp bullet: cannot read mesh '%s' (%s); colliding with a %.0f mm box\n",
-                 file.c_str(), importer.GetErrorString(), kPlaceholderMeshBox * 1000);
   meshCache_[file] = {lower, upper};
   return lower.x() <= upper.x();
 }

@@ -28,9 +28,9 @@
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 #include "mrqp/model/data.hpp"
+#include "mrqp/sim/mesh_bounds.hpp"
 #include "mrqp/sim/simulator.hpp"
 #include "ode_handles.hpp"
-#include "ode_mesh_bounds.hpp"
 
 namespace mrqp {
 
@@ -396,7 +396,7 @@ dGeomID OdeSimulator::makeGeom(const Geometry& g, SE3& placement) const {
   // Meshes collide as their bounding box: contacts on convex hulls or trimeshes would cost
   // far more for the boxy links this project simulates.
   const std::string& file = g.meshFile.empty() ? g.meshUri : g.meshFile;
-  if (auto box = ode::meshBounds(file, g.scale)) {
+  if (auto box = mrqp::meshBounds(file, g.scale)) {
     const Vector3d size = box->sizes().cwiseMax(1e-4);
     placement = placement * SE3(Matrix3d::Identity(), box->center());
     return dCreateBox(nullptr, size.x(), size.y(), size.z());

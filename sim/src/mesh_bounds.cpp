@@ -1,10 +1,10 @@
-#include "ode_mesh_bounds.hpp"
+#include "mrqp/sim/mesh_bounds.hpp"
 
 #include <assimp/config.h>
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
-namespace mrqp::ode {
+namespace mrqp {
 
 namespace {
 
@@ -41,4 +41,4 @@ std::optional<Eigen::AlignedBox3d> meshBounds(const std::string& file,
   return Eigen::AlignedBox3d(a.cwiseMin(b), a.cwiseMax(b));
 }
 
-}  // namespace mrqp::ode
+}  // namespace mrqp
