@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <vector>
 
 #include "command.hpp"
 #include "motion_file.hpp"
@@ -22,9 +23,16 @@ struct InfoOptions {
   std::string file;
   std::string mapping;
   double every = 0.5;
+  bool grips = false;
 };
 
-const char* const kFrames[] = {"LeftFoot", "RightFoot", "LeftHand", "RightHand"};
+// The contact frames printed: soles and palms, and with --grips the grips (the point a hand
+// holds a handle or a bar at).
+std::vector<const char*> contactFrames(bool grips) {
+  std::vector<const char*> f{"LeftFoot", "RightFoot", "LeftHand", "RightHand"};
+  if (grips) f.insert(f.end(), {"LeftGripper", "RightGripper"});
+  return f;
+}
 
 // Heading of the pelvis's x axis about the vertical (rad).
 double heading(const HumanFrame& f) {
@@ -42,7 +50,8 @@ void printSegments(const HumanMotion& m) {
   if (!lack.empty()) std::cout << fmt::format("absent:   {}\n", lack);
 }
 
-void printFrames(const HumanMotion& m, double every) {
+void printFrames(const HumanMotion& m, double every, bool grips) {
+  const std::vector<const char*> kFrames = contactFrames(grips);
   const HumanModel human;
   std::cout << "contact frames (world: x forward, y left, z up; h = height above z = 0, v = "
                "speed, d = tilt from facing down):\n   t (s)  pelvis z  heading";
@@ -85,7 +94,7 @@ int run(const InfoOptions& o) {
                            m.frameRate(), m.duration());
   if (m.frames().empty()) return kExitSuccess;
   printSegments(m);
-  printFrames(m, o.every);
+  printFrames(m, o.every, o.grips);
   return kExitSuccess;
 }
 
@@ -100,6 +109,7 @@ void addMocapInfoCommand(CLI::App& app, Action& action) {
   cmd->add_option("--every", o->every, "Time between printed rows (s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--grips", o->grips, "Also print the grips (where a hand holds a handle or bar)");
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

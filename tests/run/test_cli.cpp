@@ -244,11 +244,12 @@ TEST(CliRecordings, ProposeInspectAndRefuseAnUnmappedRig) {
            tmp.path / "err");
   EXPECT_EQ(p.status, 0) << p.err;
   EXPECT_THAT(p.err, HasSubstr("orientation offsets from frame 0, an N-pose"));
-  const Result info = mrqp(
-      "mocap-info " + demo.string() + " --mapping " + (tmp.path / "m.yaml").string() + " --every 5",
-      tmp.path / "err");
+  const Result info = mrqp("mocap-info " + demo.string() + " --mapping " +
+                               (tmp.path / "m.yaml").string() + " --every 5 --grips",
+                           tmp.path / "err");
   EXPECT_EQ(info.status, 0) << info.err;
   EXPECT_THAT(info.out, HasSubstr("LeftFoot"));
+  EXPECT_THAT(info.out, HasSubstr("RightGripper"));
   EXPECT_THAT(info.out, HasSubstr("segments: Pelvis, L5"));
   EXPECT_THAT(info.out, Not(HasSubstr("nan")));
   // The demonstration under another rig's names.

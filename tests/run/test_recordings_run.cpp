@@ -1,0 +1,76 @@
+// A real recording through the whole pipeline, as a user brings one: a mapping proposed from
+// the rig (mrqp mapping --propose), the events detected (mrqp detect-events), the project
+// humanoid retargeting it in Bullet. CMU's 002_04 (a jump) is refused at its flight phase,
+// cleanly, before it: never a fall. Skipped without ../shared/data/mocap/cmu.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "mrqp/mocap/bvh.hpp"
+#include "mrqp/mocap/contact_events.hpp"
+#include "mrqp/mocap/demo_scene.hpp"
+#include "mrqp/mocap/event_detector.hpp"
+#include "mrqp/plugin/registry.hpp"
+#include "scenario_runs.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mrqp {
+namespace {
+
+using ::testing::HasSubstr;
+
+const fs::path kCmu = fs::path(MRQP_SHARED_DIR) / "data/mocap/cmu";
+
+TEST(RecordingRuns, CmuJumpIsRefusedAtItsFlightPhaseNeverAFall) {
+  if (!fs::exists(kCmu / "002_04.bvh"))
+    GTEST_SKIP() << kCmu.lexically_normal().string() << " is absent (development machines only)";
+  const fs::path dir = fs::temp_directory_path() / ("mrqp_cmu_run_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // The mapping from 002_10, which starts in an N-pose (002_04 starts with its arms swinging).
+  std::ofstream(dir / "cc.mapping.yaml") << proposeBvhMapping(readBvh(kCmu / "002_10.bvh")).yaml;
+  std::ofstream(dir / "ground.scene.yaml")
+      << "demo: cmu\nhuman: {height: 1.75, mass: 70}\nenvironment:\n  ground:\n    shape: plane\n"
+         "    xyz: [0, 0, 0]\n    rpy: [0, 0, 0]\n    surfaces:\n      Top: {xyz: [0, 0, 0], rpy: "
+         "[0, 0, 0], size: [20, 20]}\n";
+  PluginRegistry registry;
+  registry.load("event_detector");
+  const HumanMotion motion = toHumanMotion(readBvh(kCmu / "002_04.bvh"),
+                                           loadBvhMapping(dir / "cc.mapping.yaml"), "002_04");
+  ContactEventFile events =
+      registry.createEventDetector(ConfigNode::loadString("type: kinematic\n", "d.yaml"))
+          ->detect(motion, loadDemoScene(dir / "ground.scene.yaml"));
+  ASSERT_FALSE(events.notes.empty());
+  EXPECT_THAT(events.notes.front(), HasSubstr("flight phase"));
+  events.motion = (kCmu / "002_04.bvh").string();
+  events.scene = (dir / "ground.scene.yaml").string();
+  std::ofstream(dir / "002_04.events.yaml") << formatContactEvents(events, "002_04");
+  std::ofstream(dir / "jump.yaml")
+      << "scenario: cmu_jump\nduration: 10\nrobot:\n  module: " << MRQP_SOURCE_DIR
+      << "/models/mrqp_humanoid/robot.yaml\n  posture: half_sitting\n  stance: [LeftFoot, "
+         "RightFoot]\ncontroller:\n  mode: multi-robot\n  dt: 0.005\n  solver: {type: "
+         "dense-active-set}\n  constraints:\n    - {type: dynamics}\n    - {type: torque_limits, "
+         "scale: 0.85}\n    - {type: contact}\n    - {type: friction_cone}\n    - {type: "
+         "joint_limits}\n    - {type: balance}\n  tasks:\n    - {type: posture, entity: robot, "
+         "posture: half_sitting, weight: 1, stiffness: 10}\ndemonstration:\n  source: {type: bvh, "
+         "file: "
+      << (kCmu / "002_04.bvh").string()
+      << ", mapping: cc.mapping.yaml}\n  events: 002_04.events.yaml\n"
+      << "  retargeting: " << MRQP_SOURCE_DIR
+      << "/models/mrqp_humanoid/retarget.yaml\n  com_reference: support_polygon\n"
+         "sim:\n  backend: bullet\n  dt: 0.001\n";
+  const RunSummary r = testing::runWithoutSnapshots(dir / "jump.yaml", {});
+  EXPECT_FALSE(r.success);
+  EXPECT_THAT(r.reason, HasSubstr("would leave the robot without support")) << r.reason;
+  EXPECT_THAT(r.reason, ::testing::Not(HasSubstr("fell")));
+  // Refused at the take-off (the flight starts at 0.82 s of the recording), standing.
+  EXPECT_NEAR(r.demoTime, 0.82, 0.1);
+  EXPECT_GT(r.minSupportMargin, 0.0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mrqp
