@@ -72,5 +72,59 @@ TEST(RecordingRuns, CmuJumpIsRefusedAtItsFlightPhaseNeverAFall) {
   fs::remove_all(dir);
 }
 
+// CMU's 002_01 (a walk) starts mid-stride, its left foot in the air: the robot, starting on
+// both feet, lifts it first (the demonstration's start reconciled with the robot's stance),
+// then follows the steps: the left foot down at 0.17 s, the right one up (the run measured
+// here stops at 4 s of simulated time; further on the robot falls at its third step, 7.6 s).
+TEST(RecordingRuns, CmuWalkStartingMidStrideLiftsTheFootTheHumanHasUp) {
+  if (!fs::exists(kCmu / "002_01.bvh"))
+    GTEST_SKIP() << kCmu.lexically_normal().string() << " is absent (development machines only)";
+  const fs::path configs = fs::path(MRQP_SOURCE_DIR) / "configs/cmu";
+  PluginRegistry registry;
+  registry.load("event_detector");
+  ContactEventFile events =
+      registry.createEventDetector(ConfigNode::loadString("type: kinematic\n", "d.yaml"))
+          ->detect(toHumanMotion(readBvh(kCmu / "002_01.bvh"),
+                                 loadBvhMapping(configs / "cc.mapping.yaml"), "002_01"),
+                   loadDemoScene(configs / "ground.scene.yaml"));
+  ASSERT_EQ(events.initial.size(), 1u);  // the right foot only
+  events.motion = (kCmu / "002_01.bvh").string();
+  events.scene = (configs / "ground.scene.yaml").string();
+  const fs::path file =
+      fs::temp_directory_path() / ("mrqp_walk_" + std::to_string(::getpid()) + ".events.yaml");
+  std::ofstream(file) << formatContactEvents(events, "002_01");
+  const RunSummary r = testing::runWithoutSnapshots(
+      configs / "wash.yaml",
+      {"duration=4.0", "demonstration.source.file=" + (kCmu / "002_01.bvh").string(),
+       "demonstration.events=" + file.string()});
+  fs::remove(file);
+  using P = TransitionPhase;
+  for (const testing::ExpectedTransition& e : std::vector<testing::ExpectedTransition>{
+           {"break robot-environment LeftFoot/ground:Ground at 0 s", P::Done},
+           {"make robot-environment LeftFoot/ground:Ground at 0.167 s", P::Done},
+           {"break robot-environment RightFoot/ground:Ground at 0.167 s", P::Retreat}})
+    EXPECT_TRUE(testing::hasTransition(r, e)) << testing::describeMissing(r, e);
+  EXPECT_EQ(r.reason.find("fell"), std::string::npos) << r.reason;
+}
+
+// CMU's 002_10 (wash self) on the project humanoid at full speed with configs/cmu/wash.yaml:
+// the whole 23 s recording, standing, the hands following.
+TEST(RecordingRuns, CmuWashSelfIsRetargetedAtFullSpeedWithoutFalling) {
+  if (!fs::exists(kCmu / "002_10.bvh"))
+    GTEST_SKIP() << kCmu.lexically_normal().string() << " is absent (development machines only)";
+  const RunSummary r =
+      testing::runWithoutSnapshots(fs::path(MRQP_SOURCE_DIR) / "configs/cmu/wash.yaml", {});
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
+  EXPECT_GT(r.demoTime, 21.9);          // the recording is 22.0 s
+  EXPECT_GT(r.minSupportMargin, 0.05);  // measured 99 mm
+  EXPECT_LT(r.maxBaseError, 0.03);      // the simulated base on the plan (measured 8 mm)
+  for (const TaskTracking& t : r.tracking) {
+    if (t.name == "track_LeftHand" || t.name == "track_RightHand") {
+      EXPECT_LT(t.rms, 0.2) << t.name;  // measured 0.06 / 0.12 m
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mrqp

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "mrqp/error.hpp"
@@ -267,6 +268,36 @@ void checkEvents(const ContactEventFile& events, const World& world, int robotId
   }
 }
 
+// A robot stance contact (a foot the robot starts on) that the demonstration does not start
+// with (a walk recorded mid-stride, a dance starting on one leg): the robot lifts it first,
+// as the demonstration's first event at its start, the FSM moving the CoM over the rest.
+void reconcileStance(ContactEventFile& events, const World& world, int robotId) {
+  const std::string& robotName = world.entity(robotId).name();
+  std::set<ContactKey> initial;
+  for (const ContactEvent& e : events.initial) initial.insert(keyOf(e, robotName));
+  const bool demoStands = std::any_of(events.initial.begin(), events.initial.end(), [](auto& e) {
+    return e.pair == ContactPair::RobotEnvironment;
+  });
+  if (!demoStands) return;  // the demonstration's start gives no stance to reconcile with
+  std::vector<ContactEvent> lifts;
+  for (const Contact& c : world.contacts()) {
+    if (c.entityA != robotId || world.entity(c.entityB).kind() != EntityKind::Environment) continue;
+    ContactEvent e;
+    e.time = events.events.empty() ? 0.0 : std::min(0.0, events.events.front().time);
+    e.type = ContactEventType::Break;
+    e.pair = ContactPair::RobotEnvironment;
+    e.link = world.entity(robotId).model().surface(c.surfaceA).name;
+    e.environment = world.entity(c.entityB).name();
+    if (initial.count(keyOf(e, robotName))) continue;
+    e.location = fmt::format(
+        "the robot's stance ({} on {}, which the demonstration does not start with: lifted "
+        "first)",
+        e.link, e.environment);
+    lifts.push_back(std::move(e));
+  }
+  events.events.insert(events.events.begin(), lifts.begin(), lifts.end());
+}
+
 }  // namespace
 
 std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& world,
@@ -287,6 +318,7 @@ std::unique_ptr<RetargetingFsm> loadRetargeting(const ConfigNode& n, World& worl
   const Model& rmodel = world.entity(robot).model();
   RetargetMap map = RetargetMap::loadFile(n.resolvePath(o.retargeting), rmodel);
   checkSegments(n, motion, map);
+  reconcileStance(events, world, robot);
   checkEvents(events, world, robot);
   auto fsm = std::make_unique<RetargetingFsm>(world, controller, registry, robot, std::move(motion),
                                               std::move(events), std::move(map), o);
