@@ -59,12 +59,6 @@ const char* jointTypeName(JointType t) {
   return "?";
 }
 
-Eigen::Vector3d rpy(const Eigen::Matrix3d& R) {
-  // URDF convention R = Rz(y) Ry(p) Rx(r).
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
-}
-
 Model load(const ModelOptions& o, std::string* label) {
   UrdfOptions opt;
   opt.packagePaths.assign(o.packagePaths.begin(), o.packagePaths.end());
@@ -275,7 +269,7 @@ nlohmann::json toJson(const Model& m, const Data& d, const Eigen::VectorXd& q,
     links.push_back({{"name", fr.name},
                      {"body", m.body(fr.body).name},
                      {"xyz", vec(M.translation())},
-                     {"rpy", vec(rpy(M.rotation()))}});
+                     {"rpy", vec(matrixToRpy(M.rotation()))}});
   }
   j["links"] = links;
   json surfaces = json::array();
@@ -356,7 +350,7 @@ int run(const ModelOptions& o) {
     const Frame& fr = m.frame(f);
     if (fr.kind != FrameKind::Link) continue;
     const SE3& M = d.framePlacement(f);
-    const Eigen::Vector3d r = rpy(M.rotation());
+    const Eigen::Vector3d r = matrixToRpy(M.rotation());
     std::cout << fmt::format(
         "  {:<18} xyz ({:8.4f}, {:8.4f}, {:8.4f})  rpy ({:7.4f}, {:7.4f}, {:7.4f})\n", fr.name,
         M.translation().x(), M.translation().y(), M.translation().z(), r.x(), r.y(), r.z());

@@ -188,19 +188,10 @@ std::vector<ProposedSurface> proposeSurfaces(const Model& model, const Eigen::Ve
   return out;
 }
 
-namespace {
-
-Eigen::Vector3d rpyOf(const Eigen::Matrix3d& R) {
-  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-          std::atan2(R(1, 0), R(0, 0))};
-}
-
-}  // namespace
-
 std::string surfacesYaml(const std::vector<ProposedSurface>& surfaces, const std::string& header) {
   std::string out = header + "surfaces:\n";
   for (const ProposedSurface& s : surfaces) {
-    const Eigen::Vector3d t = s.placement.translation(), r = rpyOf(s.placement.rotation());
+    const Eigen::Vector3d t = s.placement.translation(), r = matrixToRpy(s.placement.rotation());
     out += fmt::format(
         "  # {}\n  - name: {}\n    link: {}\n    type: planar\n"
         "    origin: {{xyz: [{:.4f}, {:.4f}, {:.4f}], rpy: [{:.6f}, {:.6f}, {:.6f}]}}\n"

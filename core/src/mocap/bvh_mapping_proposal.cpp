@@ -151,12 +151,6 @@ std::string calibrationPose(const At& at, Eigen::Index up, std::string& why) {
   return "";
 }
 
-// URDF rpy (R = Rz(y) Ry(p) Rx(r)) of a rotation.
-Eigen::Vector3d rpyOf(const Eigen::Matrix3d& R) {
-  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-          std::atan2(R(1, 0), R(0, 0))};
-}
-
 // The segments: section, each with the orientation offset of the calibration frame (when
 // there is one), so that the mapping serves every file of the rig, not only this one.
 std::string segmentsYaml(const BvhData& data, const Rig& rig, const BvhMappingProposal& p,
@@ -184,7 +178,7 @@ std::string segmentsYaml(const BvhData& data, const Rig& rig, const BvhMappingPr
     } else if (p.pose.empty()) {
       yaml += fmt::format("  {}: {}\n", segmentName(s), j);
     } else {
-      const Eigen::Vector3d a = rpyOf(offsets[static_cast<std::size_t>(s)]);
+      const Eigen::Vector3d a = matrixToRpy(offsets[static_cast<std::size_t>(s)]);
       yaml += fmt::format("  {}: {{joint: {}, rpy: [{:.4f}, {:.4f}, {:.4f}]}}\n", segmentName(s), j,
                           a.x(), a.y(), a.z());
     }
