@@ -209,12 +209,9 @@ PluginRegistry& detectors() {
   return registry;
 }
 
+// The floor-only scene of the CMU recordings (configs/cmu).
 DemoScene groundOnly() {
-  return parseDemoScene(ConfigNode::loadString(
-      "demo: cmu\nhuman: {height: 1.75, mass: 70}\nenvironment:\n  ground:\n    shape: plane\n"
-      "    xyz: [0, 0, 0]\n    rpy: [0, 0, 0]\n    surfaces:\n      Top: {xyz: [0, 0, 0], rpy: [0, "
-      "0, 0], size: [20, 20]}\n",
-      "ground.scene.yaml"));
+  return loadDemoScene(fs::path(MRQP_SOURCE_DIR) / "configs/cmu/ground.scene.yaml");
 }
 
 ContactEventFile detect(const HumanMotion& m) {

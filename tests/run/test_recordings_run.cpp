@@ -30,12 +30,11 @@ TEST(RecordingRuns, CmuJumpIsRefusedAtItsFlightPhaseNeverAFall) {
     GTEST_SKIP() << kCmu.lexically_normal().string() << " is absent (development machines only)";
   const fs::path dir = fs::temp_directory_path() / ("mrqp_cmu_run_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  // The mapping from 002_10, which starts in an N-pose (002_04 starts with its arms swinging).
-  std::ofstream(dir / "cc.mapping.yaml") << proposeBvhMapping(readBvh(kCmu / "002_10.bvh")).yaml;
-  std::ofstream(dir / "ground.scene.yaml")
-      << "demo: cmu\nhuman: {height: 1.75, mass: 70}\nenvironment:\n  ground:\n    shape: plane\n"
-         "    xyz: [0, 0, 0]\n    rpy: [0, 0, 0]\n    surfaces:\n      Top: {xyz: [0, 0, 0], rpy: "
-         "[0, 0, 0], size: [20, 20]}\n";
+  // The mapping proposed from 002_10, which starts in an N-pose (002_04 starts with its arms
+  // swinging), and the floor-only scene: configs/cmu's.
+  const fs::path configs = fs::path(MRQP_SOURCE_DIR) / "configs/cmu";
+  fs::copy_file(configs / "cc.mapping.yaml", dir / "cc.mapping.yaml");
+  fs::copy_file(configs / "ground.scene.yaml", dir / "ground.scene.yaml");
   PluginRegistry registry;
   registry.load("event_detector");
   const HumanMotion motion = toHumanMotion(readBvh(kCmu / "002_04.bvh"),
