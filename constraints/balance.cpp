@@ -90,14 +90,15 @@ class BalanceConstraint final : public Constraint {
     for (int i = 0; i < set.numBlocks(); ++i) set.coefficients(i).setZero();
     set.lower().setConstant(-kInf);
     set.upper().setConstant(kInf);
-    supportPolygon(world_, support_, points_, hull_);
+    const double ground = supportPolygon(world_, support_, points_, hull_);
     if (hull_.size() < 3) return;  // no support, or a line of it: nothing to balance over
     Eigen::Vector3d c, v, bias;
     world_.combinedCom(inQp_, c, &v, &bias);
     const double g = std::abs(world_.entity(support_).model().gravity().z());
-    const double w = std::sqrt(g / std::max(0.05, c.z() - supportHeight()));
+    const double h = c.z() - ground;
+    const Eigen::Vector2d xi = capturePoint(c, v, h, g);
+    const double w = std::sqrt(g / std::max(0.1, h));  // capturePoint's pendulum
     const double T = cfg_.horizon, gain = T / w;
-    const Eigen::Vector2d xi = c.head<2>() + v.head<2>() / w;
     double mass = 0;
     for (int id : inQp_) mass += world_.entity(id).mass();
     const int edges = std::min<int>(kMaxEdges, static_cast<int>(hull_.size()));
@@ -112,27 +113,15 @@ class BalanceConstraint final : public Constraint {
       set.upper()[k] = std::max(rhs, -gain * cfg_.maxAcceleration);
       for (int i = 0; i < set.numBlocks(); ++i) {
         const Entity& ent = world_.entity(inQp_[static_cast<std::size_t>(i)]);
-        set.coefficients(i).row(k).noalias() =
-            (gain * ent.mass() / mass) * (n.transpose() * ent.data().comJacobian().topRows<2>());
+        const auto& J = ent.data().comJacobian();
+        const double s = gain * ent.mass() / mass;
+        // Row by row (n^T J for the horizontal rows): nothing allocated in the tick.
+        set.coefficients(i).row(k).noalias() = (s * n.x()) * J.row(0) + (s * n.y()) * J.row(1);
       }
     }
   }
 
  private:
-  // Mean height of the support contacts' points (the CoM height is taken above it).
-  double supportHeight() const {
-    double z = 0;
-    int n = 0;
-    for (int ci = 0; ci < static_cast<int>(world_.contacts().size()); ++ci) {
-      const Contact& ct = world_.contact(ci);
-      if (ct.entityA != support_ || world_.entity(ct.entityB).kind() != EntityKind::Environment)
-        continue;
-      const ContactKinematics& k = world_.contactKinematics(ci);
-      for (int p = 0; p < ct.numPoints(); ++p, ++n) z += k.points(2, p);
-    }
-    return n > 0 ? z / n : 0.0;
-  }
-
   const World& world_;
   BalanceConfig cfg_;
   std::vector<int> entities_, inQp_;

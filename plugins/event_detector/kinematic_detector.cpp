@@ -46,24 +46,6 @@ struct Params {
   double minFlight = 0.3;     // s: a shorter time with no support is the detector's lag
 };
 
-// Each link's speed at every frame, over a window centred on it (real recordings jitter by
-// millimetres per frame: one frame's difference reads 0.1-0.3 m/s on a foot at rest).
-std::vector<std::vector<double>> linkSpeeds(const std::vector<std::vector<SE3>>& poses,
-                                            const std::vector<double>& times, double window) {
-  const std::size_t n = times.size();
-  const double rate = n > 1 ? static_cast<double>(n - 1) / std::max(1e-9, times.back()) : 1.0;
-  const std::size_t k =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window * rate / 2)));
-  std::vector<std::vector<double>> out(poses.size(), std::vector<double>(n, 0.0));
-  for (std::size_t l = 0; l < poses.size(); ++l)
-    for (std::size_t i = 1; i < n; ++i) {
-      const std::size_t a = i >= k ? i - k : 0, b = std::min(n - 1, i + k);
-      out[l][i] = (poses[l][b].translation() - poses[l][a].translation()).norm() /
-                  std::max(1e-9, times[b] - times[a]);
-    }
-  return out;
-}
-
 // The robot's supports over the events (robot-environment contacts): every interval with
 // none. A gap shorter than minFlight is the detector's lag between a foot coming down and
 // the other lifting (a step): the break is moved just after the make that ends it. Longer
@@ -162,6 +144,24 @@ struct Link {
   int twin = -1;           // the other contact frame of the same hand (palm <-> grip)
   std::vector<SE3> poses;  // contact frame per motion frame
 };
+
+// Each link's speed at every frame, over a window centred on it (real recordings jitter by
+// millimetres per frame: one frame's difference reads 0.1-0.3 m/s on a foot at rest).
+std::vector<std::vector<double>> linkSpeeds(const std::vector<Link>& links,
+                                            const std::vector<double>& times, double window) {
+  const std::size_t n = times.size();
+  const double rate = n > 1 ? static_cast<double>(n - 1) / std::max(1e-9, times.back()) : 1.0;
+  const std::size_t k =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window * rate / 2)));
+  std::vector<std::vector<double>> out(links.size(), std::vector<double>(n, 0.0));
+  for (std::size_t l = 0; l < links.size(); ++l)
+    for (std::size_t i = 1; i < n; ++i) {
+      const std::size_t a = i >= k ? i - k : 0, b = std::min(n - 1, i + k);
+      out[l][i] = (links[l].poses[b].translation() - links[l].poses[a].translation()).norm() /
+                  std::max(1e-9, times[b] - times[a]);
+    }
+  return out;
+}
 
 // What an object is doing.
 enum class ObjectMode { Resting, Carried };
@@ -316,9 +316,7 @@ class KinematicDetector final : public mrqp::ContactEventDetector {
     std::vector<Found> found;
     ContactEventFile out;
     out.notes = std::move(notes);
-    std::vector<std::vector<SE3>> linkPoses;
-    for (const Link& l : links) linkPoses.push_back(l.poses);
-    const std::vector<std::vector<double>> speeds = linkSpeeds(linkPoses, times, p_.speedWindow);
+    const std::vector<std::vector<double>> speeds = linkSpeeds(links, times, p_.speedWindow);
     std::vector<double> linkSpeed(links.size(), 0.0);
     Closest closest;
     // Events are dated where the link was at rest: slower than onset_speed, or than twice its

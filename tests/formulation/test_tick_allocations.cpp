@@ -56,5 +56,28 @@ TEST(TickAllocations, ThousandTicksWithABoxAndFourContactsAllocateNothing) {
   EXPECT_EQ(allocations, 0);
 }
 
+// The balance constraint's rows (the support polygon, the capture point, the CoM Jacobian's
+// horizontal rows per edge) are refilled every tick without allocating either.
+TEST(TickAllocations, TheBalanceConstraintAllocatesNothingEither) {
+  auto s = testing::boxHoldScene(0.005);
+  s->addConstraint("type: balance\nentities: [robot, box]\n");
+  for (int i = 0; i < 6; ++i) {
+    ASSERT_EQ(s->qp->tick().status, QpStatus::Optimal) << s->qp->lastReport().failure;
+    s->qp->integrate(0.005);
+  }
+  int failed = 0;
+  long allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    for (int i = 0; i < 1000; ++i) {
+      if (s->qp->tick().status != QpStatus::Optimal) ++failed;
+      s->qp->integrate(0.005);
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(allocations, 0);
+}
+
 }  // namespace
 }  // namespace mrqp

@@ -97,17 +97,23 @@ bool comReadyForRemoval(const std::vector<Eigen::Vector2d>& hull, const Eigen::V
          polygonMargin(hull, capturePoint(com, vel, height, gravity)) >= margin;
 }
 
-void supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>& points,
-                    std::vector<Eigen::Vector2d>& hull) {
+double supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>& points,
+                      std::vector<Eigen::Vector2d>& hull) {
   points.clear();
+  double z = 0;
   for (int c = 0; c < static_cast<int>(world.contacts().size()); ++c) {
     const Contact& ct = world.contact(c);
     if (ct.entityA != entity || world.entity(ct.entityB).kind() != EntityKind::Environment)
       continue;
     const ContactKinematics& k = world.contactKinematics(c);
-    for (int p = 0; p < ct.numPoints(); ++p) points.emplace_back(k.points(0, p), k.points(1, p));
+    for (int p = 0; p < ct.numPoints(); ++p) {
+      points.emplace_back(k.points(0, p), k.points(1, p));
+      z += k.points(2, p);
+    }
   }
+  const double height = points.empty() ? 0.0 : z / static_cast<double>(points.size());
   convexHull(points, hull);
+  return height;
 }
 
 }  // namespace mrqp

@@ -510,12 +510,17 @@ namespace {
 
 // The BVH joint of each mapped segment (-1: not mapped), refusing a mapping that maps nothing
 // of this file: a skeleton of other names would otherwise give frames with no segment.
-std::array<int, kNumSegments> mappedJoints(const BvhData& data, const BvhMapping& mapping) {
-  std::array<int, kNumSegments> jointOf{};
-  jointOf.fill(-1);
+// The file's joint names, for messages.
+std::string jointNames(const BvhData& data) {
   std::string names;
   for (const auto& joint : data.joints)
     names += fmt::format("{}{}", names.empty() ? "" : ", ", joint.name);
+  return names;
+}
+
+std::array<int, kNumSegments> mappedJoints(const BvhData& data, const BvhMapping& mapping) {
+  std::array<int, kNumSegments> jointOf{};
+  jointOf.fill(-1);
   for (std::size_t s = 0; s < kNumSegments; ++s) {
     if (!mapping.segments[s]) continue;
     const auto& e = *mapping.segments[s];
@@ -524,15 +529,17 @@ std::array<int, kNumSegments> mappedJoints(const BvhData& data, const BvhMapping
     if (j < 0)
       throw ConfigError(fmt::format("{}: segments.{}: no joint '{}' in {} (joints: {})", e.location,
                                     segmentName(static_cast<Segment>(s)), e.joint, data.source,
-                                    names));
+                                    jointNames(data)));
     jointOf[s] = j;
   }
-  if (std::all_of(jointOf.begin(), jointOf.end(), [](int j) { return j < 0; }))
+  if (std::all_of(jointOf.begin(), jointOf.end(), [](int j) { return j < 0; })) {
+    const std::string names = jointNames(data);
     throw DataError(fmt::format(
         "{}: no joint of the file is a segment of {} (its {} joints: {}{}); give a mapping "
         "(mrqp mapping --propose {} writes one for the rigs it knows; docs/mocap.md)",
         data.source, mapping.source, data.joints.size(), names.substr(0, 300),
         names.size() > 300 ? ", ..." : "", data.source));
+  }
   return jointOf;
 }
 
@@ -619,15 +626,14 @@ void checkFrame(const BvhData& data, int frame, const std::string& location) {
                                   location, frame, data.numFrames(), data.source));
 }
 
-}  // namespace
-
-std::array<Eigen::Matrix3d, kNumSegments> calibrationOffsets(const BvhData& data,
-                                                             const BvhMapping& mapping, int frame,
-                                                             BvhMapping::CalibrationPose pose) {
-  const std::array<int, kNumSegments> jointOf = mappedJoints(data, mapping);
-  checkFrame(data, frame, mapping.calibration ? mapping.calibration->location : mapping.source);
-  const Eigen::Matrix3d A = axisChange(mapping);
-  const Eigen::Matrix3d H = headingTurn(data, mapping, jointOf, frame);
+// Each segment's orientation offset: the mapping's `rpy` where it has one, else the one that
+// gives it `pose`'s orientation at `frame` (the actor's facing kept), the axis change A and
+// heading turn H as the motion's.
+std::array<Eigen::Matrix3d, kNumSegments> offsetsAt(const BvhData& data, const BvhMapping& mapping,
+                                                    const std::array<int, kNumSegments>& jointOf,
+                                                    const Eigen::Matrix3d& A,
+                                                    const Eigen::Matrix3d& H, int frame,
+                                                    BvhMapping::CalibrationPose pose) {
   std::vector<SE3> global;
   data.globalTransforms(static_cast<std::size_t>(frame), global);
   // The actor's facing in the world at that frame (none under autoHeading).
@@ -646,6 +652,17 @@ std::array<Eigen::Matrix3d, kNumSegments> calibrationOffsets(const BvhData& data
   return offset;
 }
 
+}  // namespace
+
+std::array<Eigen::Matrix3d, kNumSegments> calibrationOffsets(const BvhData& data,
+                                                             const BvhMapping& mapping, int frame,
+                                                             BvhMapping::CalibrationPose pose) {
+  const std::array<int, kNumSegments> jointOf = mappedJoints(data, mapping);
+  checkFrame(data, frame, mapping.calibration ? mapping.calibration->location : mapping.source);
+  return offsetsAt(data, mapping, jointOf, axisChange(mapping),
+                   headingTurn(data, mapping, jointOf, frame), frame, pose);
+}
+
 HumanMotion toHumanMotion(const BvhData& data, const BvhMapping& mapping, std::string name) {
   const std::array<int, kNumSegments> jointOf = mappedJoints(data, mapping);
   const int first = mapping.calibration ? mapping.calibration->frame : 0;
@@ -653,10 +670,11 @@ HumanMotion toHumanMotion(const BvhData& data, const BvhMapping& mapping, std::s
   // A segment's world orientation is H * A * R_joint * A^T * offset: the joint's rotation in
   // world-aligned local axes (A^T), turned by the heading H on the world side only.
   const Eigen::Matrix3d A = axisChange(mapping);
-  const Eigen::Matrix3d HA = headingTurn(data, mapping, jointOf, first) * A;
+  const Eigen::Matrix3d H = headingTurn(data, mapping, jointOf, first);
+  const Eigen::Matrix3d HA = H * A;
   std::array<Eigen::Matrix3d, kNumSegments> offset;
   if (mapping.calibration)
-    offset = calibrationOffsets(data, mapping, first, mapping.calibration->pose);
+    offset = offsetsAt(data, mapping, jointOf, A, H, first, mapping.calibration->pose);
   else
     for (std::size_t s = 0; s < kNumSegments; ++s)
       offset[s] = mapping.segments[s] ? mapping.segments[s]->offset : Eigen::Matrix3d::Identity();

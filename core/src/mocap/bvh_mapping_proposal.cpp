@@ -16,50 +16,36 @@
 namespace mrqp {
 namespace {
 
-// Joint names of one rig, in the order of kSegmentOrder (empty: the rig has none).
+// Joint names of one rig, indexed by Segment (empty: the rig has none).
 struct Rig {
   const char* name;
-  const char* prefix;  // every joint name starts with it ("" for the plain names)
   std::array<const char*, kNumSegments> joints;
 };
-
-// The segments, in the order the rig tables list them (that of the Segment enum).
-const std::array<Segment, kNumSegments>& segmentOrder() {
-  static const std::array<Segment, kNumSegments> order = [] {
-    std::array<Segment, kNumSegments> o{};
-    std::size_t i = 0;
-    for (Segment s : allSegments()) o[i++] = s;
-    return o;
-  }();
-  return order;
-}
 
 // Pelvis L5 L3 T12 T8 Neck Head RShoulder RUpperArm RForeArm RHand LShoulder LUpperArm
 // LForeArm LHand RUpperLeg RLowerLeg RFoot RToe LUpperLeg LLowerLeg LFoot LToe.
 const std::array<Rig, 4>& rigs() {
   static const std::array<Rig, 4> r{{
       {"Character Creator / iClone (CC_Base_*)",
-       "CC_Base_",
        {"CC_Base_Pelvis",     "CC_Base_Waist",       "CC_Base_Spine01",   "",
         "CC_Base_Spine02",    "CC_Base_NeckTwist01", "CC_Base_Head",      "CC_Base_R_Clavicle",
         "CC_Base_R_Upperarm", "CC_Base_R_Forearm",   "CC_Base_R_Hand",    "CC_Base_L_Clavicle",
         "CC_Base_L_Upperarm", "CC_Base_L_Forearm",   "CC_Base_L_Hand",    "CC_Base_R_Thigh",
         "CC_Base_R_Calf",     "CC_Base_R_Foot",      "CC_Base_R_ToeBase", "CC_Base_L_Thigh",
         "CC_Base_L_Calf",     "CC_Base_L_Foot",      "CC_Base_L_ToeBase"}},
-      {"Mixamo (mixamorig:*)", "mixamorig:", {"mixamorig:Hips",         "mixamorig:Spine",
-                                              "mixamorig:Spine1",       "",
-                                              "mixamorig:Spine2",       "mixamorig:Neck",
-                                              "mixamorig:Head",         "mixamorig:RightShoulder",
-                                              "mixamorig:RightArm",     "mixamorig:RightForeArm",
-                                              "mixamorig:RightHand",    "mixamorig:LeftShoulder",
-                                              "mixamorig:LeftArm",      "mixamorig:LeftForeArm",
-                                              "mixamorig:LeftHand",     "mixamorig:RightUpLeg",
-                                              "mixamorig:RightLeg",     "mixamorig:RightFoot",
-                                              "mixamorig:RightToeBase", "mixamorig:LeftUpLeg",
-                                              "mixamorig:LeftLeg",      "mixamorig:LeftFoot",
-                                              "mixamorig:LeftToeBase"}},
+      {"Mixamo (mixamorig:*)", {"mixamorig:Hips",         "mixamorig:Spine",
+                                "mixamorig:Spine1",       "",
+                                "mixamorig:Spine2",       "mixamorig:Neck",
+                                "mixamorig:Head",         "mixamorig:RightShoulder",
+                                "mixamorig:RightArm",     "mixamorig:RightForeArm",
+                                "mixamorig:RightHand",    "mixamorig:LeftShoulder",
+                                "mixamorig:LeftArm",      "mixamorig:LeftForeArm",
+                                "mixamorig:LeftHand",     "mixamorig:RightUpLeg",
+                                "mixamorig:RightLeg",     "mixamorig:RightFoot",
+                                "mixamorig:RightToeBase", "mixamorig:LeftUpLeg",
+                                "mixamorig:LeftLeg",      "mixamorig:LeftFoot",
+                                "mixamorig:LeftToeBase"}},
       {"CMU BVH (Hips, LowerBack, ...)",
-       "",
        {"Hips",     "LowerBack",    "Spine",        "",
         "Spine1",   "Neck",         "Head",         "RightShoulder",
         "RightArm", "RightForeArm", "RightHand",    "LeftShoulder",
@@ -67,7 +53,6 @@ const std::array<Rig, 4>& rigs() {
         "RightLeg", "RightFoot",    "RightToeBase", "LeftUpLeg",
         "LeftLeg",  "LeftFoot",     "LeftToeBase"}},
       {"Xsens MVN / mrqp (the 23 segment names)",
-       "",
        {"Pelvis",
         "L5",
         "L3",
@@ -95,12 +80,9 @@ const std::array<Rig, 4>& rigs() {
   return r;
 }
 
-// Index in rig.joints of `s`.
+// Index in Rig::joints of `s`.
 std::size_t slot(Segment s) {
-  const auto& o = segmentOrder();
-  for (std::size_t i = 0; i < o.size(); ++i)
-    if (o[i] == s) return i;
-  return 0;
+  return static_cast<std::size_t>(s);
 }
 
 // The rig whose pelvis, thighs, feet and hands the file has (the most joints found wins).

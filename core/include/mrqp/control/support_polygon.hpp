@@ -30,8 +30,9 @@ bool comReadyForRemoval(const std::vector<Eigen::Vector2d>& hull, const Eigen::V
                         double speed);
 
 /// Support polygon of entity `entity`: its contacts with environment entities (E1), after
-/// World::updateDynamics. `points` is a scratch buffer.
-void supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>& points,
-                    std::vector<Eigen::Vector2d>& hull);
+/// World::updateDynamics. `points` is a scratch buffer. Returns the mean height of the
+/// contact points (what a CoM height is taken above; 0 without support).
+double supportPolygon(const World& world, int entity, std::vector<Eigen::Vector2d>& points,
+                      std::vector<Eigen::Vector2d>& hull);
 
 }  // namespace mrqp
