@@ -36,6 +36,7 @@ void RunObserver::begin(Run&) {}
 void RunObserver::beforeTick(Run&) {}
 void RunObserver::afterSolve(Run&) {}
 void RunObserver::beforePhysicsStep(Run&) {}
+void RunObserver::afterPhysicsStep(Run&) {}
 void RunObserver::afterStep(Run&) {}
 void RunObserver::end(Run&, RunSummary&) {}
 
@@ -45,6 +46,8 @@ Run::Run(Scenario& scenario, RunOptions options)
       simData_(scenario.world().entity(scenario.robot()).model()) {
   points_.reserve(256);
   hull_.reserve(257);
+  stepContacts_.reserve(512);
+  tickContacts_.reserve(4096);
 }
 
 Run::~Run() = default;
@@ -252,9 +255,16 @@ void Run::command() {
 // False when the simulator failed (it diverged): the run stops with its message.
 bool Run::step() {
   try {
+    tickContacts_.clear();
     for (int s = 0; s < substeps_; ++s) {
       notify(&RunObserver::beforePhysicsStep);
       sim().step();
+      sim().contacts(stepContacts_);
+      for (ContactReport r : stepContacts_) {
+        r.force /= substeps_;
+        tickContacts_.push_back(r);
+      }
+      notify(&RunObserver::afterPhysicsStep);
     }
   } catch (const Error& e) {
     stop(fmt::format("the simulator failed at t = {:.3f} s: {}", sim().time(), e.what()), true);

@@ -52,19 +52,33 @@ namespace {
 
 class ContactLoads final : public RunObserver {
  public:
+  // The peak is over every physics step: a landing's impact lasts less than a tick.
+  void afterPhysicsStep(Run& run) override {
+    const World& w = run.world();
+    stepPeaks_.resize(w.contacts().size(), 0.0);
+    for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci)
+      if (w.contact(ci).entityA == run.robot())
+        stepPeaks_[static_cast<std::size_t>(ci)] =
+            std::max(stepPeaks_[static_cast<std::size_t>(ci)],
+                     sensedNormalForce(run, ci, run.stepContacts()));
+  }
+
+  // The means are of the tick's mean force (Run::tickContacts).
   void afterStep(Run& run) override {
     const World& w = run.world();
     const int robot = run.robot();
     bool holding = false;
     for (const Contact& c : w.contacts())
       holding = holding || (c.entityA == robot && w.entity(c.entityB).kind() == EntityKind::Object);
-    const std::vector<ContactReport> reports = run.sim().contacts();
+    stepPeaks_.resize(w.contacts().size(), 0.0);
     for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci) {
       const Contact& c = w.contact(ci);
       if (c.entityA != robot) continue;
-      add(loads_[c.name], plannedNormalForce(run, ci), sensedNormalForce(run, ci, reports),
-          holding);
+      Sums& l = loads_[c.name];
+      add(l, plannedNormalForce(run, ci), sensedNormalForce(run, ci, run.tickContacts()), holding);
+      l.simMax = std::max(l.simMax, stepPeaks_[static_cast<std::size_t>(ci)]);
     }
+    std::fill(stepPeaks_.begin(), stepPeaks_.end(), 0.0);
   }
 
   void end(Run& run, RunSummary& summary) override {
@@ -104,6 +118,7 @@ class ContactLoads final : public RunObserver {
   }
 
   std::map<std::string, Sums> loads_;
+  std::vector<double> stepPeaks_;  // per world contact, over this tick's physics steps
 };
 
 }  // namespace

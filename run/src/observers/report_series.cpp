@@ -67,12 +67,11 @@ class ReportSeries final : public RunObserver {
 
   void contacts(Run& run, RunSeries& s) {
     const World& w = run.world();
-    const std::vector<ContactReport> reports = run.sim().contacts();
     for (int ci = 0; ci < static_cast<int>(w.contacts().size()); ++ci) {
       const Contact& c = w.contact(ci);
       if (c.entityA != run.robot()) continue;
       set(s, "force_planned/", c.name, "N", plannedNormalForce(run, ci));
-      set(s, "force_sensed/", c.name, "N", sensedNormalForce(run, ci, reports));
+      set(s, "force_sensed/", c.name, "N", sensedNormalForce(run, ci, run.tickContacts()));
     }
   }
 

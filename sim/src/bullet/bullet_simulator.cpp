@@ -135,6 +135,7 @@ class BulletSimulator final : public Simulator {
   void state(int entity, Eigen::VectorXd& q, Eigen::VectorXd& v) const override;
   Eigen::VectorXd appliedTorques(int entity) const override;
   std::vector<ContactReport> contacts() const override;
+  void contacts(std::vector<ContactReport>& out) const override;
   std::string backend() const override { return "bullet"; }
 
  private:
@@ -605,6 +606,12 @@ Eigen::VectorXd BulletSimulator::appliedTorques(int index) const {
 
 std::vector<ContactReport> BulletSimulator::contacts() const {
   std::vector<ContactReport> out;
+  contacts(out);
+  return out;
+}
+
+void BulletSimulator::contacts(std::vector<ContactReport>& out) const {
+  out.clear();
   const double dt = options_.timeStep;
   btDispatcher* dispatcher = world_->getDispatcher();
   for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
@@ -637,7 +644,6 @@ std::vector<ContactReport> BulletSimulator::contacts() const {
       out.push_back(r);
     }
   }
-  return out;
 }
 
 }  // namespace

@@ -169,6 +169,7 @@ class OdeSimulator final : public Simulator {
   void state(int entity, VectorXd& q, VectorXd& v) const override;
   VectorXd appliedTorques(int entity) const override { return get(entity).applied; }
   std::vector<ContactReport> contacts() const override { return reports_; }
+  void contacts(std::vector<ContactReport>& out) const override { out = reports_; }
   std::string backend() const override { return "ode"; }
 
  private:

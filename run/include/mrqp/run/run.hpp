@@ -20,6 +20,7 @@
 #include "mrqp/model/data.hpp"
 #include "mrqp/run/scenario.hpp"
 #include "mrqp/run/summary.hpp"
+#include "mrqp/sim/simulator.hpp"
 
 namespace mrqp {
 
@@ -57,6 +58,9 @@ class RunObserver {
   virtual void afterSolve(Run& run);
   /// Before each physics step of a tick (forces that follow the bodies, e.g. grips).
   virtual void beforePhysicsStep(Run& run);
+  /// After each physics step of a tick (what must be measured at every step, not only the
+  /// last: an estimator's contact forces, averaged over the tick).
+  virtual void afterPhysicsStep(Run& run);
   /// After the physics steps of a tick, the simulated state sensed (measures, failure
   /// checks, snapshots, progress).
   virtual void afterStep(Run& run);
@@ -101,6 +105,13 @@ class Run {
   /// Start of the current tick (s); endTime() its end, once stepped.
   double time() const { return tick_ * dt_; }
   double endTime() const { return (tick_ + 1) * dt_; }
+  /// The simulator's contact reports of every physics step of the last stepped tick, each
+  /// force divided by their number: summed over a contact's reports, the tick's mean force
+  /// (the last step alone is off by the servos' cycle within a tick: ~15 % on a held box).
+  /// What the measuring observers read (contact loads, telemetry, the report, estimators).
+  const std::vector<ContactReport>& tickContacts() const { return tickContacts_; }
+  /// The reports of the physics step just taken (in afterPhysicsStep: for peaks).
+  const std::vector<ContactReport>& stepContacts() const { return stepContacts_; }
   /// The current tick's QP report; whether it solved.
   const TickReport& report() const { return *report_; }
   bool solved() const { return solved_; }
@@ -163,6 +174,7 @@ class Run {
   Data simData_;
   Eigen::Vector3d simCom_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector2d> points_, hull_;
+  std::vector<ContactReport> stepContacts_, tickContacts_;
 };
 
 /// Adds the observers every scenario run has, in their order: torque peaks, goals, contact

@@ -100,6 +100,9 @@ class Simulator {
   virtual Eigen::VectorXd appliedTorques(int entity) const = 0;
   /// Contact points of the last step.
   virtual std::vector<ContactReport> contacts() const = 0;
+  /// The same into `out` (replaced), reusing its storage: no allocation once it has grown to
+  /// the number of contact points (what is read at every physics step).
+  virtual void contacts(std::vector<ContactReport>& out) const = 0;
   /// Name of the backend ("bullet", "ode").
   virtual std::string backend() const = 0;
 };
