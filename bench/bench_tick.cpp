@@ -72,17 +72,25 @@ BENCHMARK_CAPTURE(BM_Tick, sparse, std::string("sparse"))
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(bench::iterations(3000));
 
-// The scene of a {robots, boxes} benchmark argument pair, or null (the run skipped, saying
-// why) when it cannot be built.
-std::unique_ptr<testing::Scene> multiRobotScene(benchmark::State& state,
-                                                const std::string& solver) {
+// The scene `make` builds, or null with the benchmark skipped saying why (a model that does
+// not load).
+template <class Make>
+std::unique_ptr<testing::Scene> sceneOrSkip(benchmark::State& state, Make make) {
   try {
-    return testing::multiRobotScene(static_cast<int>(state.range(0)),
-                                    static_cast<int>(state.range(1)), true, solver);
+    return make();
   } catch (const Error& e) {
     state.SkipWithError(e.what());
     return nullptr;
   }
+}
+
+// The scene of a {robots, boxes} benchmark argument pair (or null, skipped).
+std::unique_ptr<testing::Scene> multiRobotScene(benchmark::State& state,
+                                                const std::string& solver) {
+  return sceneOrSkip(state, [&] {
+    return testing::multiRobotScene(static_cast<int>(state.range(0)),
+                                    static_cast<int>(state.range(1)), true, solver);
+  });
 }
 
 // Solve times and failures of a multi-robot benchmark's ticks, reported as its counters.
@@ -162,6 +170,36 @@ void changeArgs(benchmark::internal::Benchmark* b) {
   multiArgs(b);
   b->Iterations(bench::iterations(200));
 }
+
+// Issue 20's co-carry: two humanoids facing each other carry one 6 kg box by its ends
+// (testing::coCarryScene: 2 x 38 + 6 accelerations, four hand contacts on one box), their
+// hands swaying; the whole tick (dynamics, assembly, solve), warm-started.
+void BM_CoCarryTick(benchmark::State& state, const std::string& solver) {
+  auto s = sceneOrSkip(state, [&] { return testing::coCarryScene(solver); });
+  if (!s) return;
+  testing::SwayingHands sway(*s, 2);
+  SolveLog log;
+  std::vector<double> tickUs;
+  tickUs.reserve(static_cast<std::size_t>(state.max_iterations));
+  long tick = 0;
+  for (auto _ : state) {
+    sway.apply(0.005 * static_cast<double>(tick++));
+    const auto t0 = std::chrono::steady_clock::now();
+    log.add(s->qp->tick());
+    tickUs.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    s->qp->integrate(0.005);
+  }
+  log.report(state, *s->qp, solver);
+  state.counters["tick_med_us"] = bench::percentile(tickUs, 0.5);
+}
+
+BENCHMARK_CAPTURE(BM_CoCarryTick, dense, std::string("dense-active-set"))
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(bench::iterations(1000));
+BENCHMARK_CAPTURE(BM_CoCarryTick, sparse, std::string("sparse"))
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(bench::iterations(1000));
 
 BENCHMARK_CAPTURE(BM_MultiRobotSolve, dense, std::string("dense-active-set"))->Apply(multiArgs);
 BENCHMARK_CAPTURE(BM_MultiRobotSolve, sparse, std::string("sparse"))->Apply(multiArgs);

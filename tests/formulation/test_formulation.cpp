@@ -412,5 +412,51 @@ TEST(MultiRobotQp, TheSparseSolverMeetsAContactChangeWithTheRhoItLearned) {
   EXPECT_LT(kktResiduals(s->qp->assembler().problem(), s->qp->solution()).max(), 1e-6);
 }
 
+// Two humanoids carrying one 6 kg box by its ends (issue 20's co-carry, one multi-robot QP
+// over both robots, the box and the ground): every tick solves in both solvers, the four
+// hands hold the box up against gravity and its acceleration (Newton on the box), and the
+// load is shared between the robots (symmetric: about half each).
+TEST(MultiRobotQp, TwoHumanoidsShareTheWeightOfTheBoxTheyCarry) {
+  auto s = testing::coCarryScene();
+  testing::SwayingHands sway(*s, 2);
+  auto sparse = s->registry.createSolver(ConfigNode::loadString("type: sparse\n", "<test>"));
+  QpSolution other;
+  const int box = s->world.entityId("box");
+  const double weight = s->world.entity(box).mass() * 9.81;
+  double share = 0;  // robot0's mean share of what the hands hold up
+  for (int k = 0; k < 40; ++k) {
+    sway.apply(0.005 * k);
+    const TickReport& r = s->qp->tick();
+    ASSERT_EQ(r.status, QpStatus::Optimal) << r.failure;
+    sparse->solve(s->qp->assembler().problem(), other);
+    ASSERT_EQ(other.status, QpStatus::Optimal) << "tick " << k;
+    EXPECT_LT((other.x - s->qp->solution().x).lpNorm<Eigen::Infinity>() /
+                  (1 + s->qp->solution().x.lpNorm<Eigen::Infinity>()),
+              1e-5);
+    double up[2] = {0, 0};
+    for (int c = 0; c < static_cast<int>(s->world.contacts().size()); ++c) {
+      const Contact& contact = s->world.contact(c);
+      if (contact.entityB != box) continue;
+      // contactWrench is on the hand (A); the box gets the opposite.
+      up[contact.entityA == s->robot ? 0 : 1] -= s->qp->contactWrench(c)[2];
+    }
+    // Newton on the box (its frame origin is its CoM): the hands' vertical force is its
+    // weight plus its mass times its planned vertical acceleration (world frame:
+    // R (dv + w x v) from the body twist's derivative).
+    const Entity& b = s->world.entity(box);
+    const Eigen::Vector3d a = Eigen::Quaterniond(b.q().segment<4>(3)).toRotationMatrix() *
+                              (b.qdd().head<3>() + b.v().tail<3>().cross(b.v().head<3>()));
+    EXPECT_NEAR(up[0] + up[1], weight + b.mass() * a.z(), 1e-6 * weight) << "tick " << k;
+    share += up[0] / (up[0] + up[1]) / 40;
+    EXPECT_GT(std::min(up[0], up[1]), 0.2 * weight) << "tick " << k;
+    s->qp->integrate(0.005);
+  }
+  std::cout << "robot0 carries " << share << " of the box\n";
+  EXPECT_GT(share, 0.3);
+  EXPECT_LT(share, 0.7);
+  // 2 x (38 + 2 feet x 16) + 6 + 4 hands x 16 on the box.
+  EXPECT_EQ(s->qp->layout().size(), 2 * 70 + 6 + 64);
+}
+
 }  // namespace
 }  // namespace mrqp

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "mrqp/model/algorithms.hpp"
@@ -160,6 +161,53 @@ std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
   }
   addController(*s, 0.005, solver);
   for (const std::string& t : tasks) s->addTask(t);
+  return s;
+}
+
+std::unique_ptr<Scene> coCarryScene(const std::string& solver) {
+  auto s = emptyScene();
+  addGround(*s);
+  auto robot = std::make_shared<const Model>(loadHumanoid());
+  s->robot = addHumanoid(*s, robot, "robot0", 0.0);
+  {
+    // robot1 turned to face robot0: its hands close in on the box's far end.
+    Entity r("robot1", robot, EntityKind::Robot);
+    Eigen::VectorXd q = s->world.entity(s->robot).q();
+    q[0] = 1.26;
+    q.segment<4>(3) << 0, 0, 1, 0;  // yaw pi (x y z w)
+    r.setState(q, Eigen::VectorXd::Zero(robot->nv()));
+    s->world.addEntity(std::move(r));
+  }
+  for (const char* name : {"robot0", "robot1"}) addFeetOnGround(*s, name, std::string(name) + ".");
+  BoxParams bp;
+  bp.size = Eigen::Vector3d(0.9, 0.30, 0.22);
+  bp.mass = 6.0;
+  Entity box("box", std::make_shared<const Model>(makeBox("box", bp)), EntityKind::Object);
+  Eigen::VectorXd qb = box.model().neutralConfiguration();
+  qb.head<3>() << 0.63, 0.0, 0.84;
+  box.setState(qb, Eigen::VectorXd::Zero(6));
+  s->world.addEntity(std::move(box));
+  // The contacts latch where the hands are now. Facing -x, robot1's left hand is on the
+  // box's right (-y) face.
+  for (const auto& [robot, hand, face] :
+       {std::tuple{"robot0", "LeftHand", "Left"}, std::tuple{"robot0", "RightHand", "Right"},
+        std::tuple{"robot1", "LeftHand", "Right"}, std::tuple{"robot1", "RightHand", "Left"}})
+    s->world.addContact({robot, hand, "box", face, 0.8, 0.0, std::string(robot) + "." + hand});
+  addController(*s, 0.005, solver);
+  for (int k = 0; k < 2; ++k) {
+    s->addTask(
+        fmt::format("type: com\nname: com{0}\nentities: [robot{0}]\nweight: 1000\n"
+                    "stiffness: 50\n",
+                    k));
+    s->addTask(
+        fmt::format("type: posture\nname: posture{0}\nentity: robot{0}\nposture: "
+                    "half_sitting\nweight: 1\nstiffness: 10\n",
+                    k));
+    s->addTask(
+        fmt::format("type: transform\nname: sway{0}\nentity: robot{0}\nframe: "
+                    "RightHand\ncomponents: position\nweight: 10\n",
+                    k));
+  }
   return s;
 }
 

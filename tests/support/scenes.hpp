@@ -58,6 +58,13 @@ std::unique_ptr<Scene> boxHoldScene(double dt, const std::string& solver = "dens
 std::unique_ptr<Scene> multiRobotScene(int robots, int boxes, bool handsOnTable,
                                        const std::string& solver = "dense-active-set");
 
+/// Two humanoids facing each other 1.26 m apart along x (robot0 at the origin facing +x,
+/// robot1 facing -x), both feet on the ground, carrying one 6 kg box (0.9 x 0.30 x 0.22 m)
+/// between them by its ends, two hands each: one multi-robot QP over both robots, the box
+/// and the ground (issue 20's co-carry). Tasks: a CoM task per robot over itself, posture,
+/// and a hand target `sway<k>` per robot (SwayingHands moves them).
+std::unique_ptr<Scene> coCarryScene(const std::string& solver = "dense-active-set");
+
 /// The hand targets `sway<k>` of a multiRobotScene moved as a control loop would see them:
 /// each hand swaying 2 cm sideways and 1 cm up and down about where it started (what
 /// bench_tick's BM_MultiRobotSolve, bench_controller_qps and the sparse cross-check share).
