@@ -1,6 +1,7 @@
 add_subdirectory(mocap)
 add_subdirectory(event_detector)
 add_subdirectory(objects)
+add_subdirectory(estimators)
 if(MRQP_BUILD_LCM)
   add_subdirectory(telemetry)
   add_subdirectory(mocap_lcm)

@@ -36,7 +36,8 @@ add_library(mrqp_run SHARED
   src/observers/demonstration.cpp
   src/observers/goals.cpp
   src/observers/report_series.cpp
-  src/observers/video.cpp)
+  src/observers/video.cpp
+  src/observers/estimators.cpp)
 add_library(mrqp::run ALIAS mrqp_run)
 set_target_properties(mrqp_run PROPERTIES EXPORT_NAME run VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # as libmrqp_core's

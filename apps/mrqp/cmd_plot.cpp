@@ -51,7 +51,7 @@ struct Mark {
 // What one signal reads from which messages.
 struct Signal {
   std::string text;  // as the user wrote it
-  enum class Kind { State, Command, Com, Contact, Task, Solver } kind = Kind::State;
+  enum class Kind { State, Command, Com, Contact, Task, Solver, Estimate } kind = Kind::State;
   std::string entity;  // State: "" = the robot
   std::string field;   // q, qdot, qdd, tau; com, com_reference, multi_com, support_margin; ...
   std::string name;    // DoF, contact or task name
@@ -140,6 +140,23 @@ Signal parseSignal(const std::string& text) {
     s.unit = s.component >= 3 && s.component < 6 ? "N m" : "N";
     return s;
   }
+  if (head == "estimate") {  // estimate:box.mass
+    static const std::vector<std::string> comps{"mass",  "mass_std",  "com_x",     "com_y",
+                                                "com_z", "com_std_x", "com_std_y", "com_std_z"};
+    const auto d = tail.rfind('.');
+    const std::string c = d == std::string::npos ? std::string() : tail.substr(d + 1);
+    const auto it = std::find(comps.begin(), comps.end(), c);
+    if (d == std::string::npos || it == comps.end())
+      throw ConfigError(fmt::format(
+          "--signal {}: expected estimate:OBJECT.mass|mass_std|com_x|com_y|com_z|com_std_x|"
+          "com_std_y|com_std_z",
+          text));
+    s.kind = Signal::Kind::Estimate;
+    s.name = tail.substr(0, d);
+    s.component = static_cast<int>(it - comps.begin());
+    s.unit = s.component < 2 ? "kg" : "m";
+    return s;
+  }
   if (head == "command" || head == "command_velocity" || head == "command_torque") {
     s.kind = Signal::Kind::Command;
     s.field = head;
@@ -156,7 +173,7 @@ Signal parseSignal(const std::string& text) {
     throw ConfigError(
         fmt::format("--signal {}: unknown signal; expected DOF, [ENTITY/]q|qdot|qdd|tau:DOF, "
                     "command:DOF, com.x, com_reference.z, multi_com.y, support_margin, "
-                    "contact:NAME.fz, task:NAME or solver.solve_time",
+                    "contact:NAME.fz, task:NAME, estimate:OBJECT.mass or solver.solve_time",
                     text));
   s.field = field;
   s.name = tail;
@@ -243,6 +260,19 @@ class SignalReader final : public TelemetryLogVisitor {
                   : s.component < 6 ? c.torque[s.component - 3]
                                     : c.sensed_force[s.component - 6];
       add(i, contacts.time, value);
+    }
+  }
+
+  void onEstimate(const LcmLogEvent&, const mrqp_lcm::estimate_t& e) override {
+    for (std::size_t i = 0; info_ && i < signals_.size(); ++i) {
+      const Signal& s = signals_[i];
+      if (s.kind != Signal::Kind::Estimate || e.object != s.name) continue;
+      const int k = s.component;
+      add(i, e.time,
+          k == 0   ? e.mass
+          : k == 1 ? e.mass_std
+          : k < 5  ? e.com[k - 2]
+                   : e.com_std[k - 5]);
     }
   }
 
@@ -482,7 +512,8 @@ void addPlotCommand(CLI::App& app, Action& action) {
                   "Signals, comma separated or repeated: DOF (the robot's torque), "
                   "[ENTITY/]q|qdot|qdd|tau:DOF, command:DOF, command_torque:DOF, com.x, "
                   "com_reference.z, multi_com.y, support_margin, contact:NAME.fz, task:NAME "
-                  "(error norm), solver.solve_time|tick_time|iterations")
+                  "(error norm), estimate:OBJECT.mass|mass_std|com_x..., "
+                  "solver.solve_time|tick_time|iterations")
       ->required();
   cmd->add_option("--log", o->logs, "More logs to overlay (repeatable)")->check(CLI::ExistingFile);
   cmd->add_option("--label", o->labels,

@@ -20,7 +20,8 @@ TelemetryChannels::TelemetryChannels(std::string p)
       fsm(prefix + "FSM"),
       solver(prefix + "SOLVER"),
       contactEvent(prefix + "CONTACT_EVENT"),
-      transition(prefix + "TRANSITION") {}
+      transition(prefix + "TRANSITION"),
+      estimate(prefix + "ESTIMATE") {}
 
 std::string TelemetryChannels::state(std::string_view entity) const {
   return fmt::format("{}STATE_{}", prefix, entity);

@@ -10,6 +10,7 @@
 #include <mrqp_lcm/contact_event_t.hpp>
 #include <mrqp_lcm/contact_wrenches_t.hpp>
 #include <mrqp_lcm/entity_state_t.hpp>
+#include <mrqp_lcm/estimate_t.hpp>
 #include <mrqp_lcm/fsm_state_t.hpp>
 #include <mrqp_lcm/mocap_frame_t.hpp>
 #include <mrqp_lcm/robot_command_t.hpp>
@@ -153,7 +154,8 @@ LcmMessageCheck checkLcmMessage(const void* data, int size) {
    check<contact_wrenches_t>(data, size, hash, out) || check<com_t>(data, size, hash, out) ||
    check<task_errors_t>(data, size, hash, out) || check<fsm_state_t>(data, size, hash, out) ||
    check<solver_stats_t>(data, size, hash, out) || check<contact_event_t>(data, size, hash, out) ||
-   check<transition_t>(data, size, hash, out) || check<mocap_frame_t>(data, size, hash, out));
+   check<transition_t>(data, size, hash, out) || check<mocap_frame_t>(data, size, hash, out) ||
+   check<estimate_t>(data, size, hash, out));
   return out;
 }
 

@@ -91,9 +91,10 @@ void TelemetryEncoder::begin(const TelemetryInfo& info, std::int64_t utime, LcmW
     states_[i].entity = e.name;
     states_[i].entity_index = static_cast<std::int32_t>(i);
   }
-  for (auto* header : {&command_.schema_version, &contacts_.schema_version, &com_.schema_version,
-                       &tasks_.schema_version, &fsm_.schema_version, &solver_.schema_version,
-                       &event_.schema_version, &transition_.schema_version})
+  for (auto* header :
+       {&command_.schema_version, &contacts_.schema_version, &com_.schema_version,
+        &tasks_.schema_version, &fsm_.schema_version, &solver_.schema_version,
+        &event_.schema_version, &transition_.schema_version, &estimate_.schema_version})
     *header = kLcmSchemaVersion;
   const std::size_t robot = static_cast<std::size_t>(std::max(0, info.robot));
   command_.robot = robot < info.entities.size() ? info.entities[robot].name : std::string();
@@ -198,6 +199,24 @@ void TelemetryEncoder::publish(const TelemetryFrame& f, std::int64_t utime, LcmW
     m.error_norm = s.error.norm();
   }
   send(channels_.tasks, tasks_, utime, out);
+
+  for (const TelemetryFrame::EstimateState& s : f.estimates) {
+    const InertiaEstimate& e = s.estimate;
+    estimate_.utime = utime;
+    estimate_.tick = f.tick;
+    estimate_.time = f.time;
+    estimate_.object = s.object;
+    estimate_.mass = e.inertia.mass();
+    estimate_.mass_std = e.massStd;
+    copy3(estimate_.com, e.inertia.com());
+    copy3(estimate_.com_std, e.comStd);
+    const Eigen::Matrix3d& I = e.inertia.inertiaAboutCom();
+    const double packed[6] = {I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2)};
+    std::copy(packed, packed + 6, estimate_.inertia);
+    estimate_.inertia_estimated = e.inertiaEstimated;
+    estimate_.samples = e.samples;
+    send(channels_.estimate, estimate_, utime, out);
+  }
 
   fsm_.utime = utime;
   fsm_.tick = f.tick;

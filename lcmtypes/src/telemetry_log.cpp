@@ -23,6 +23,7 @@ struct Messages {
   mrqp_lcm::contact_event_t contactEvent;
   mrqp_lcm::transition_t transition;
   mrqp_lcm::mocap_frame_t mocapFrame;
+  mrqp_lcm::estimate_t estimate;
 };
 
 // Decodes `e` as Message and calls `handler` when `type` is Message's name; true if it was.
@@ -48,7 +49,8 @@ void decodeEvent(const LcmLogEvent& e, std::string_view type, Messages& m, Telem
    dispatch(type, e, m.solverStats, call(&V::onSolverStats)) ||
    dispatch(type, e, m.contactEvent, call(&V::onContactEvent)) ||
    dispatch(type, e, m.transition, call(&V::onTransition)) ||
-   dispatch(type, e, m.mocapFrame, call(&V::onMocapFrame)));
+   dispatch(type, e, m.mocapFrame, call(&V::onMocapFrame)) ||
+   dispatch(type, e, m.estimate, call(&V::onEstimate)));
 }
 
 }  // namespace

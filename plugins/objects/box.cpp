@@ -23,7 +23,10 @@ const mrqp::Binding<BoxParams>& binding() {
                {.doc = "its mass", .unit = "kg", .min = 0.0, .exclusiveMin = true})
         .field("grip_offset", &BoxParams::gripOffset,
                {.doc = "[x, z] offset of Left and Right from their faces' centres (shrunk to fit)",
-                .unit = "m"});
+                .unit = "m"})
+        .field(
+            "com_offset", &BoxParams::comOffset,
+            {.doc = "its centre of mass from its centre (a box loaded off-centre)", .unit = "m"});
     return mrqp::objects::colorField(s);
   }();
   return b;
@@ -33,6 +36,9 @@ mrqp::ObjectDefinition make(const BoxParams& p, const mrqp::ConfigNode& n,
                             const mrqp::ObjectContext& ctx) {
   if (2 * std::abs(p.gripOffset.x()) >= p.size.x() || 2 * std::abs(p.gripOffset.y()) >= p.size.z())
     n["grip_offset"].fail("expected [x, z] offsets (m) within the box's side faces");
+  for (int i = 0; i < 3; ++i)
+    if (2 * std::abs(p.comOffset[i]) >= p.size[i])
+      n["com_offset"].fail("expected a centre of mass inside the box (each |offset| < size / 2)");
   return {std::make_shared<const mrqp::Model>(mrqp::makeBox(ctx.name, p)),
           mrqp::EntityKind::Object,
           {}};

@@ -35,7 +35,28 @@ SE3 restingPose(const World& world, const ConfigNode& n, const std::string& name
   return SE3(pose.rotation(), p);
 }
 
+// What the controller believes of a free object told `controller_mass` / `controller_com`:
+// the same shape, its rotational inertia scaled with the mass (the same density).
+std::shared_ptr<const Model> believedModel(const std::shared_ptr<const Model>& model,
+                                           const ObjectSection& o, const ConfigNode& n) {
+  const bool com = n.has("controller_com");
+  if (!o.controllerMass && !com) return model;
+  if (!model->hasFloatingBase() || model->numBodies() != 2)
+    n[o.controllerMass ? "controller_mass" : "controller_com"].fail(
+        "expected only on a free-floating object of one body (a box, a bag)");
+  const Inertia& truth = model->body(1).inertia;
+  const double mass = o.controllerMass.value_or(truth.mass());
+  const double scale = truth.mass() > 0 ? mass / truth.mass() : 1.0;
+  return std::make_shared<const Model>(model->withBodyInertia(
+      1, Inertia(mass, com ? o.controllerCom : truth.com(), scale * truth.inertiaAboutCom())));
+}
+
 }  // namespace
+
+std::shared_ptr<const Model> Scenario::simModel(int entity) const {
+  const auto it = simModels_.find(entity);
+  return it != simModels_.end() ? it->second : world_.entity(entity).modelPointer();
+}
 
 void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
   if (!n.isMap()) n.fail("expected a map of an object's keys ({kind: box, ...})");
@@ -56,7 +77,9 @@ void Scenario::loadObject(const std::string& name, const ConfigNode& n) {
   // A fixed-base object (a door, a table) is placed by its model; a floating one by its state.
   if (!model->hasFloatingBase())
     model = std::make_shared<const Model>(model->placedAt(poseFrom(n)));
-  Entity e(name, model, def.kind);
+  const std::shared_ptr<const Model> believed = believedModel(model, o, n);
+  if (believed != model) simModels_[world_.numEntities()] = model;
+  Entity e(name, believed, def.kind);
   if (model->hasFloatingBase()) {
     SE3 pose = poseFrom(n);
     if (!o.on.empty()) pose = restingPose(world_, n, name, *model, pose);

@@ -78,6 +78,9 @@ const Binding<RootSection>& rootBinding() {
             sectionField("report", K::Section, reportBinding().schema(), {.doc = "report.html"}))
         .declare(pluginField("telemetry", K::PluginList, "telemetry sink",
                              {.doc = "where every tick is published (docs/lcm.md)"}))
+        .declare(pluginField("estimators", K::PluginList, "estimator",
+                             {.doc = "what refines the controller's belief about an object while "
+                                     "it is held (docs/estimators.md)"}))
         .declare(sectionField("checks", K::Section, checksBinding().schema(),
                               {.doc = "what counts as a fall"}))
         .field("plugin_paths", &R::pluginPaths,
@@ -214,6 +217,9 @@ std::unique_ptr<Scenario> Scenario::load(const ConfigNode& root) {
   s->report_ = reportBinding().load(root["report"]);
   for (const ConfigNode& t : root["telemetry"].elements()) s->telemetry_.push_back(t);
   s->checks_ = checksBinding().load(root["checks"]);
+  for (const ConfigNode& e : root["estimators"].elements())
+    s->estimators_.push_back(s->registry_.createEstimator(
+        e, EstimatorContext{&s->world_, s->controller_->options().dt}));
   return s;
 }
 

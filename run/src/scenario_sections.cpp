@@ -346,7 +346,20 @@ const Binding<ObjectSection>& objectBinding() {
     addPoseFields(s)
         .field("on", &O::on,
                reference("free objects: rest the object's Bottom on this surface's centre"))
-        .field("friction", &O::friction, positive("friction of its contact with `on`"));
+        .field("friction", &O::friction, positive("friction of its contact with `on`"))
+        .field("controller_mass", &O::controllerMass,
+               {.doc = "free objects: the mass the controller believes (the simulator keeps the "
+                       "true one; an estimator may correct it, docs/estimators.md); its "
+                       "rotational inertia is scaled with it",
+                .unit = "kg",
+                .min = 0.0,
+                .exclusiveMin = true,
+                .defaultText = "the object's mass"})
+        .field("controller_com", &O::controllerCom,
+               {.doc = "free objects: the centre of mass the controller believes, in the "
+                       "object's frame",
+                .unit = "m",
+                .defaultText = "the object's own"});
     return s;
   }();
   return b;

@@ -2,6 +2,7 @@
 // The sections of a scenario file, one binding each: what Scenario::load reads them with,
 // and what scenarioSchema() is made of.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,10 @@ struct ObjectSection {
   std::string kind;
   std::string on;  ///< "entity/surface" the object's Bottom rests on.
   double friction = 0.8;
+  /// What the controller believes the object's mass and CoM are (the simulator always has
+  /// the object's own); absent: the object's own.
+  std::optional<double> controllerMass;
+  Eigen::Vector3d controllerCom = Eigen::Vector3d::Zero();
 };
 
 const Binding<RobotSection>& robotBinding();

@@ -18,7 +18,7 @@ using nlohmann::json;
 const std::vector<PluginKind> kKinds{PluginKind::Solver,        PluginKind::Task,
                                      PluginKind::Constraint,    PluginKind::MocapSource,
                                      PluginKind::TelemetrySink, PluginKind::EventDetector,
-                                     PluginKind::ObjectKind};
+                                     PluginKind::ObjectKind,    PluginKind::Estimator};
 
 std::string defName(const std::string& plugin) {
   std::string out;

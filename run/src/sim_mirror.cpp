@@ -79,7 +79,7 @@ SimMirror buildSimulator(Scenario& sc) {
     for (const Contact& c : w.contacts())
       if (c.entityA == i || c.entityB == i) eo.friction = std::max(eo.friction, c.friction);
     m.index[static_cast<std::size_t>(i)] =
-        m.sim->addEntity(e.name(), e.modelPointer(), e.q(), e.v(), eo);
+        m.sim->addEntity(e.name(), sc.simModel(i), e.q(), e.v(), eo);
   }
   return m;
 }

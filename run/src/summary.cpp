@@ -108,6 +108,25 @@ void addStreamsAndLoads(json& j, const RunSummary& s) {
                      {"max_joint_error", t.maxJointError},
                      {"max_joint_error_time_s", t.maxJointErrorTime}};
   j["object_tracking"] = objects;
+  json estimates = json::object();
+  for (const auto& [name, e] : s.estimates) {
+    json history = json::array();
+    for (const auto& h : e.history)
+      history.push_back(
+          {{"t", h[0]}, {"mass_kg", h[1]}, {"mass_std_kg", h[2]}, {"com_m", {h[3], h[4], h[5]}}});
+    const InertiaEstimate& f = e.final;
+    const Eigen::Vector3d& com = f.inertia.com();
+    estimates[name] = {{"mass_kg", f.inertia.mass()},
+                       {"mass_std_kg", f.massStd},
+                       {"com_m", {com.x(), com.y(), com.z()}},
+                       {"com_std_m", {f.comStd.x(), f.comStd.y(), f.comStd.z()}},
+                       {"inertia_estimated", f.inertiaEstimated},
+                       {"samples", f.samples},
+                       {"published", e.published},
+                       {"believed_mass_kg", e.believedMassKg},
+                       {"history", history}};
+  }
+  j["estimates"] = estimates;
 }
 
 }  // namespace
@@ -138,6 +157,8 @@ void writeSummary(const fs::path& file, const RunSummary& s) {
   j["tracking"] = tr;
   j["peak_torques"] = torquesJson(s.torques);
   j["peak_torques_holding"] = torquesJson(s.torquesHolding);
+  j["max_torque_step"] = {
+      {"joint", s.maxTorqueStep.joint}, {"Nm", s.maxTorqueStep.nm}, {"t", s.maxTorqueStep.time}};
   addOutcomes(j, s);
   j["snapshots"] = s.snapshots;
   j["events"] = s.events;
@@ -168,6 +189,11 @@ void printSummary(std::ostream& out, const RunSummary& s) {
     for (const auto& t : s.tracking)
       out << fmt::format("    {:<24} {:.4f} / {:.4f} / {:.4f}\n", t.name, t.rms, t.max, t.final);
   }
+  if (!s.maxTorqueStep.joint.empty())
+    out << fmt::format(
+        "  largest tick-to-tick step of a planned joint torque: {:.2f} N m ({} at t = "
+        "{:.3f} s)\n",
+        s.maxTorqueStep.nm, s.maxTorqueStep.joint, s.maxTorqueStep.time);
   out << "  peak torques against limits:\n";
   for (std::size_t i = 0; i < s.torques.size() && i < 6; ++i)
     out << fmt::format("    {:<14} {:7.2f} / {:6.1f} N m ({:.0f} %)\n", s.torques[i].joint,
@@ -229,6 +255,12 @@ void printSummary(std::ostream& out, const RunSummary& s) {
         "{:.3f} rad, joints {:.3f} (at t = {:.2f} s)\n",
         name, t.seconds, 1000 * t.maxPositionError, t.maxAngleError, t.maxJointError,
         t.maxJointErrorTime);
+  for (const auto& [name, e] : s.estimates)
+    out << fmt::format(
+        "  estimate of {}: mass {:.3f} ± {:.3f} kg (told {:.3f}), CoM [{:.3f} {:.3f} {:.3f}] m, "
+        "{} samples, taken by the QP {} times\n",
+        name, e.final.inertia.mass(), e.final.massStd, e.believedMassKg, e.final.inertia.com().x(),
+        e.final.inertia.com().y(), e.final.inertia.com().z(), e.final.samples, e.published);
   for (const auto& e : s.events) out << "  event: " << e << "\n";
   for (const auto& f : s.snapshots) out << "  snapshot: " << f << "\n";
 }

@@ -32,6 +32,17 @@ TEST(TickAllocations, TheCounterSeesNewAndMalloc) {
   EXPECT_EQ(counter.count(), seen);
 }
 
+// Heap allocations of `ticks` control ticks (each integrated); `failed` counts the ticks
+// whose QP did not solve.
+long allocationsOfTicks(testing::Scene& s, int ticks, int& failed) {
+  testing::AllocationCounter counter;
+  for (int i = 0; i < ticks; ++i) {
+    if (s.qp->tick().status != QpStatus::Optimal) ++failed;
+    s.qp->integrate(0.005);
+  }
+  return counter.count();
+}
+
 TEST(TickAllocations, ThousandTicksWithABoxAndFourContactsAllocateNothing) {
   auto s = testing::boxHoldScene(0.005);
   ASSERT_EQ(s->qp->tick().status, QpStatus::Optimal) << s->qp->lastReport().failure;
@@ -43,17 +54,8 @@ TEST(TickAllocations, ThousandTicksWithABoxAndFourContactsAllocateNothing) {
     s->qp->integrate(0.005);
   }
   int failed = 0;
-  long allocations = 0;
-  {
-    testing::AllocationCounter counter;
-    for (int i = 0; i < 1000; ++i) {
-      if (s->qp->tick().status != QpStatus::Optimal) ++failed;
-      s->qp->integrate(0.005);
-    }
-    allocations = counter.count();
-  }
+  EXPECT_EQ(allocationsOfTicks(*s, 1000, failed), 0);
   EXPECT_EQ(failed, 0);
-  EXPECT_EQ(allocations, 0);
 }
 
 // The balance constraint's rows (the support polygon, the capture point, the CoM Jacobian's
@@ -66,17 +68,8 @@ TEST(TickAllocations, TheBalanceConstraintAllocatesNothingEither) {
     s->qp->integrate(0.005);
   }
   int failed = 0;
-  long allocations = 0;
-  {
-    testing::AllocationCounter counter;
-    for (int i = 0; i < 1000; ++i) {
-      if (s->qp->tick().status != QpStatus::Optimal) ++failed;
-      s->qp->integrate(0.005);
-    }
-    allocations = counter.count();
-  }
+  EXPECT_EQ(allocationsOfTicks(*s, 1000, failed), 0);
   EXPECT_EQ(failed, 0);
-  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

@@ -178,7 +178,9 @@ M decodeAs(const std::vector<std::uint8_t>& bytes) {
 
 TEST(LcmLiveSink, MemqDeliversEveryChannelWithTheFramesValues) {
   auto s = boxScene();
-  LcmLiveSink sink("memq://", "X_");
+  // run_info is sent again every info period of wall time: an hour, so that a slow machine
+  // (the sanitized build took over a second for these ticks) sends it once, as the test says.
+  LcmLiveSink sink("memq://", "X_", 3600.0);
   Collector c;
   sink.connection().subscribeFunction("X_.*", &Collector::handle, &c)->setQueueCapacity(100000);
   sink.begin(describeRun(s->world, s->robot, kDt, "box"));

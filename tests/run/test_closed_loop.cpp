@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "mrqp/lcm/telemetry_log.hpp"
 #include "mrqp/run/run.hpp"
@@ -102,6 +103,45 @@ TEST(SensedContactForces, TelemetryCarriesPlannedAndSimulatedForcesOfEachContact
 
 INSTANTIATE_TEST_SUITE_P(Backends, SensedObjects, ::testing::Values("bullet", "ode"),
                          [](const auto& info) { return info.param; });
+
+// summary.json's max_torque_step is the largest tick-to-tick change of a joint torque the QP
+// plans: the same figure as the robot's entity_state_t torques in the telemetry give, over the
+// door's grasp.
+struct PlannedTorques final : TelemetryLogVisitor {
+  void onEntityState(const LcmLogEvent&, const mrqp_lcm::entity_state_t& m) override {
+    if (m.entity != "robot") return;
+    const std::vector<double> tau(m.tau.begin() + 6, m.tau.end());  // the joints, not the base
+    if (!previous.empty())
+      for (std::size_t j = 0; j < tau.size(); ++j)
+        if (std::abs(tau[j] - previous[j]) > largest) {
+          largest = std::abs(tau[j] - previous[j]);
+          time = m.time;
+        }
+    previous = tau;
+  }
+  std::vector<double> previous;
+  double largest = 0, time = 0;
+};
+
+TEST(TorqueSteps, TheSummarysLargestStepIsThePlannedTorquesOwn) {
+  const fs::path out = fs::temp_directory_path() / "mrqp_test_torque_steps";
+  fs::remove_all(out);
+  auto scenario = loadScenario(fs::path(MRQP_SOURCE_DIR) / "configs" / "door_open.yaml",
+                               {"duration=7", "telemetry=[{type: lcm-log, background: false}]"});
+  RunOptions o;
+  o.snapshots = false;
+  o.out = out;
+  const RunSummary r = runScenario(*scenario, o);
+  PlannedTorques log;
+  EXPECT_FALSE(readTelemetryLog(out / "run.lcmlog", log));
+  ASSERT_FALSE(r.maxTorqueStep.joint.empty());
+  EXPECT_NEAR(r.maxTorqueStep.nm, log.largest, 1e-9);
+  EXPECT_NEAR(r.maxTorqueStep.time, log.time, 1e-9);
+  // Measured: 46.7 N m at CHEST_P in the tick the gripper's contact is made (6.01 s): a step,
+  // not the ramp issue 17 asks for (<= 5 N m).
+  EXPECT_GT(r.maxTorqueStep.nm, 5.0);
+  fs::remove_all(out);
+}
 
 }  // namespace
 }  // namespace mrqp

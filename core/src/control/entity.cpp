@@ -75,4 +75,19 @@ void Entity::passiveTorques(Eigen::VectorXd& tau) const {
   }
 }
 
+void Entity::setModel(std::shared_ptr<const Model> model) {
+  const auto sameBodies = [&] {
+    if (!model || model->numBodies() != model_->numBodies()) return false;
+    for (int b = 0; b < model->numBodies(); ++b)
+      if (model->body(b).jointType != model_->body(b).jointType ||
+          model->body(b).parent != model_->body(b).parent)
+        return false;
+    return true;
+  };
+  if (!sameBodies() || model->nq() != model_->nq() || model->nv() != model_->nv())
+    throw Error(fmt::format("entity '{}': a replacement model must have the structure of '{}'",
+                            name_, model_->name()));
+  model_ = std::move(model);
+}
+
 }  // namespace mrqp

@@ -128,6 +128,25 @@ Model Model::withPostures(std::map<std::string, std::map<std::string, double>> p
   return m;
 }
 
+Model Model::withBodyInertia(int body, const Inertia& inertia) const {
+  Model m = *this;
+  m.setBodyInertia(body, inertia);
+  return m;
+}
+
+void Model::setBodyInertia(int body, const Inertia& inertia) {
+  if (body < 1 || body >= numBodies())
+    throw ModelError(fmt::format("model '{}': no body {} to set the inertia of (1..{})", name_,
+                                 body, numBodies() - 1));
+  if (!(inertia.mass() >= 0) || !std::isfinite(inertia.mass()) || !inertia.com().allFinite() ||
+      !inertia.inertiaAboutCom().allFinite())
+    throw ModelError(fmt::format("model '{}': body '{}' given a non-finite or negative inertia",
+                                 name_, bodies_[static_cast<std::size_t>(body)].name));
+  Inertia& slot = bodies_[static_cast<std::size_t>(body)].inertia;
+  totalMass_ += inertia.mass() - slot.mass();
+  slot = inertia;
+}
+
 void Model::finalize() {
   nq_ = nv_ = 0;
   for (std::size_t i = 1; i < bodies_.size(); ++i) {

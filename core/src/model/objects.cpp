@@ -79,7 +79,8 @@ void addBoxFaces(ModelBuilder& b, const std::string& link, const Eigen::Vector3d
 
 Model makeBox(const std::string& name, const BoxParams& p) {
   ModelBuilder b(name);
-  b.setRoot(name, Inertia::box(p.mass, p.size), true);
+  const Inertia uniform = Inertia::box(p.mass, p.size);
+  b.setRoot(name, Inertia(p.mass, p.comOffset, uniform.inertiaAboutCom()), true);
   addBoth(b, boxGeometry(name, p.size, SE3(), p.rgba));
   addBoxFaces(b, name, p.size, Eigen::Vector3d::Zero(), true, p.gripOffset);
   return b.build();

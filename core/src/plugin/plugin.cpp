@@ -22,6 +22,8 @@ const char* toString(PluginKind kind) {
       return "event detector";
     case PluginKind::ObjectKind:
       return "object kind";
+    case PluginKind::Estimator:
+      return "estimator";
   }
   return "plugin";
 }

@@ -230,6 +230,7 @@ void PluginRegistry::forgetLibrary(const std::string& path) {
   erase(constraints_);
   erase(sinks_);
   erase(eventDetectors_);
+  erase(estimators_);
   erase(objectKinds_);
   erase(typedTasks_);
 }
@@ -346,6 +347,18 @@ std::unique_ptr<ContactEventDetector> PluginRegistry::createEventDetector(
   return detector;
 }
 
+std::unique_ptr<InertiaEstimator> PluginRegistry::createEstimator(
+    const ConfigNode& node, const EstimatorContext& context) const {
+  const auto& e = lookup(estimators_, PluginKind::Estimator, node);
+  auto estimator = e.factory(node.without({"type"}), context);
+  if (!estimator) node.fail(fmt::format("estimator type '{}' failed to build", e.info.name));
+  return estimator;
+}
+
+void PluginRegistry::addEstimator(TypeInfo info, EstimatorFactory factory) {
+  add(estimators_, PluginKind::Estimator, std::move(info), std::move(factory));
+}
+
 ObjectDefinition PluginRegistry::createObject(const ConfigNode& node,
                                               const ObjectContext& context) const {
   std::vector<std::string> common = commonObjectKeys();
@@ -416,6 +429,7 @@ std::vector<RegisteredType> PluginRegistry::types() const {
     out.push_back({PluginKind::EventDetector, e.info, e.library});
   for (const auto& [n, e] : objectKinds_)
     out.push_back({PluginKind::ObjectKind, e.info, e.library});
+  for (const auto& [n, e] : estimators_) out.push_back({PluginKind::Estimator, e.info, e.library});
   return out;
 }
 

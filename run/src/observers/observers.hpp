@@ -27,6 +27,7 @@ std::unique_ptr<RunObserver> makeDemonstration();   ///< the demonstration's pha
 std::unique_ptr<RunObserver> makeGoals();           ///< goals, judged on the simulated state
 std::unique_ptr<RunObserver> makeReportSeries();    ///< the signals report.html draws
 std::unique_ptr<RunObserver> makeVideo();           ///< video.mp4
+std::unique_ptr<RunObserver> makeEstimators();      ///< estimators: objects' inertia
 
 /// The force on world contact `contact`'s A link from its entity B, as the simulator measured
 /// it in `reports` (world axes; zero when they do not touch).

@@ -1,6 +1,7 @@
 // Peak torques: the largest torque each robot joint applied in the simulator, over the run and
 // over the ticks in which a robot surface holds an object or an articulated one (a door's
-// handle): the effort of the manipulation, without the approach's.
+// handle): the effort of the manipulation, without the approach's. And the largest step of a
+// joint torque the QP plans from one tick to the next (summary.json max_torque_step).
 
 #include <algorithm>
 #include <cmath>
@@ -37,6 +38,25 @@ class TorquePeaks final : public RunObserver {
     const Model& m = run.robotModel();
     peak_.assign(static_cast<std::size_t>(m.nv() - m.firstActuatedDof()), 0.0);
     holding_ = peak_;
+    previous_.setZero(m.nv() - m.firstActuatedDof());
+  }
+
+  // The QP's torques, tick to tick (only between ticks that both solved: a failed tick has
+  // none).
+  void afterSolve(Run& run) override {
+    const Entity& r = run.world().entity(run.robot());
+    const int first = r.model().firstActuatedDof(), n = r.nv() - first;
+    if (!run.solved() || r.tau().size() != r.nv()) {
+      havePrevious_ = false;
+      return;
+    }
+    if (havePrevious_)
+      for (int j = 0; j < n; ++j) {
+        const double step = std::abs(r.tau()[first + j] - previous_[j]);
+        if (step > step_.nm) step_ = {r.model().dofName(first + j), step, run.time()};
+      }
+    previous_ = r.tau().tail(n);
+    havePrevious_ = true;
   }
 
   void afterStep(Run& run) override {
@@ -52,10 +72,14 @@ class TorquePeaks final : public RunObserver {
   void end(Run& run, RunSummary& summary) override {
     summary.torques = sorted(run.robotModel(), peak_);
     summary.torquesHolding = sorted(run.robotModel(), holding_);
+    summary.maxTorqueStep = step_;
   }
 
  private:
   std::vector<double> peak_, holding_;
+  Eigen::VectorXd previous_;
+  bool havePrevious_ = false;
+  RunSummary::TorqueStep step_;
 };
 
 }  // namespace

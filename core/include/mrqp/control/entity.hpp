@@ -40,6 +40,10 @@ class Entity {
   EntityKind kind() const { return kind_; }
   const Model& model() const { return *model_; }
   const std::shared_ptr<const Model>& modelPointer() const { return model_; }
+  /// Replaces the model by one of the same structure (same nq, nv and bodies) that differs
+  /// in its parameters, e.g. an object's estimated inertia. No allocation; the state, the
+  /// workspace and the last solution stay. Throws Error when the structure differs.
+  void setModel(std::shared_ptr<const Model> model);
   int nq() const { return model_->nq(); }
   int nv() const { return model_->nv(); }
   /// Mass of the entity's moving bodies (what gravity pulls on through contacts).

@@ -3,7 +3,8 @@
 /// Kinds of scenario objects (box, bag, door, table, urdf, and any a plugin adds): a kind is
 /// a factory from its YAML section to a model, the entity kind and its joint springs. The
 /// scenario loader reads the keys every object has (kind, position, rpy, yaw, on,
-/// friction) and places the model; the kind's schema declares only its own keys.
+/// friction, what the controller believes of its inertia) and places the model; the kind's schema
+/// declares only its own keys.
 
 #include <memory>
 #include <string>
@@ -29,7 +30,7 @@ struct ObjectContext {
 };
 
 /// The keys every object section has, read by the scenario loader and hidden from the
-/// kind's factory: kind, position, rpy, yaw, on, friction.
+/// kind's factory: kind, position, rpy, yaw, on, friction, controller_mass, controller_com.
 const std::vector<std::string>& commonObjectKeys();
 
 }  // namespace mrqp

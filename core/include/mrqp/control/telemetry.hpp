@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mrqp/control/estimator.hpp"
 #include "mrqp/fsm/transition_record.hpp"
 #include "mrqp/model/spatial.hpp"
 #include "mrqp/qp/qp_problem.hpp"
@@ -57,6 +58,12 @@ struct TelemetryFrame {
     Eigen::VectorXd error, errorSpeed;
   };
   std::vector<TaskState> tasks;
+  /// What each estimator believes of its object (YAML `estimators:`).
+  struct EstimateState {
+    std::string object;
+    InertiaEstimate estimate;
+  };
+  std::vector<EstimateState> estimates;
   std::string fsmState;                   ///< e.g. "tracking", "adding LeftHand/box".
   std::vector<std::string> transitions;   ///< FSM transitions during this tick (prose).
   std::vector<TransitionRecord> records;  ///< The same, structured.

@@ -178,6 +178,14 @@ class Model {
   Model placedAt(const SE3& placement) const;
   /// A copy with the named postures replaced; throws ModelError on an unknown joint.
   Model withPostures(std::map<std::string, std::map<std::string, double>> postures) const;
+  /// A copy whose body `body` (not the universe) has inertia `inertia`: what a controller
+  /// believes of an object whose true mass it is not told (`controller_mass`).
+  Model withBodyInertia(int body, const Inertia& inertia) const;
+  /// Sets body `body`'s inertia in place, without allocation. Only for the owner of a copy
+  /// nobody else holds yet (an estimator's spare model, published afterwards with
+  /// Entity::setModel): everyone else sees a Model as immutable. Throws ModelError for the
+  /// universe, an index out of range or a non-finite or negative mass.
+  void setBodyInertia(int body, const Inertia& inertia);
 
  private:
   friend class ModelBuilder;

@@ -24,6 +24,9 @@ struct BoxParams {
   /// far from each face's centre along the box's x and z (m), and shrunk to stay on the face.
   /// Zero: the faces' centres (a hand closing in on a surface goes to its centre).
   Eigen::Vector2d gripOffset{0.0, 0.0};
+  /// Centre of mass from the box's centre (a box loaded off-centre; its rotational inertia
+  /// about that point stays the uniform box's).
+  Eigen::Vector3d comOffset{0.0, 0.0, 0.0};
 };
 Model makeBox(const std::string& name, const BoxParams& params);
 

@@ -31,8 +31,8 @@ namespace mrqp {
 
 /// Bumped whenever an interface a plugin implements, or the registrar, changes layout.
 /// 2: PluginEntry records the plugin's BuildFacts; TypeInfo carries a schema; typed tasks and
-/// object kinds.
-inline constexpr int kPluginAbiVersion = 2;
+/// object kinds. 3: estimators.
+inline constexpr int kPluginAbiVersion = 3;
 
 /// The kinds of plugin types the registry knows.
 enum class PluginKind {
@@ -42,7 +42,8 @@ enum class PluginKind {
   MocapSource,
   TelemetrySink,
   EventDetector,
-  ObjectKind
+  ObjectKind,
+  Estimator
 };
 /// "solver", "task", ...
 const char* toString(PluginKind kind);
@@ -67,6 +68,8 @@ struct TelemetryContext;
 class ContactEventDetector;
 struct ObjectDefinition;
 struct ObjectContext;
+class InertiaEstimator;
+struct EstimatorContext;
 
 /// Builds a solver from its YAML node (already checked against TypeInfo::schema).
 using SolverFactory = std::function<std::unique_ptr<QpSolver>(const ConfigNode&)>;
@@ -86,6 +89,9 @@ using MocapSourceFactory = std::function<std::unique_ptr<MocapSource>(const Conf
 /// Builds a contact-event detector from its YAML node.
 using EventDetectorFactory =
     std::function<std::unique_ptr<ContactEventDetector>(const ConfigNode&)>;
+/// Builds an object estimator from its YAML node and the world it estimates in.
+using EstimatorFactory =
+    std::function<std::unique_ptr<InertiaEstimator>(const ConfigNode&, const EstimatorContext&)>;
 /// Builds a scenario object (its model, kind and springs) from its YAML section.
 using ObjectKindFactory = std::function<ObjectDefinition(const ConfigNode&, const ObjectContext&)>;
 
@@ -111,6 +117,8 @@ class PluginRegistrar {
   virtual void addEventDetector(TypeInfo info, EventDetectorFactory factory) = 0;
   /// Registers a kind of scenario object (`objects: {name: {kind: ...}}`).
   virtual void addObjectKind(TypeInfo info, ObjectKindFactory factory) = 0;
+  /// Registers an object estimator type (`estimators: [{type: ...}]`).
+  virtual void addEstimator(TypeInfo info, EstimatorFactory factory) = 0;
 };
 
 /// Registers `factory` (const Handle::Config&, const ControlContext&) -> unique_ptr<Impl>,

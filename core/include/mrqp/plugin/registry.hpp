@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mrqp/control/context.hpp"
+#include "mrqp/control/estimator.hpp"
 #include "mrqp/control/object_kind.hpp"
 #include "mrqp/control/telemetry.hpp"
 #include "mrqp/plugin/plugin.hpp"
@@ -112,6 +113,11 @@ class PluginRegistry final : public PluginRegistrar {
   /// errors as for createSolver.
   std::unique_ptr<ContactEventDetector> createEventDetector(const ConfigNode& node) const;
   void addEventDetector(TypeInfo info, EventDetectorFactory factory) override;
+  /// Creates the object estimator described by `node`; errors as for createSolver, plus the
+  /// estimator's own (unknown object...).
+  std::unique_ptr<InertiaEstimator> createEstimator(const ConfigNode& node,
+                                                    const EstimatorContext& context) const;
+  void addEstimator(TypeInfo info, EstimatorFactory factory) override;
 
   void addSolver(TypeInfo info, SolverFactory factory) override;
   void addMocapSource(TypeInfo info, MocapSourceFactory factory) override;
@@ -156,6 +162,7 @@ class PluginRegistry final : public PluginRegistrar {
   std::map<std::string, Entry<ConstraintFactory>> constraints_;
   std::map<std::string, Entry<TelemetrySinkFactory>> sinks_;
   std::map<std::string, Entry<EventDetectorFactory>> eventDetectors_;
+  std::map<std::string, Entry<EstimatorFactory>> estimators_;
   std::map<std::string, Entry<ObjectKindFactory>> objectKinds_;
   struct TypedTask {
     std::string configType;

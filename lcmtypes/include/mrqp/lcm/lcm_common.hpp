@@ -27,7 +27,8 @@ struct TelemetryChannels {
   explicit TelemetryChannels(std::string prefix = kDefaultTelemetryPrefix);
   std::string prefix;  ///< e.g. "MRQP_".
   /// `<prefix>RUN_INFO`, `<prefix>COMMAND`, ... (one per message type).
-  std::string runInfo, command, contacts, com, tasks, fsm, solver, contactEvent, transition;
+  std::string runInfo, command, contacts, com, tasks, fsm, solver, contactEvent, transition,
+      estimate;
   /// `<prefix>STATE_<entity>`.
   std::string state(std::string_view entity) const;
 };

@@ -11,6 +11,7 @@
 #include <mrqp_lcm/contact_event_t.hpp>
 #include <mrqp_lcm/contact_wrenches_t.hpp>
 #include <mrqp_lcm/entity_state_t.hpp>
+#include <mrqp_lcm/estimate_t.hpp>
 #include <mrqp_lcm/fsm_state_t.hpp>
 #include <mrqp_lcm/robot_command_t.hpp>
 #include <mrqp_lcm/run_info_t.hpp>
@@ -67,6 +68,7 @@ class TelemetryEncoder {
   mrqp_lcm::solver_stats_t solver_;
   mrqp_lcm::contact_event_t event_;
   mrqp_lcm::transition_t transition_;
+  mrqp_lcm::estimate_t estimate_;
   std::vector<std::string> previousContacts_;
   bool haveContacts_ = false;
   std::vector<std::uint8_t> buffer_;

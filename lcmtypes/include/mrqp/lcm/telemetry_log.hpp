@@ -10,6 +10,7 @@
 #include <mrqp_lcm/contact_event_t.hpp>
 #include <mrqp_lcm/contact_wrenches_t.hpp>
 #include <mrqp_lcm/entity_state_t.hpp>
+#include <mrqp_lcm/estimate_t.hpp>
 #include <mrqp_lcm/fsm_state_t.hpp>
 #include <mrqp_lcm/mocap_frame_t.hpp>
 #include <mrqp_lcm/robot_command_t.hpp>
@@ -50,6 +51,8 @@ class TelemetryLogVisitor {
   virtual void onContactEvent(const LcmLogEvent&, const mrqp_lcm::contact_event_t&) {}
   /// A transition_t (one step of a state machine transition).
   virtual void onTransition(const LcmLogEvent&, const mrqp_lcm::transition_t&) {}
+  /// An estimate_t (an estimator's belief about one object).
+  virtual void onEstimate(const LcmLogEvent&, const mrqp_lcm::estimate_t&) {}
   /// A mocap_frame_t (a demonstration frame).
   virtual void onMocapFrame(const LcmLogEvent&, const mrqp_lcm::mocap_frame_t&) {}
 };

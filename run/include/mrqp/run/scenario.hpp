@@ -4,6 +4,7 @@
 /// built from a YAML file (configs/*.yaml; every key in docs/scenarios.md).
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -149,6 +150,11 @@ class Scenario {
   void runSetup(std::ostream* log);
   /// Telemetry sink configurations (YAML `telemetry:`).
   const std::vector<ConfigNode>& telemetry() const { return telemetry_; }
+  /// The model the simulator gives world entity `entity`: its own, or for an object told
+  /// `controller_mass` / `controller_com` the true one the controller's model differs from.
+  std::shared_ptr<const Model> simModel(int entity) const;
+  /// The estimators of `estimators:`, in file order (the run feeds them).
+  const std::vector<std::unique_ptr<InertiaEstimator>>& estimators() const { return estimators_; }
   /// Fall thresholds: base drop (m) and tilt (rad).
   double fallDrop() const { return checks_.fallDrop; }
   double fallTilt() const { return checks_.fallTilt; }
@@ -178,6 +184,8 @@ class Scenario {
   std::vector<int> held_;
   std::vector<ConfigNode> telemetry_;
   CheckSettings checks_;
+  std::map<int, std::shared_ptr<const Model>> simModels_;  // entity -> its true model
+  std::vector<std::unique_ptr<InertiaEstimator>> estimators_;
 };
 
 /// The schema of a scenario file: every section with its keys (plugin-typed ones — solver,

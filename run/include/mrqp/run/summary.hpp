@@ -5,12 +5,14 @@
 /// (printSummary) and as summary.json (writeSummary).
 
 #include <Eigen/Core>
+#include <array>
 #include <filesystem>
 #include <iosfwd>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "mrqp/control/estimator.hpp"
 #include "mrqp/fsm/transition_record.hpp"
 #include "mrqp/mocap/mocap_source.hpp"
 #include "mrqp/run/series.hpp"
@@ -45,6 +47,14 @@ struct RunSummary {
   /// The same, over the ticks in which a robot surface holds an object or an articulated
   /// one (a door's handle): the effort of the manipulation, without the approach's.
   std::vector<TorquePeak> torquesHolding;
+  /// The largest change of a joint torque the QP plans (the feed-forward, when sent) from
+  /// one solved tick to the next: where contact changes are steps rather than ramps.
+  struct TorqueStep {
+    std::string joint;  ///< "" when no two consecutive ticks solved.
+    double nm = 0;      ///< |tau(t) - tau(t - dt)| (N m).
+    double time = 0;    ///< t (s), the later tick.
+  };
+  TorqueStep maxTorqueStep;
   double solveP50 = 0, solveP90 = 0, solveP99 = 0, solveMax = 0;  ///< Seconds.
   double tickP50 = 0, tickP99 = 0;
   struct GoalResult {
@@ -109,7 +119,18 @@ struct RunSummary {
     double maxJointErrorTime = 0;  ///< When it was largest (s).
   };
   std::map<std::string, ObjectTracking> objectTracking;  ///< by object name
-  std::string video;                                     ///< The video written (video.mp4), or "".
+  /// What an estimator (`estimators:`) made of an object's inertia: its final estimate and
+  /// its history (run/src/observers/estimators.cpp).
+  struct Estimate {
+    InertiaEstimate final;      ///< The estimator's belief at the end.
+    int published = 0;          ///< Times the QP took a new estimate.
+    double believedMassKg = 0;  ///< What the controller was told at the start.
+    /// The QP's belief every 0.05 s while the object was held: t (s), mass, its std (kg),
+    /// CoM x y z (m).
+    std::vector<std::array<double, 6>> history;
+  };
+  std::map<std::string, Estimate> estimates;  ///< by object name
+  std::string video;                          ///< The video written (video.mp4), or "".
   /// The signals report.html draws (report_series.cpp); not written to summary.json.
   RunSeries series;
 };
