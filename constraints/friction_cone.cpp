@@ -1,6 +1,7 @@
 // friction_cone: linearized Coulomb cones, 4 generators per contact point with the
-// contact's friction coefficient; the generator weights are non-negative, and optionally
-// the total normal force of a contact is at least a minimum. Grasp contacts have 6 axis
+// contact's friction coefficient; the generator weights are non-negative (and bounded above
+// while a contact's load is ramped in or out), and optionally the total normal force of a
+// contact is at least a minimum. Grasp contacts have 6 axis
 // generators per point instead (any force direction): their weights are non-negative too.
 
 #include <fmt/format.h>
@@ -44,6 +45,7 @@ class FrictionConeConstraint final : public Constraint {
   void layoutChanged(const VariableLayout& layout) override {
     sets_.clear();
     normalRows_.clear();
+    boundRows_.clear();
     for (int bi = 0; bi < static_cast<int>(layout.blocks().size()); ++bi) {
       const VariableBlock& f = layout.block(bi);
       if (f.kind != VariableBlock::Kind::ContactForce) continue;
@@ -55,14 +57,18 @@ class FrictionConeConstraint final : public Constraint {
         bounds.rowNames()[static_cast<std::size_t>(k)] =
             fmt::format("{}[{}] p{}.g{} >= 0", name(), c.name, k / c.generatorsPerPoint(),
                         k % c.generatorsPerPoint());
+      boundRows_.push_back({static_cast<int>(sets_.size()), f.owner});
       sets_.push_back(std::move(bounds));
-      const double fmin = std::max(minNormal_, c.minNormalForce);
-      // A grasp may pull: no minimum push there.
-      if (fmin > 0 && c.kind == ContactKind::Unilateral) {
+      // A grasp may pull: no minimum push there. A least force being ramped in has its row
+      // from the start of the ramp (its bound grows every tick).
+      const bool least = minNormal_ > 0 || c.minNormalForce > 0 ||
+                         (c.minForceRamp.active && c.minForceRamp.to > 0);
+      if (least && c.kind == ContactKind::Unilateral) {
         ConstraintRows row;
         row.reset(ConstraintRows::Type::Inequality, 1);
         row.addBlock(layout, bi);
-        row.lower()[0] = fmin;
+        const double fmin =
+            std::max(minNormal_, c.minForceRamp.active ? c.minForceRamp.to : c.minNormalForce);
         row.rowNames()[0] = fmt::format("{}[{}] normal force >= {} N", name(), c.name, fmin);
         normalRows_.push_back({static_cast<int>(sets_.size()), f.owner});
         sets_.push_back(std::move(row));
@@ -71,18 +77,23 @@ class FrictionConeConstraint final : public Constraint {
   }
 
   void update() override {
+    // Generator weights are bounded above only while a contact's load is ramped.
+    for (const auto& [set, contact] : boundRows_)
+      sets_[static_cast<std::size_t>(set)].upper().setConstant(
+          world_.contact(contact).maxGeneratorWeight);
     for (const auto& [set, contact] : normalRows_) {
       const ContactKinematics& k = world_.contactKinematics(contact);
       const Eigen::Vector3d n = -k.frameA.rotation().col(2);
-      sets_[static_cast<std::size_t>(set)].coefficients(0).row(0).noalias() =
-          n.transpose() * k.generators;
+      ConstraintRows& row = sets_[static_cast<std::size_t>(set)];
+      row.coefficients(0).row(0).noalias() = n.transpose() * k.generators;
+      row.lower()[0] = std::max(minNormal_, world_.contact(contact).minNormalForce);
     }
   }
 
  private:
   const World& world_;
   double minNormal_;
-  std::vector<std::pair<int, int>> normalRows_;  // (row set, contact)
+  std::vector<std::pair<int, int>> normalRows_, boundRows_;  // (row set, contact)
 };
 
 }  // namespace

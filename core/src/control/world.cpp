@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "mrqp/error.hpp"
 #include "mrqp/model/algorithms.hpp"
 
@@ -154,7 +158,55 @@ void World::setContactMinNormalForce(int i, double force) {
     throw Error(
         fmt::format("contact '{}': min_normal_force must be non-negative", contact(i).name));
   contacts_[static_cast<std::size_t>(i)].minNormalForce = force;
+  contacts_[static_cast<std::size_t>(i)].minForceRamp.active = false;
   ++version_;
+}
+
+double ContactRamp::at(double t) const {
+  const double s = duration > 0 ? std::clamp((t - start) / duration, 0.0, 1.0) : 1.0;
+  if (s >= 1.0 && uncap) return std::numeric_limits<double>::infinity();
+  return from + s * (to - from);
+}
+
+void World::rampContactWeights(int i, double from, double to, double duration, bool uncap) {
+  Contact& c = contacts_[static_cast<std::size_t>(i)];
+  if (!(from >= 0) || !(to >= 0) || !std::isfinite(to) || !(duration >= 0))
+    throw Error(
+        fmt::format("contact '{}': a force ramp needs finite non-negative bounds and "
+                    "duration (got {} -> {} over {} s)",
+                    c.name, from, to, duration));
+  c.weightRamp = {from, to, time_, duration, true, uncap};
+  c.maxGeneratorWeight = c.weightRamp.at(time_);
+}
+
+void World::rampContactMinNormalForce(int i, double force, double duration) {
+  Contact& c = contacts_[static_cast<std::size_t>(i)];
+  if (!(force >= 0) || !std::isfinite(force) || !(duration >= 0))
+    throw Error(
+        fmt::format("contact '{}': min_normal_force must be finite and non-negative, and "
+                    "its ramp's duration too (got {} over {} s)",
+                    c.name, force, duration));
+  // The friction cone adds the least-force row only for a contact with a minimum: growing
+  // one from none changes the rows.
+  if (c.minNormalForce == 0 && force > 0 && !c.minForceRamp.active) ++version_;
+  c.minForceRamp = {c.minNormalForce, force, time_, duration, true, false};
+  c.minNormalForce = c.minForceRamp.at(time_);
+}
+
+bool World::contactRamping(int i) const {
+  const Contact& c = contact(i);
+  return c.weightRamp.active || c.minForceRamp.active;
+}
+
+void World::applyContactRamps() {
+  for (Contact& c : contacts_) {
+    for (auto [ramp, value] :
+         {std::pair{&c.weightRamp, &c.maxGeneratorWeight}, {&c.minForceRamp, &c.minNormalForce}}) {
+      if (!ramp->active) continue;
+      *value = ramp->at(time_);
+      if (time_ >= ramp->start + ramp->duration) ramp->active = false;
+    }
+  }
 }
 
 bool World::contactInQp(int i) const {
@@ -179,6 +231,7 @@ bool World::restsOnEnvironment(int e) const {
 }
 
 void World::updateDynamics() {
+  applyContactRamps();
   for (Entity& e : entities_)
     if (e.nv() > 0) computeAllTerms(e.model(), e.data(), e.q(), e.v());
   carryHeldObjects();

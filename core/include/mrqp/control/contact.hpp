@@ -3,6 +3,7 @@
 /// Contacts between surfaces of two entities, and their per-tick kinematics.
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 
 #include "mrqp/model/spatial.hpp"
@@ -29,6 +30,16 @@ struct ContactSpec {
   ContactKind kind = ContactKind::Auto;
 };
 
+/// A linear change of one of a contact's force bounds over time (World::rampContact*): from
+/// `from` at world time `start` to `to` after `duration`; `uncap` makes the bound infinite
+/// once it is reached (a contact being added: its force grows in, then is free).
+struct ContactRamp {
+  double from = 0, to = 0, start = 0, duration = 0;
+  bool active = false, uncap = false;
+  /// The bound at world time `t`.
+  double at(double t) const;
+};
+
 /// A contact resolved against a world.
 struct Contact {
   std::string name;
@@ -36,6 +47,12 @@ struct Contact {
   int entityB = -1, surfaceB = -1;
   double friction = 0.7;
   double minNormalForce = 0.0;
+  /// Upper bound of each force-generator weight (N): infinite but while the contact's load is
+  /// ramped in after it is made or out before it is removed (TSID's contact transitions), so
+  /// that its force, and the torques it takes, change over a duration rather than in a tick.
+  double maxGeneratorWeight = std::numeric_limits<double>::infinity();
+  ContactRamp weightRamp;    ///< Drives maxGeneratorWeight while active.
+  ContactRamp minForceRamp;  ///< Drives minNormalForce while active (a squeeze grown in).
   /// A's surface frame in the frame of the B body it touches, latched when the contact was
   /// made: the no-slip constraint holds it there.
   SE3 anchor;

@@ -45,6 +45,16 @@ class World {
   void relatchContact(int i);
   /// Changes the least normal force of contact `i` (a topology change: rows may appear).
   void setContactMinNormalForce(int i, double force);
+  /// Ramps the bound on each of contact `i`'s generator weights (N) from `from` to `to` over
+  /// `duration` seconds of world time from now (updateDynamics applies it every tick; no
+  /// topology change). With `uncap` the bound becomes infinite once it reaches `to`. A zero
+  /// duration sets the end value at once.
+  void rampContactWeights(int i, double from, double to, double duration, bool uncap);
+  /// Ramps contact `i`'s least normal force from its current value to `force` over
+  /// `duration` (a topology change when its row must appear).
+  void rampContactMinNormalForce(int i, double force, double duration);
+  /// Whether a force ramp of contact `i` is still under way.
+  bool contactRamping(int i) const;
   /// Whether a contact takes part in the QP (both entities in it, or fixed).
   bool contactInQp(int i) const;
   /// True when only one side of contact `i` is planned: the other is an object left out of the
@@ -77,6 +87,7 @@ class World {
  private:
   void updateContact(int i);
   void carryHeldObjects();
+  void applyContactRamps();
 
   std::vector<Entity> entities_;
   std::vector<Contact> contacts_;
