@@ -1,5 +1,6 @@
 // joint_limits: joint position limits through a velocity damper (the velocity towards a
-// limit shrinks linearly to zero between an interaction and a safety distance) and
+// limit shrinks linearly to zero at a safety distance, `damping` at the interaction
+// distance, on a line that is continuous everywhere) and
 // velocity limits, as bounds on the accelerations over one control period, on every
 // actuated joint (passive joints end on mechanical stops, which the QP does not model).
 
@@ -19,6 +20,7 @@ struct JointLimitsConfig {
   std::optional<double> dt;  // the controller's period when absent
   double interactionDistance = 0.1, safetyDistance = 0.01, damping = 0.5;
   double velocityScale = 1.0, maxDeceleration = 200.0;
+  bool continuous = true;
 };
 
 const Binding<JointLimitsConfig>& binding() {
@@ -35,7 +37,9 @@ const Binding<JointLimitsConfig>& binding() {
                   .exclusiveMin = true,
                   .defaultText = "the controller's dt"})
           .field("interaction_distance", &C::interactionDistance,
-                 positive("distance to a limit where the damper starts", "rad or m"))
+                 positive("distance to a limit where the damper allows `damping` (its line "
+                          "goes on beyond, up to the velocity limit)",
+                          "rad or m"))
           .field("safety_distance", &C::safetyDistance,
                  {.doc = "distance to a limit where the velocity must be zero (< "
                          "interaction_distance)",
@@ -49,7 +53,11 @@ const Binding<JointLimitsConfig>& binding() {
           .field("max_deceleration", &C::maxDeceleration,
                  positive("largest deceleration the damper demands: beyond it the joint "
                           "overshoots into its safety distance rather than the QP failing",
-                          "rad/s^2")));
+                          "rad/s^2"))
+          .field("continuous", &C::continuous,
+                 {.doc = "the damper's line goes on beyond the interaction distance, so that a "
+                         "joint meets a continuous velocity bound (false: the damper starts at "
+                         "the interaction distance, a step for a joint faster than `damping`)"}));
   return b;
 }
 
@@ -68,6 +76,7 @@ class JointLimitsConstraint final : public Constraint {
     xi_ = cfg.damping;
     velocityScale_ = cfg.velocityScale;
     maxBrake_ = cfg.maxDeceleration;
+    continuous_ = cfg.continuous;
   }
 
   std::string typeName() const override { return "joint_limits"; }
@@ -108,14 +117,16 @@ class JointLimitsConstraint final : public Constraint {
           hi = (vmax - v) / dt_;
         }
         const double qmin = m.lowerPositionLimit()[iq], qmax = m.upperPositionLimit()[iq];
-        if (std::isfinite(qmin)) {
-          const double d = q - qmin;
-          if (d < di_) lo = std::max(lo, (-xi_ * (d - ds_) / (di_ - ds_) - v) / dt_);
-        }
-        if (std::isfinite(qmax)) {
-          const double d = qmax - q;
-          if (d < di_) hi = std::min(hi, (xi_ * (d - ds_) / (di_ - ds_) - v) / dt_);
-        }
+        // The damper's line continues beyond the interaction distance (until the velocity
+        // limit takes over): cut off there, a joint entering the band faster than `damping`
+        // met a velocity bound that stepped down in one tick, and braked at the full
+        // max_deceleration (a 40 N m torque step at a wrist). Met on the line, it brakes
+        // at slope × speed instead.
+        const double slope = xi_ / (di_ - ds_);
+        if (std::isfinite(qmin) && (continuous_ || q - qmin < di_))
+          lo = std::max(lo, (-slope * (q - qmin - ds_) - v) / dt_);
+        if (std::isfinite(qmax) && (continuous_ || qmax - q < di_))
+          hi = std::min(hi, (slope * (qmax - q - ds_) - v) / dt_);
         // The damper never asks for more than maxBrake_ of deceleration: a joint swung fast
         // into its band would otherwise demand torques no motor has, and the QP would be
         // infeasible instead of letting the joint overshoot into its safety margin.
@@ -138,6 +149,7 @@ class JointLimitsConstraint final : public Constraint {
  private:
   const World& world_;
   double dt_, di_, ds_, xi_, velocityScale_, maxBrake_;
+  bool continuous_ = true;
   std::vector<int> entities_;
 };
 
