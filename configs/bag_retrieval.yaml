@@ -54,6 +54,8 @@ controller:
   tasks:
     # The state machine adds the CoM task, the tracking tasks and the approach tasks.
     - {type: posture, entity: robot, posture: half_sitting, weight: 1, stiffness: 10}
+    # Every torque step costs: the torques move over several ticks when the optimum jumps.
+    - {type: torque_rate, entity: robot, weight: 1}
 demonstration:
   source: {type: bvh, file: ../demos/bag_retrieval.bvh, mapping: ../demos/xsens23.mapping.yaml}
   events: ../demos/bag_retrieval.events.yaml

@@ -40,8 +40,12 @@ class PluginYaml : public ::testing::Test {
 
 TEST_F(PluginYaml, EveryTypeLoadsByName) {
   const std::vector<std::string> tasks = scene_->registry.typeNames(PluginKind::Task);
-  for (const char* t : {"posture", "com", "transform", "surface_orientation", "surface_transform"})
+  for (const char* t :
+       {"posture", "com", "transform", "surface_orientation", "surface_transform", "torque_rate"})
     EXPECT_NE(std::find(tasks.begin(), tasks.end(), t), tasks.end()) << t;
+  EXPECT_EQ(taskError("type: torque_rate\nentity: robot\n"), "(no error)");
+  EXPECT_EQ(taskError("type: torque_rate\nentity: robto\n"),
+            taskError("type: posture\nentity: robto\n"));
   EXPECT_EQ(taskError("type: transform\nentity: robot\nframe: RightHand\n"), "(no error)");
   EXPECT_EQ(
       taskError("type: surface_transform\nentity: robot\nsurface: LeftFoot\ntarget_entity: ground\n"
@@ -84,7 +88,8 @@ TEST_F(PluginYaml, UnknownTypeListsTheKnownTypes) {
   EXPECT_EQ(taskError("type: cmo\n"),
             "tasks.yaml:1:7: type: unknown task type 'cmo' (known task types: com, posture, "
             "surface_orientation, "
-            "surface_transform, transform); a plugin outside the build and install folders is "
+            "surface_transform, torque_rate, transform); a plugin outside the build and install "
+            "folders is "
             "found through MRQP_PLUGIN_PATH or plugin_paths: in the scenario");
 }
 
