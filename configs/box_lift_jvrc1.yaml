@@ -84,7 +84,9 @@ controller:
     # JVRC-1 squats into its hip-flexion (120 deg) and waist-pitch (60 deg) limits where the
     # human bends further: brake from farther away and, if the legs cannot brake in time,
     # overshoot into the safety distance rather than ask for accelerations no torque gives.
-    - {type: joint_limits, interaction_distance: 0.2, max_deceleration: 20}
+    # Its damper starts at the interaction distance (continuous: false): on the continuing
+    # line JVRC-1's squat is slowed near its limits and its plan fails at 22.3 s.
+    - {type: joint_limits, interaction_distance: 0.2, max_deceleration: 20, continuous: false}
     # Keep the bulky box off the robot's own body and off the table's edge while carried.
     # JVRC-1's collision geometry is meshes, which this constraint does not take: the robot
     # shapes are the meshes' bounding boxes in the link frames (what Bullet collides too),
@@ -146,8 +148,10 @@ demonstration:
   # hold_weight: the right foot comes down where it is. Without it, the leg straightened
   # backwards as the foot came down, under a pelvis still pitched over the table, and the QP
   # failed after the first hand let go.
-  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08, placement: centre, placement_margin: 0.02, hold_weight: 1000}
-  removal: {margin: 0.035, speed: 0.05, timeout: 5}
+  # Contacts made and removed at once (load_time, unload_time 0): with the 0.2 s ramps JVRC-1,
+  # at its 85 N m limits on one leg through the set-down and the releases, falls at 22.9 s.
+  approach: {weight: 3000, stiffness: 25, tolerance: 0.005, slide_tolerance: 0.03, angle_tolerance: 0.015, timeout: 6, standoff: 0.08, placement: centre, placement_margin: 0.02, hold_weight: 1000, load_time: 0}
+  removal: {margin: 0.035, speed: 0.05, timeout: 5, unload_time: 0}
 goals:
   - on: {object: box, surface: table/Top}
 sim:

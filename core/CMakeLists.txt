@@ -43,6 +43,7 @@ set(MRQP_CORE_SOURCES
   src/fsm/fsm_context.cpp
   src/fsm/balance.cpp
   src/fsm/link_tracking.cpp
+  src/fsm/task_fades.cpp
   src/fsm/event_scheduler.cpp
   src/fsm/transition.cpp
   src/fsm/transitions/approach.cpp

@@ -56,6 +56,10 @@ TEST(BagRetrieval, LeansOnTheTableAndLiftsTheBag) {
   ASSERT_TRUE(r.contactLoads.count("RightGripper/bag"));
   EXPECT_LT(r.contactLoads.at("RightGripper/bag").plannedMeanHeld, -5.0);
   EXPECT_LT(r.maxBaseError, 0.1);
+  // Smooth through its contact changes (issue 17): the hand's support and the grasp ramped in
+  // and out, the torques kept near the last tick's (torque_rate): 4.7 N m at most per tick
+  // (47 N m at the hand's release with the contacts made and removed at once).
+  EXPECT_LT(r.maxTorqueStep.nm, 5.0) << r.maxTorqueStep.joint << " at " << r.maxTorqueStep.time;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -123,23 +124,44 @@ struct PlannedTorques final : TelemetryLogVisitor {
   double largest = 0, time = 0;
 };
 
-TEST(TorqueSteps, TheSummarysLargestStepIsThePlannedTorquesOwn) {
-  const fs::path out = fs::temp_directory_path() / "mrqp_test_torque_steps";
+// The door's first 7 s (up to and through the grasp at 6.01 s), with the contact and task
+// ramps (approach.load_time, removal.unload_time: the defaults) and without (0: steps).
+RunSummary doorGrasp(const fs::path& out, std::vector<std::string> sets) {
   fs::remove_all(out);
-  auto scenario = loadScenario(fs::path(MRQP_SOURCE_DIR) / "configs" / "door_open.yaml",
-                               {"duration=7", "telemetry=[{type: lcm-log, background: false}]"});
+  sets.insert(sets.end(), {"duration=7", "telemetry=[{type: lcm-log, background: false}]"});
+  auto scenario = loadScenario(fs::path(MRQP_SOURCE_DIR) / "configs" / "door_open.yaml", sets);
   RunOptions o;
   o.snapshots = false;
   o.out = out;
-  const RunSummary r = runScenario(*scenario, o);
+  return runScenario(*scenario, o);
+}
+
+TEST(TorqueSteps, TheSummarysLargestStepIsThePlannedTorquesOwn) {
+  const fs::path out = fs::temp_directory_path() / "mrqp_test_torque_steps";
+  const RunSummary r = doorGrasp(out, {});
   PlannedTorques log;
   EXPECT_FALSE(readTelemetryLog(out / "run.lcmlog", log));
   ASSERT_FALSE(r.maxTorqueStep.joint.empty());
   EXPECT_NEAR(r.maxTorqueStep.nm, log.largest, 1e-9);
   EXPECT_NEAR(r.maxTorqueStep.time, log.time, 1e-9);
-  // Measured: 46.7 N m at CHEST_P in the tick the gripper's contact is made (6.01 s): a step,
-  // not the ramp issue 17 asks for (<= 5 N m).
-  EXPECT_GT(r.maxTorqueStep.nm, 5.0);
+  fs::remove_all(out);
+}
+
+// The gripper's contact made at once stepped CHEST_P by 46.6 N m in one tick; its load ramped
+// in over 0.2 s (and the approach's tasks faded out, the tracking faded in) the largest step
+// is 23.2 N m (R_HIP_P, 35 ms later, as the feet's loads shift). Issue 17 asks for 5 N m: the
+// torque_rate task gets the door there (4.3 N m) but the k = 100 door then falls.
+TEST(TorqueSteps, RampedContactsHalveTheStepAtTheDoorsGrasp) {
+  const fs::path out = fs::temp_directory_path() / "mrqp_test_torque_ramps";
+  const RunSummary ramped = doorGrasp(out, {});
+  const RunSummary stepped =
+      doorGrasp(out, {"demonstration.approach.load_time=0", "demonstration.removal.unload_time=0"});
+  std::cout << "largest torque step: " << ramped.maxTorqueStep.nm << " N m ramped ("
+            << ramped.maxTorqueStep.joint << ", " << ramped.maxTorqueStep.time << " s), "
+            << stepped.maxTorqueStep.nm << " N m stepped (" << stepped.maxTorqueStep.joint << ", "
+            << stepped.maxTorqueStep.time << " s)\n";
+  EXPECT_GT(stepped.maxTorqueStep.nm, 40.0);
+  EXPECT_LT(ramped.maxTorqueStep.nm, 0.6 * stepped.maxTorqueStep.nm);
   fs::remove_all(out);
 }
 

@@ -13,7 +13,17 @@ void Balance::rebuild(FsmContext& ctx, bool approaching) {
                        .weight = o.weight,
                        .stiffness = o.stiffness,
                        .verticalWeight = approaching ? o.approachVerticalWeight : o.verticalWeight};
-  for (int i : ctx.comEntities(robotOnly)) config.entities.push_back(ctx.world.entity(i).name());
+  const std::vector<int> entities = ctx.comEntities(robotOnly);
+  // Nothing changes: the task stays (a new one is a new layout, and a step of its own).
+  if (task_ && entities == entities_ && approaching == approaching_) return;
+  approaching_ = approaching;
+  for (int i : entities) config.entities.push_back(ctx.world.entity(i).name());
+  // A CoM over other entities (a box taken into it or let go of) is somewhere else: the
+  // reference moves by as much, so that the task's error does not step, and the filter then
+  // takes it to its target over com.filter_time.
+  if (task_ && entities != entities_)
+    reference += ctx.comNow(entities, nullptr) - ctx.comNow(entities_, nullptr);
+  entities_ = entities;
   task_.reset();
   task_ = ctx.addTask<ComTask>(config);
   task_->setReference(reference);

@@ -106,6 +106,26 @@ std::vector<std::string> FsmContext::supportsWithout(const std::string& surface)
   return out;
 }
 
+void FsmContext::loadContactIn(int contact) {
+  const double duration = options.approach.loadTime;
+  if (!(duration > 0)) return;
+  // Enough per generator for the contact alone to carry every planned entity's weight:
+  // the bound stops binding well before the ramp ends, and none is left after it.
+  double weight = 0;
+  for (int i = 0; i < world.numEntities(); ++i) {
+    const Entity& e = world.entity(i);
+    if (e.inQp() && e.nv() > 0) weight += e.mass() * e.model().gravity().norm();
+  }
+  const int generators = world.contact(contact).numGenerators();
+  world.rampContactWeights(contact, 0.0, weight / std::max(generators, 1), duration, true);
+}
+
+void FsmContext::setLeastForce(int contact, double force) {
+  const double now = world.contact(contact).minNormalForce;
+  world.rampContactMinNormalForce(
+      contact, force, force > now ? options.approach.loadTime : options.removal.unloadTime);
+}
+
 double FsmContext::springTorque(int entity) const {
   const Entity& o = world.entity(entity);
   double torque = 0;

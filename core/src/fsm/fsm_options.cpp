@@ -70,10 +70,14 @@ Binding<FsmApproachOptions> approachBinding() {
                   {{"whole", Placement::Whole}, {"centre", Placement::Centre}},
                   {.doc = "a set-down object lies wholly on the surface, or its centre the "
                           "margin inside it"})
-          .field("placement_margin", &A::placementMargin,
-                 nonNegative(
-                     "`centre` placement: how far inside the target's edges the centre must be",
-                     "m")));
+          .field(
+              "placement_margin", &A::placementMargin,
+              nonNegative(
+                  "`centre` placement: how far inside the target's edges the centre must be", "m"))
+          .field("load_time", &A::loadTime,
+                 nonNegative("a contact just made takes its load over this long: its force "
+                             "bound grows from zero (0: at once)",
+                             "s")));
 }
 
 Binding<FsmRemovalOptions> removalBinding() {
@@ -95,7 +99,11 @@ Binding<FsmRemovalOptions> removalBinding() {
                              "N m"))
           .field("unload_weight", &R::unloadWeight, nonNegative("weight of the easing task"))
           .field("unload_stiffness", &R::unloadStiffness,
-                 nonNegative("kappa of the easing task", "1/s^2")));
+                 nonNegative("kappa of the easing task", "1/s^2"))
+          .field("unload_time", &R::unloadTime,
+                 nonNegative("a contact's load is driven to zero over this long before it is "
+                             "removed (0: removed at once)",
+                             "s")));
 }
 
 Binding<FsmOptions> makeBinding() {

@@ -29,9 +29,12 @@ void LinkTracking::addBodies(FsmContext& ctx) {
                                  .components = TransformTaskConfig::Components::Orientation}));
 }
 
-void LinkTracking::set(FsmContext& ctx, const std::string& surface, bool on) {
+void LinkTracking::set(FsmContext& ctx, const std::string& surface, bool on, double fade) {
   if (!on) {
-    tasks_.erase(surface);
+    if (auto t = tasks_.find(surface); t != tasks_.end()) {
+      ctx.fades.fadeOut(std::move(t->second), ctx.time, fade);
+      tasks_.erase(t);
+    }
     return;
   }
   if (!FsmContext::contains(ctx.map.tracked(), surface) || tasks_.count(surface)) return;
@@ -47,6 +50,8 @@ void LinkTracking::set(FsmContext& ctx, const std::string& surface, bool on) {
                                              .weight = w != o.weights.end() ? w->second : o.weight,
                                              .stiffness = o.stiffness,
                                              .dimensions = dims}));
+  Task& task = *tasks_.at(surface);
+  ctx.fades.fadeIn(task, task.weight(), ctx.time, fade);
   // Start from where the surface is: the offset to the human reference fades out (free
   // links) or stays (links holding an object keep the grasp they have).
   offset_[surface] =

@@ -132,6 +132,7 @@ void RetargetingFsm::play(double dt) {
 
 void RetargetingFsm::update(double dt) {
   ctx_.time += dt;
+  ctx_.fades.update(ctx_.qp, ctx_.time);
   if (ctx_.failed()) return;
   if (scheduler_.isLive()) {
     const std::string silent = scheduler_.pollLive(dt, ctx_.demoTime);

@@ -5,6 +5,7 @@
 /// removed from the controller when the handle is reset or destroyed.
 
 #include <memory>
+#include <type_traits>
 #include <utility>
 
 #include "mrqp/control/context.hpp"
@@ -23,6 +24,10 @@ class TaskHandle {
   TaskHandle(MultiRobotQp& qp, std::unique_ptr<T> task)
       : qp_(&qp), task_(&static_cast<T&>(qp.addTask(std::move(task)))) {}
   TaskHandle(TaskHandle&& o) noexcept : qp_(o.qp_), task_(std::exchange(o.task_, nullptr)) {}
+  /// Takes a handle of a derived task type (e.g. into TaskHandle<Task>, to remove it later).
+  template <class U>
+  requires std::is_base_of_v<T, U> &&(!std::is_same_v<T, U>)TaskHandle(TaskHandle<U>&& o) noexcept
+      : qp_(o.qp_), task_(std::exchange(o.task_, nullptr)) {}
   TaskHandle& operator=(TaskHandle&& o) noexcept {
     if (this != &o) {
       reset();
@@ -46,6 +51,8 @@ class TaskHandle {
   T& operator*() const { return *task_; }
 
  private:
+  template <class U>
+  friend class TaskHandle;
   MultiRobotQp* qp_ = nullptr;
   T* task_ = nullptr;
 };

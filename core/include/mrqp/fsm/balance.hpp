@@ -40,6 +40,8 @@ class Balance {
   Eigen::Vector2d humanOffsetTarget(FsmContext& ctx, const HumanFrame& frame);
 
   TaskHandle<ComTask> task_;
+  std::vector<int> entities_;  // the task's entities
+  bool approaching_ = false;   // and whether it was made for an approach
   std::vector<Eigen::Vector2d> hull_;
 };
 

@@ -17,6 +17,7 @@
 #include "mrqp/fsm/balance.hpp"
 #include "mrqp/fsm/fsm_options.hpp"
 #include "mrqp/fsm/link_tracking.hpp"
+#include "mrqp/fsm/task_fades.hpp"
 #include "mrqp/fsm/transition_record.hpp"
 #include "mrqp/mocap/contact_events.hpp"
 #include "mrqp/model/data.hpp"
@@ -56,6 +57,8 @@ class FsmContext {
   const ContactEvent* current = nullptr;
   Balance balance;
   LinkTracking tracking;
+  /// Task weights being ramped in or out at contact transitions.
+  TaskFades fades;
   TouchSensor touch;
   ObjectEstimator estimate;
 
@@ -93,6 +96,12 @@ class FsmContext {
                           std::vector<Eigen::Vector2d>& hull) const;
   /// `e1` without `surface`.
   std::vector<std::string> supportsWithout(const std::string& surface) const;
+  /// Contact `contact`, just made, takes its load over approach.load_time: its generator
+  /// weights' bound grows from zero to what the planned entities' weight needs (then none).
+  void loadContactIn(int contact);
+  /// Sets contact `contact`'s least normal force, grown in over approach.load_time (a
+  /// squeeze) or let go of over removal.unload_time when it decreases.
+  void setLeastForce(int contact, double force);
   /// Summed |torque| of an entity's joint springs at its current configuration (N m).
   double springTorque(int entity) const;
   /// "; joints at their limits: ..." for failure messages, or "".

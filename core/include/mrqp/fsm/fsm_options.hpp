@@ -59,6 +59,9 @@ struct FsmApproachOptions {
   /// First stop this far along the target's normal (pre-contact), then close in (m); a
   /// released link likewise first moves this far away along the normal before tracking.
   double standoff = 0.04;
+  /// A contact just made takes its load over this long (s): its force bound grows from zero
+  /// (as does a squeeze's least force), so that torques ramp instead of stepping. 0: at once.
+  double loadTime = 0.2;
 };
 
 /// `demonstration.removal`: contact removals (a foot lifted, a grasp let go of, a lift-off).
@@ -69,6 +72,10 @@ struct FsmRemovalOptions {
   /// that no sprung load is on the hand when the QP stops planning it. Infinite: let go at once.
   double unloadTorque = std::numeric_limits<double>::infinity();
   double unloadWeight = 3000, unloadStiffness = 9;
+  /// Before a contact is removed its load is driven to zero over this long (s), as TSID's
+  /// removeRigidContact(name, duration): the remaining contacts take it over gradually and
+  /// the removal itself changes no force. 0: removed at once.
+  double unloadTime = 0.2;
 };
 
 /// The whole `demonstration:` section but its mocap `source`.

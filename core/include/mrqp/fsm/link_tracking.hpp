@@ -37,8 +37,9 @@ class LinkTracking {
   void addBodies(FsmContext& ctx);
   /// Starts tracking `surface` (when it is mapped and not tracked yet), from where it is:
   /// the offset to the human reference fades out (free links) or stays (links holding an
-  /// object keep the grasp they have). `on` false: stops tracking it.
-  void set(FsmContext& ctx, const std::string& surface, bool on);
+  /// object keep the grasp they have). `on` false: stops tracking it. With `fade` (s) the
+  /// task's weight ramps in from zero, or out to zero before it goes (ctx.fades).
+  void set(FsmContext& ctx, const std::string& surface, bool on, double fade = 0.0);
   /// A surface left its support: it is kept `tracking.clearance` above where it left, and
   /// its excursion along x is measured from there.
   void markBreak(FsmContext& ctx, const std::string& surface);

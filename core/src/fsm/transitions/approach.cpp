@@ -10,6 +10,9 @@ namespace mrqp {
 void ApproachTransition::beginApproach(FsmContext& ctx, TaskHandle<SurfaceTransformTask> task,
                                        bool onEnvironment) {
   approach_ = std::move(task);
+  // Weighed in over the load time: a 3000-weight task switched on in one tick steps the
+  // torques as much as a contact does.
+  ctx.fades.fadeIn(*approach_, approach_->weight(), ctx.time, ctx.options.approach.loadTime);
   onEnvironment_ = onEnvironment;
   closing_ = ctx.options.approach.standoff <= 0;
   if (!closing_) approach_->setOffset(ctx.options.approach.standoff);

@@ -92,6 +92,13 @@ void BreakContactTransition::run(FsmContext& ctx) {
     retreat(ctx);
     return;
   }
+  if (phase_ == TransitionPhase::Release) {
+    // Unloading: removed once its load is down (the ramp is the world's, over world time).
+    const std::optional<int> c = findContact(ctx);
+    easePartnerAnchor(ctx);
+    if (!c || !ctx.world.contactRamping(*c)) release(ctx);
+    return;
+  }
   const ContactEvent& e = event_;
   const FsmRemovalOptions& o = ctx.options.removal;
   const std::vector<std::string> remaining =
@@ -113,7 +120,7 @@ void BreakContactTransition::run(FsmContext& ctx) {
     // knows the robot alone: only a support or a grasp let go of is checked.
     if (e.pair != ContactPair::ObjectEnvironment) checkStatics(ctx, remaining);
     unload_.reset();
-    release(ctx);
+    unloadContact(ctx);
   } else if (elapsed(ctx) > o.timeout) {
     std::string why =
         fmt::format("the CoM did not reach the next support polygon in {:.1f} s (margin {:.1f} mm)",
@@ -143,18 +150,79 @@ void BreakContactTransition::checkStatics(FsmContext& ctx,
   ctx.record(std::move(r));
 }
 
+std::optional<int> BreakContactTransition::findContact(const FsmContext& ctx) const {
+  const ContactEvent& e = event_;
+  const World& w = ctx.world;
+  const int a = w.entityId(ctx.entityOf(e, false)), b = w.entityId(ctx.entityOf(e, true));
+  for (int i = 0; i < static_cast<int>(w.contacts().size()); ++i) {
+    const Contact& c = w.contact(i);
+    if (c.entityA == a && c.entityB == b &&
+        w.entity(a).model().surface(c.surfaceA).name == e.firstSurface())
+      return i;
+  }
+  return std::nullopt;
+}
+
+void BreakContactTransition::unloadContact(FsmContext& ctx) {
+  World& w = ctx.world;
+  const std::optional<int> c = findContact(ctx);
+  const double duration = ctx.options.removal.unloadTime;
+  const std::optional<int> block = c ? ctx.qp.layout().forceBlock(*c) : std::nullopt;
+  const Eigen::VectorXd& x = ctx.qp.solution().x;
+  if (!(duration > 0) || !block || x.size() != ctx.qp.layout().size()) {
+    release(ctx);
+    return;
+  }
+  // From the largest generator weight the QP gives it now (the bound does not bind at
+  // first) down to zero: the remaining contacts take the load over meanwhile.
+  const VariableBlock& f = ctx.qp.layout().block(*block);
+  const double from = std::max(x.segment(f.offset, f.size).maxCoeff(), 0.0);
+  w.rampContactWeights(*c, from, 0.0, duration, false);
+  if (w.contact(*c).minNormalForce > 0) ctx.setLeastForce(*c, 0.0);
+  // The one hand left on an object cannot squeeze it alone: its least force goes too.
+  const Contact& released = w.contact(*c);
+  std::vector<int> others;
+  for (int i = 0; i < static_cast<int>(w.contacts().size()); ++i)
+    if (i != *c && w.contact(i).entityA == released.entityA &&
+        w.contact(i).entityB == released.entityB && w.contact(i).kind == ContactKind::Unilateral)
+      others.push_back(i);
+  if (event_.pair == ContactPair::RobotObject && others.size() == 1) {
+    if (w.contact(others[0]).minNormalForce > 0) ctx.setLeastForce(others[0], 0.0);
+    // ... and its anchor comes back out of the object over the same time (easePartnerAnchor).
+    partner_ = others[0];
+  }
+  unloadStart_ = w.time();
+  // A hand letting go stops following the human meanwhile: its tracking error, held off by
+  // the contact, would otherwise pull it away at full weight the tick the contact goes.
+  if (event_.pair == ContactPair::RobotObject) ctx.tracking.set(ctx, event_.link, false, duration);
+  phase_ = TransitionPhase::Release;
+  state_ = fmt::format("unloading {}", moving());
+  TransitionRecord r =
+      record(TransitionPhase::Release, "unloading",
+             fmt::format("driving the load of {} to zero over {:.2f} s (from {:.1f} N per "
+                         "generator)",
+                         released.name, duration, from));
+  r.subject = released.name;
+  r.value = duration;
+  r.unit = std::string("s");  // (a literal here trips GCC 12's -Wrestrict false positive)
+  ctx.record(std::move(r));
+}
+
+void BreakContactTransition::easePartnerAnchor(FsmContext& ctx) {
+  if (partner_ < 0) return;
+  const double duration = ctx.options.removal.unloadTime;
+  const double s = std::clamp((ctx.world.time() - unloadStart_) / duration, 0.0, 1.0);
+  const double depth = ctx.options.gripDepth;
+  ctx.world.shiftContactAnchor(partner_, Eigen::Vector3d(0, 0, -(s * depth - anchorEased_)));
+  anchorEased_ = s * depth;
+}
+
 void BreakContactTransition::release(FsmContext& ctx) {
   const ContactEvent& e = event_;
   World& w = ctx.world;
   const int a = w.entityId(ctx.entityOf(e, false)), b = w.entityId(ctx.entityOf(e, true));
   phase_ = TransitionPhase::Release;
-  std::optional<int> found;
-  for (int i = 0; i < static_cast<int>(w.contacts().size()) && !found; ++i) {
-    const Contact& c = w.contact(i);
-    if (c.entityA == a && c.entityB == b &&
-        w.entity(a).model().surface(c.surfaceA).name == e.firstSurface())
-      found = i;
-  }
+  const std::optional<int> found = findContact(ctx);
   if (found)
     w.removeContact(*found);
   else
@@ -166,12 +234,12 @@ void BreakContactTransition::release(FsmContext& ctx) {
     ctx.tracking.markBreak(ctx, e.link);
   } else if (e.pair == ContactPair::RobotObject) {
     FsmContext::move(e.link, &ctx.e3, &ctx.e2);
-    ctx.tracking.set(ctx, e.link, false);
+    ctx.tracking.set(ctx, e.link, false, ctx.options.removal.unloadTime);
   }
   if (retreat)
     beginRetreat(ctx);
   else if (e.pair != ContactPair::ObjectEnvironment)
-    ctx.tracking.set(ctx, e.link, true);
+    ctx.tracking.set(ctx, e.link, true, ctx.options.removal.unloadTime);
   if (e.pair == ContactPair::RobotObject) letGoOfObject(ctx, b);
   ctx.balance.override.reset();
   if (ctx.balance.robotOnly || e.pair == ContactPair::RobotObject) {
@@ -212,6 +280,7 @@ void BreakContactTransition::beginRetreat(FsmContext& ctx) {
                                                 .stiffness = o.stiffness,
                                                 .offset = o.standoff,
                                                 .dimensions = dims});
+  ctx.fades.fadeIn(*retreat_, o.weight, ctx.time, ctx.options.removal.unloadTime);
   if (!offEnvironment) return;
   Vector6d xy;
   xy << 1, 1, 0, 0, 0, 0;
@@ -222,6 +291,7 @@ void BreakContactTransition::beginRetreat(FsmContext& ctx) {
                                       .stiffness = o.stiffness,
                                       .dimensions = xy,
                                       .components = TransformTaskConfig::Components::Position});
+  ctx.fades.fadeIn(*hold_, o.weight, ctx.time, ctx.options.removal.unloadTime);
 }
 
 void BreakContactTransition::letGoOfObject(FsmContext& ctx, int b) {
@@ -237,7 +307,9 @@ void BreakContactTransition::letGoOfObject(FsmContext& ctx, int b) {
   // One hand left cannot squeeze: drop its least grip and its anchor depth.
   if (remaining.size() == 1) {
     w.setContactMinNormalForce(remaining[0], 0.0);
-    w.shiftContactAnchor(remaining[0], Eigen::Vector3d(0, 0, -ctx.options.gripDepth));
+    // What the unloading did not already move back (all of it without one).
+    w.shiftContactAnchor(remaining[0],
+                         Eigen::Vector3d(0, 0, -(ctx.options.gripDepth - anchorEased_)));
   }
   if (!stillHeld)
     ctx.comObjects.erase(std::remove(ctx.comObjects.begin(), ctx.comObjects.end(), b),
@@ -256,9 +328,12 @@ void BreakContactTransition::letGoOfObject(FsmContext& ctx, int b) {
 void BreakContactTransition::retreat(FsmContext& ctx) {
   const Eigen::VectorXd& err = retreat_->error();
   if (err.size() >= 6 && std::abs(err[2]) < 0.25 * ctx.options.approach.standoff) {
-    retreat_.reset();
-    hold_.reset();
-    if (event_.pair != ContactPair::ObjectEnvironment) ctx.tracking.set(ctx, event_.link, true);
+    // Tracking takes over from the retreat over the unload time.
+    const double fade = ctx.options.removal.unloadTime;
+    ctx.fades.fadeOut(std::move(retreat_), ctx.time, fade);
+    ctx.fades.fadeOut(std::move(hold_), ctx.time, fade);
+    if (event_.pair != ContactPair::ObjectEnvironment)
+      ctx.tracking.set(ctx, event_.link, true, fade);
     finish(ctx);
   } else if (elapsed(ctx) > ctx.options.approach.timeout) {
     fail(ctx, "timeout",

@@ -5,6 +5,8 @@
 // contact is removed and the released surface retreats along the normal before it tracks
 // the human again.
 
+#include <optional>
+
 #include "mrqp/control/task_handle.hpp"
 #include "mrqp/fsm/fsm_context.hpp"
 #include "mrqp/fsm/transition.hpp"
@@ -27,6 +29,14 @@ class BreakContactTransition final : public Transition {
   // Says so when holding the current posture at rest on `supports` alone would take a joint
   // near or past its effort limit (staticTorques): a removal the robot may not bear.
   void checkStatics(FsmContext& ctx, const std::vector<std::string>& supports);
+  // The contact the event removes, in the world now (nullopt when absent).
+  std::optional<int> findContact(const FsmContext& ctx) const;
+  // Drives the contact's load to zero over removal.unload_time, then release() removes it
+  // (at once when there is nothing to unload: no time, or forces the QP does not plan).
+  void unloadContact(FsmContext& ctx);
+  // The other hand on the object, alone once this one lets go: its anchor, a grip depth
+  // inside the object, comes back out over the unload time rather than in one tick.
+  void easePartnerAnchor(FsmContext& ctx);
   void release(FsmContext& ctx);
   void beginRetreat(FsmContext& ctx);
   void letGoOfObject(FsmContext& ctx, int object);
@@ -39,6 +49,9 @@ class BreakContactTransition final : public Transition {
   TaskHandle<TransformTask> hold_;
   std::vector<Eigen::Vector2d> hull_;
   Eigen::VectorXd tau_;
+  int partner_ = -1;        // the hand left on the object while unloading, or -1
+  double unloadStart_ = 0;  // world time the unloading began
+  double anchorEased_ = 0;  // how much of the grip depth its anchor has come back (m)
 };
 
 }  // namespace mrqp

@@ -27,7 +27,7 @@ void MakeContactTransition::start(FsmContext& ctx) {
     dims << 0, 0, 1, 1, 1, 0;
   else
     dims << 1, 1, 1, 1, 1, 0.1;
-  ctx.tracking.set(ctx, e.link, false);
+  ctx.tracking.set(ctx, e.link, false, ctx.options.approach.loadTime);
   const FsmApproachOptions& o = ctx.options.approach;
   const double stiffness = e.pair == ContactPair::RobotEnvironment && o.environmentStiffness >= 0
                                ? o.environmentStiffness
@@ -40,6 +40,7 @@ void MakeContactTransition::start(FsmContext& ctx) {
                                                 .targetSurface = e.secondSurface(),
                                                 .weight = o.weight,
                                                 .stiffness = stiffness});
+  ctx.fades.fadeIn(*align_, o.weight, ctx.time, o.loadTime);
   auto approach = ctx.addTask<SurfaceTransformTask>({.name = "approach_" + e.link,
                                                      .entity = robot,
                                                      .surface = e.link,
@@ -59,6 +60,7 @@ void MakeContactTransition::start(FsmContext& ctx) {
                                         .stiffness = stiffness,
                                         .dimensions = xy,
                                         .components = TransformTaskConfig::Components::Position});
+    ctx.fades.fadeIn(*hold_, o.holdWeight, ctx.time, o.loadTime);
   }
   beginApproach(ctx, std::move(approach), onEnvironment);
 }
@@ -76,14 +78,17 @@ void MakeContactTransition::run(FsmContext& ctx) {
 
 void MakeContactTransition::makeContact(FsmContext& ctx) {
   const ContactEvent& e = event_;
-  approach_.reset();
-  align_.reset();
-  hold_.reset();
+  // The approach's tasks fade out while the contact takes its load.
+  const double fade = ctx.options.approach.loadTime;
+  ctx.fades.fadeOut(std::move(approach_), ctx.time, fade);
+  ctx.fades.fadeOut(std::move(align_), ctx.time, fade);
+  ctx.fades.fadeOut(std::move(hold_), ctx.time, fade);
   const std::string second = ctx.entityOf(e, true);
   // Grasps are planned with margin: a lower friction than the real one, and, once two
   // robot surfaces hold the object (one alone has nothing to squeeze against), a least grip.
-  ctx.world.addContact({ctx.robotName(), e.link, second, e.secondSurface(), ctx.options.friction,
-                        0.0, "", ContactKind::Auto});
+  const int added = ctx.world.addContact({ctx.robotName(), e.link, second, e.secondSurface(),
+                                          ctx.options.friction, 0.0, "", ContactKind::Auto});
+  ctx.loadContactIn(added);
   if (e.pair == ContactPair::RobotEnvironment) {
     FsmContext::move(e.link, &ctx.e2, &ctx.e1);
   } else {
@@ -101,7 +106,7 @@ void MakeContactTransition::holdObject(FsmContext& ctx, int object) {
         w.contact(i).kind == ContactKind::Unilateral)
       holding.push_back(i);
   if (holding.size() >= 2)
-    for (int i : holding) w.setContactMinNormalForce(i, ctx.options.gripForce);
+    for (int i : holding) ctx.setLeastForce(i, ctx.options.gripForce);
   // The new contact's anchor a little inside the object: position-controlled hands then
   // squeeze it through their servos.
   const int last = static_cast<int>(w.contacts().size()) - 1;
@@ -114,7 +119,7 @@ void MakeContactTransition::holdObject(FsmContext& ctx, int object) {
     ctx.comObjects.push_back(object);
     ctx.balance.rebuild(ctx, true);
   }
-  ctx.tracking.set(ctx, e.link, true);
+  ctx.tracking.set(ctx, e.link, true, ctx.options.approach.loadTime);
   // An object the QP does not plan (single-robot mode) is held by position alone: the
   // tracked palm goes the grip depth into it, as the planned anchor would.
   if (!w.contactInQp(last) && depth > 0)

@@ -134,9 +134,9 @@ void SetDownTransition::reestimate(FsmContext& ctx, bool report) {
 
 void SetDownTransition::makeContact(FsmContext& ctx) {
   const ContactEvent& e = event_;
-  approach_.reset();
-  ctx.world.addContact({e.object, e.surface, e.environment, e.environmentSurface,
-                        ctx.options.friction, 0.0, "", ContactKind::Auto});
+  ctx.fades.fadeOut(std::move(approach_), ctx.time, ctx.options.approach.loadTime);
+  ctx.loadContactIn(ctx.world.addContact({e.object, e.surface, e.environment, e.environmentSurface,
+                                          ctx.options.friction, 0.0, "", ContactKind::Auto}));
   finish(ctx);
 }
 
