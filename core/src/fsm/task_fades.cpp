@@ -4,14 +4,20 @@
 
 namespace mrqp {
 
+void TaskFades::supersede(const Task* task) {
+  std::erase_if(fades_, [&](const Fade& f) { return f.task == task && !f.owned; });
+}
+
 void TaskFades::fadeOut(TaskHandle<Task> task, double now, double duration) {
   if (!task) return;
+  supersede(task.get());
   if (!(duration > 0)) return;  // `task` goes out of scope: removed now
   Task* t = task.get();
   fades_.push_back({std::move(task), t, t->weight(), 0.0, now, duration});
 }
 
 void TaskFades::fadeIn(Task& task, double weight, double now, double duration) {
+  supersede(&task);
   if (!(duration > 0)) {
     task.setWeight(weight);
     return;

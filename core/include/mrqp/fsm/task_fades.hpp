@@ -28,6 +28,10 @@ class TaskFades {
   bool active() const { return !fades_.empty(); }
 
  private:
+  // A new ramp of a task replaces its fade-in under way (a fade-out while it fades in, or a
+  // new task where a removed one was, the one thing the pointer cannot tell apart).
+  void supersede(const Task* task);
+
   struct Fade {
     TaskHandle<Task> owned;  // fade-outs: removed at the end
     Task* task = nullptr;
