@@ -215,6 +215,9 @@ bool Run::runFsm() {
 void Run::solve() {
   const auto t0 = Clock::now();
   report_ = &qp().tick();
+  // The state machine may give way where it was only being gentle (a contact unloading or
+  // loading over time): then this tick's QP is solved again without that.
+  if (report_->status != QpStatus::Optimal && fsm_ && fsm_->relax()) report_ = &qp().tick();
   solved_ = report_->status == QpStatus::Optimal;
   notify(&RunObserver::afterSolve);
   if (solved_) {

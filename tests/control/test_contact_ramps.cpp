@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "mrqp/control/world.hpp"
+#include "mrqp/fsm/task_fades.hpp"
 #include "mrqp/tasks/com_task.hpp"
 #include "scenes.hpp"
 
@@ -104,6 +105,45 @@ TEST(ContactRamps, ALeastForceGrowsInWithItsRow) {
   }
   EXPECT_THROW(s->world.rampContactWeights(left, 1.0, -1.0, 0.1, false), Error);
   EXPECT_THROW(s->world.rampContactMinNormalForce(left, 10.0, -0.1), Error);
+}
+
+// When the QP fails during a ramp the state machine ends the loading ramps at once
+// (RetargetingFsm::relax): only those, not an unloading one.
+TEST(ContactRamps, EndingTheLoadRampsLiftsTheirCapsAndLeavesTheUnloadingOnes) {
+  auto s = testing::standingScene(kDt);
+  const int left = *s->world.findContact("LeftFoot/ground");
+  const int right = *s->world.findContact("RightFoot/ground");
+  ASSERT_EQ(s->qp->tick().status, QpStatus::Optimal);
+  s->world.rampContactWeights(left, 0.0, 50.0, 0.2, true);
+  s->world.rampContactWeights(right, 50.0, 0.0, 0.2, false);
+  EXPECT_EQ(s->world.endLoadRamps(), std::vector<std::string>{"LeftFoot/ground"});
+  EXPECT_TRUE(std::isinf(s->world.contact(left).maxGeneratorWeight));
+  EXPECT_FALSE(s->world.contactRamping(left));
+  EXPECT_TRUE(s->world.contactRamping(right));
+  EXPECT_TRUE(s->world.endLoadRamps().empty());
+}
+
+// A task faded in and then out before its fade-in ended falls from where it was (the fade-in
+// no longer pushes it up), and is removed at the end of the fade-out.
+TEST(TaskFades, AFadeOutTakesOverFromTheFadeInUnderWayAndRemovesTheTask) {
+  auto s = testing::standingScene(kDt);
+  TaskFades fades;
+  ComTaskConfig config;
+  config.name = "faded";
+  config.entities = {"robot"};
+  TaskHandle<ComTask> task = addTask<ComTask>(*s->qp, s->registry, config);
+  const ComTask* t = task.get();
+  fades.fadeIn(*task, 10.0, 0.0, 0.2);
+  fades.update(*s->qp, 0.1);
+  EXPECT_NEAR(t->weight(), 5.0, 1e-12);
+  // Handed over to be faded out: the weight falls from 5 to 0 over 0.1 s, then it goes.
+  fades.fadeOut(std::move(task), 0.1, 0.1);
+  fades.update(*s->qp, 0.15);
+  EXPECT_NEAR(t->weight(), 2.5, 1e-12);
+  EXPECT_NE(s->qp->findTask("faded"), nullptr);
+  fades.update(*s->qp, 0.2);
+  EXPECT_EQ(s->qp->findTask("faded"), nullptr);
+  EXPECT_FALSE(fades.active());
 }
 
 // A knee swung at 1.5 rad/s towards its limit: the acceleration bound the damper sets moves

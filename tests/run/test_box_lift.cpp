@@ -103,6 +103,19 @@ TEST(BoxLiftAdaptation, SingleRobotQpFailsWithTheHeavyBox) {
   EXPECT_FALSE(r.goals[0].met);
 }
 
+// A 10 kg box's lift-off unloaded over 0.2 s: the box, still held on the floor by its
+// contact, cannot be carried by the arms alone 0.19 s in, and the tick's QP has no solution.
+// The unloading gives way (the contact is removed and the QP solved again in the same tick),
+// so no tick fails.
+TEST(BoxLiftRamps, AnUnloadingTheQpCannotFinishIsCutShortWithoutAFailedTick) {
+  const RunSummary r = runBoxLift({"objects.box.mass=10", "duration=10"});
+  const ExpectedTransition cut{"break object-environment box:Bottom/ground:Ground at 5 s",
+                               P::Release, "unload-cut-short"};
+  EXPECT_TRUE(hasTransition(r, cut)) << testing::describeMissing(r, cut);
+  EXPECT_TRUE(hasTransition(r, {cut.event, P::Retreat, "released"}));
+  EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
+}
+
 // Placed by its centre (approach.placement: centre), the box is set down where it is carried,
 // over the table's near half, instead of being drawn towards the middle of the top as the
 // default placement (wholly on the top) does: the box ends 8 cm before the middle then.

@@ -198,6 +198,17 @@ bool World::contactRamping(int i) const {
   return c.weightRamp.active || c.minForceRamp.active;
 }
 
+std::vector<std::string> World::endLoadRamps() {
+  std::vector<std::string> ended;
+  for (Contact& c : contacts_) {
+    if (!c.weightRamp.active || !c.weightRamp.uncap) continue;
+    c.weightRamp.active = false;
+    c.maxGeneratorWeight = std::numeric_limits<double>::infinity();
+    ended.push_back(c.name);
+  }
+  return ended;
+}
+
 void World::applyContactRamps() {
   for (Contact& c : contacts_) {
     for (auto [ramp, value] :

@@ -130,6 +130,24 @@ void RetargetingFsm::play(double dt) {
   ctx_.record(std::move(rec));
 }
 
+bool RetargetingFsm::relax() {
+  bool relaxed = transition_ && transition_->relax(ctx_);
+  // A contact still loading caps what it carries: the cap goes now.
+  for (const std::string& name : ctx_.world.endLoadRamps()) {
+    TransitionRecord r;
+    r.kind = TransitionKind::MakeContact;
+    r.phase = TransitionPhase::Note;
+    r.reason = "load-ramp-ended";
+    r.contact = name;
+    r.subject = name;
+    r.text =
+        fmt::format("the QP failed while {} was being loaded: its load is not capped now", name);
+    ctx_.record(std::move(r));
+    relaxed = true;
+  }
+  return relaxed;
+}
+
 void RetargetingFsm::update(double dt) {
   ctx_.time += dt;
   ctx_.fades.update(ctx_.qp, ctx_.time);

@@ -67,6 +67,10 @@ Transition::~Transition() = default;
 
 void Transition::teardown(FsmContext&) {}
 
+bool Transition::relax(FsmContext&) {
+  return false;
+}
+
 TransitionRecord Transition::record(TransitionPhase phase, std::string reason,
                                     const std::string& text, bool asGiven) const {
   TransitionRecord r;

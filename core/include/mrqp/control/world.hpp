@@ -55,6 +55,9 @@ class World {
   void rampContactMinNormalForce(int i, double force, double duration);
   /// Whether a force ramp of contact `i` is still under way.
   bool contactRamping(int i) const;
+  /// Ends every loading ramp under way (a weight ramp that uncaps at its end) at once: the
+  /// bound goes now. Returns the contacts' names (none: nothing was loading).
+  std::vector<std::string> endLoadRamps();
   /// Whether a contact takes part in the QP (both entities in it, or fixed).
   bool contactInQp(int i) const;
   /// True when only one side of contact `i` is planned: the other is an object left out of the

@@ -30,6 +30,10 @@ class RetargetingFsm {
   /// One control tick, before the QP: advances or pauses the demonstration, hands due
   /// events to transitions, sets task targets. Throws nothing; a stuck event sets failure().
   void update(double dt);
+  /// This tick's QP failed: gives way where the machine is only being gentle (a contact being
+  /// unloaded is let go of now, loading ramps end now), saying so in the timeline. True when
+  /// something gave way and the QP should be solved again.
+  bool relax();
 
   /// Takes the demonstration from a live source (EventScheduler::setLiveSource).
   void setLiveSource(std::unique_ptr<MocapSource> source, double startTime);

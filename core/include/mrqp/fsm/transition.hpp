@@ -33,6 +33,9 @@ class Transition {
   virtual void run(FsmContext& ctx) = 0;
   /// Removes what the transition still holds; called once, after done() or on abort.
   virtual void teardown(FsmContext& ctx);
+  /// The QP of this tick failed: gives way where the transition is only being gentle (ends
+  /// a gradual step at once) and returns true when the QP should be solved again.
+  virtual bool relax(FsmContext& ctx);
 
   bool done() const { return done_; }
   /// The event, with the surfaces start() resolved (an entity's only surface).

@@ -52,8 +52,10 @@ struct TransitionRecord {
   double eventTime = 0;  ///< When the event happens in the demonstration (s).
   /// Why: "due" (the event's time came), "aligned", "touch", "touch-short", "settled",
   /// "capture-point-inside", "spring-loaded", "statics" (a joint near its limit at rest),
-  /// "re-estimated", "timeout", "no-support", "unknown-entity", "ambiguous-surface",
-  /// "no-such-contact", "released", "live-timeout", "completed".
+  /// "re-estimated", "unloading" (a removal drives the load down first), "unload-cut-short"
+  /// and "load-ramp-ended" (the QP failed meanwhile: done at once), "timeout", "no-support",
+  /// "unknown-entity", "ambiguous-surface", "no-such-contact", "released", "live-timeout",
+  /// "completed".
   std::string reason;
   std::vector<std::string> supports;  ///< The robot's supports concerned (E1 afterwards).
   std::string subject;  ///< What `value` is about: a joint, an object, "robot" or "multi-robot".

@@ -192,6 +192,7 @@ void BreakContactTransition::unloadContact(FsmContext& ctx) {
     partner_ = others[0];
   }
   unloadStart_ = w.time();
+  unloading_ = true;
   // A hand letting go stops following the human meanwhile: its tracking error, held off by
   // the contact, would otherwise pull it away at full weight the tick the contact goes.
   if (event_.pair == ContactPair::RobotObject) ctx.tracking.set(ctx, event_.link, false, duration);
@@ -217,9 +218,30 @@ void BreakContactTransition::easePartnerAnchor(FsmContext& ctx) {
   anchorEased_ = s * depth;
 }
 
+bool BreakContactTransition::relax(FsmContext& ctx) {
+  if (!unloading_) return false;
+  // The contact still holds what it touches in place while its load comes off (an object on
+  // the floor cannot move yet): when the rest of the robot cannot carry that in one tick,
+  // the QP has no solution, and the gentle unloading gives way to the removal.
+  const std::optional<int> c = findContact(ctx);
+  const double left = c ? ctx.world.contact(*c).maxGeneratorWeight : 0.0;
+  TransitionRecord r =
+      record(TransitionPhase::Release, "unload-cut-short",
+             fmt::format("the QP failed {:.2f} s into the unloading ({:.1f} N per generator left): "
+                         "released now",
+                         ctx.world.time() - unloadStart_, left));
+  r.subject = c ? ctx.world.contact(*c).name : std::string();
+  r.value = ctx.world.time() - unloadStart_;
+  r.unit = std::string("s");
+  ctx.record(std::move(r));
+  release(ctx);
+  return true;
+}
+
 void BreakContactTransition::release(FsmContext& ctx) {
   const ContactEvent& e = event_;
   World& w = ctx.world;
+  unloading_ = false;
   const int a = w.entityId(ctx.entityOf(e, false)), b = w.entityId(ctx.entityOf(e, true));
   phase_ = TransitionPhase::Release;
   const std::optional<int> found = findContact(ctx);

@@ -23,6 +23,7 @@ class BreakContactTransition final : public Transition {
   void start(FsmContext& ctx) override;
   void run(FsmContext& ctx) override;
   void teardown(FsmContext& ctx) override;
+  bool relax(FsmContext& ctx) override;
 
  private:
   void shiftCom(FsmContext& ctx);
@@ -49,6 +50,7 @@ class BreakContactTransition final : public Transition {
   TaskHandle<TransformTask> hold_;
   std::vector<Eigen::Vector2d> hull_;
   Eigen::VectorXd tau_;
+  bool unloading_ = false;  // between unloadContact() and release()
   int partner_ = -1;        // the hand left on the object while unloading, or -1
   double unloadStart_ = 0;  // world time the unloading began
   double anchorEased_ = 0;  // how much of the grip depth its anchor has come back (m)
