@@ -103,17 +103,29 @@ TEST(BoxLiftAdaptation, SingleRobotQpFailsWithTheHeavyBox) {
   EXPECT_FALSE(r.goals[0].met);
 }
 
-// A 10 kg box's lift-off unloaded over 0.2 s: the box, still held on the floor by its
-// contact, cannot be carried by the arms alone 0.19 s in, and the tick's QP has no solution.
-// The unloading gives way (the contact is removed and the QP solved again in the same tick),
-// so no tick fails.
-TEST(BoxLiftRamps, AnUnloadingTheQpCannotFinishIsCutShortWithoutAFailedTick) {
-  const RunSummary r = runBoxLift({"objects.box.mass=10", "duration=10"});
-  const ExpectedTransition cut{"break object-environment box:Bottom/ground:Ground at 5 s",
-                               P::Release, "unload-cut-short"};
-  EXPECT_TRUE(hasTransition(r, cut)) << testing::describeMissing(r, cut);
-  EXPECT_TRUE(hasTransition(r, {cut.event, P::Retreat, "released"}));
+// A 10 kg box's lift-off unloaded over 0.2 s: 0.19 s in, the arms cannot carry what is left
+// of the box's weight (it is still held on the floor by its contact), and the tick's QP has no
+// solution. Lifting it would drop it: it fell 0.9 s after lift-off when the contact was let go
+// of then. The robot refuses instead, before lifting, naming the box, its weight and the limit
+// the QP names; the contact is given back its load, so no tick fails.
+TEST(BoxLiftRamps, ABoxTheArmsCannotCarryIsNotLifted) {
+  const RunSummary r = runBoxLift({"objects.box.mass=10", "duration=11"});
+  EXPECT_FALSE(r.success);
+  EXPECT_THAT(r.reason, HasSubstr("the robot cannot carry box (10.0 kg, 98 N)"));
+  EXPECT_THAT(r.reason, HasSubstr("not lifted"));
+  const ExpectedTransition refused{"break object-environment box:Bottom/ground:Ground at 5 s",
+                                   P::Failed, "cannot-lift"};
+  EXPECT_TRUE(hasTransition(r, refused)) << testing::describeMissing(r, refused);
+  EXPECT_FALSE(hasTransition(r, {refused.event, P::Retreat, "released"}));
   EXPECT_EQ(r.qpFailures, 0) << r.firstFailure;
+  EXPECT_LT(r.simulatedTime, 10.0);  // stopped at the refusal, standing
+  // The record names the first torque limit the QP gives (a wrist here) and the load carried.
+  for (const TransitionRecord& t : r.transitions)
+    if (t.reason == "cannot-lift") {
+      EXPECT_FALSE(t.subject.empty());
+      EXPECT_EQ(t.unit, "N");
+      EXPECT_GT(t.value, 0.9 * 98.0);
+    }
 }
 
 // Placed by its centre (approach.placement: centre), the box is set down where it is carried,

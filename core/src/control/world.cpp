@@ -209,6 +209,12 @@ std::vector<std::string> World::endLoadRamps() {
   return ended;
 }
 
+void World::freeContactWeights(int i) {
+  Contact& c = contacts_[static_cast<std::size_t>(i)];
+  c.weightRamp.active = false;
+  c.maxGeneratorWeight = std::numeric_limits<double>::infinity();
+}
+
 void World::applyContactRamps() {
   for (Contact& c : contacts_) {
     for (auto [ramp, value] :

@@ -58,6 +58,8 @@ class World {
   /// Ends every loading ramp under way (a weight ramp that uncaps at its end) at once: the
   /// bound goes now. Returns the contacts' names (none: nothing was loading).
   std::vector<std::string> endLoadRamps();
+  /// Ends contact `i`'s weight ramp, whichever way it went: its weights are unbounded again.
+  void freeContactWeights(int i);
   /// Whether a contact takes part in the QP (both entities in it, or fixed).
   bool contactInQp(int i) const;
   /// True when only one side of contact `i` is planned: the other is an object left out of the

@@ -53,7 +53,8 @@ struct TransitionRecord {
   /// Why: "due" (the event's time came), "aligned", "touch", "touch-short", "settled",
   /// "capture-point-inside", "spring-loaded", "statics" (a joint near its limit at rest),
   /// "re-estimated", "unloading" (a removal drives the load down first), "unload-cut-short"
-  /// and "load-ramp-ended" (the QP failed meanwhile: done at once), "timeout", "no-support",
+  /// and "load-ramp-ended" (the QP failed meanwhile: done at once), "cannot-lift" (an object
+  /// whose lift-off the QP could not unload: not lifted, the run stops), "timeout", "no-support",
   /// "unknown-entity", "ambiguous-surface", "no-such-contact", "released", "live-timeout",
   /// "completed".
   std::string reason;

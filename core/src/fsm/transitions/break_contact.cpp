@@ -221,9 +221,13 @@ void BreakContactTransition::easePartnerAnchor(FsmContext& ctx) {
 bool BreakContactTransition::relax(FsmContext& ctx) {
   if (!unloading_) return false;
   // The contact still holds what it touches in place while its load comes off (an object on
-  // the floor cannot move yet): when the rest of the robot cannot carry that in one tick,
-  // the QP has no solution, and the gentle unloading gives way to the removal.
+  // the floor cannot move yet): when the rest cannot carry that, the QP has no solution.
   const std::optional<int> c = findContact(ctx);
+  if (c && event_.pair == ContactPair::ObjectEnvironment) {
+    refuseLift(ctx, *c);
+    return true;
+  }
+  // A hand or a foot: the gentle unloading gives way to the removal.
   const double left = c ? ctx.world.contact(*c).maxGeneratorWeight : 0.0;
   TransitionRecord r =
       record(TransitionPhase::Release, "unload-cut-short",
@@ -236,6 +240,37 @@ bool BreakContactTransition::relax(FsmContext& ctx) {
   ctx.record(std::move(r));
   release(ctx);
   return true;
+}
+
+void BreakContactTransition::refuseLift(FsmContext& ctx, int c) {
+  // The robot cannot hold the object's weight with what is still on the floor taken away:
+  // lifting it would drop it (and pull the robot over). The object stays where it is, its
+  // contact carrying what it did, and the run stops saying what limits the robot.
+  World& w = ctx.world;
+  const Contact& contact = w.contact(c);
+  const double left = contact.maxGeneratorWeight * contact.numGenerators();
+  const Entity& object = w.entity(w.entityId(event_.object));
+  const double weight = object.mass() * object.model().gravity().norm();
+  w.freeContactWeights(c);
+  unloading_ = false;
+  const std::string& failure = ctx.qp.lastReport().failure;
+  const std::size_t rows = failure.find("offending rows: ");
+  const std::size_t torque = failure.find("torque_limits[");
+  TransitionRecord r = record(
+      TransitionPhase::Release, "cannot-lift",
+      fmt::format("the robot cannot carry {} ({:.1f} kg, {:.0f} N): the QP had no solution with "
+                  "at most {:.0f} N of it left on {} ({}); not lifted",
+                  object.name(), object.mass(), weight, left, contact.name,
+                  rows == std::string::npos ? failure : failure.substr(rows)));
+  // The first joint torque limit the QP names, when it names one.
+  if (torque != std::string::npos) {
+    const std::size_t slash = failure.find('/', torque), end = failure.find(']', torque);
+    if (slash != std::string::npos && end != std::string::npos && slash < end)
+      r.subject = failure.substr(slash + 1, end - slash - 1);
+  }
+  r.value = weight - left;
+  r.unit = std::string("N");
+  ctx.fail(std::move(r));
 }
 
 void BreakContactTransition::release(FsmContext& ctx) {

@@ -38,6 +38,9 @@ class BreakContactTransition final : public Transition {
   // The other hand on the object, alone once this one lets go: its anchor, a grip depth
   // inside the object, comes back out over the unload time rather than in one tick.
   void easePartnerAnchor(FsmContext& ctx);
+  // A lift-off whose unloading the QP cannot finish: the object is too heavy to hold; the
+  // transition fails (reason cannot-lift) with the object still on its support.
+  void refuseLift(FsmContext& ctx, int contact);
   void release(FsmContext& ctx);
   void beginRetreat(FsmContext& ctx);
   void letGoOfObject(FsmContext& ctx, int object);
