@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <set>
 
@@ -115,6 +116,44 @@ TEST(SweepCommand, ShardsMergedGiveTheWholeSweepsTable) {
       EXPECT_TRUE(fs::exists(tmp / dir / run)) << run;
     }
   }
+  fs::remove_all(tmp);
+}
+
+// Issue 17's perturbed box lift, 12 draws (docs/sweeps.md gives the 60-run command): every
+// failure is a clean stop with its reason, never a fall. On 4833e81: 4 of 12 succeed, 7 stop
+// at a set-down approach that does not converge (the box tilted in the hands), 1 at a QP
+// failure after the set-down; with the contact ramps off one of those is a fall at 21 s.
+TEST(SweepCommand, ThePerturbedBoxLiftNeverFalls) {
+  const fs::path tmp = fs::temp_directory_path() / "mrqp_sweep_box_lift";
+  fs::remove_all(tmp);
+  const std::string cmd =
+      std::string(MRQP_BIN) + " sweep " + MRQP_SOURCE_DIR +
+      "/configs/box_lift.yaml --quiet --set 'snapshots={times: []}' --random 12 --seed 1 "
+      "--range objects.box.mass=0.35:10 --range 'objects.box.position[0]=0.38:0.46' "
+      "--range 'objects.box.position[1]=-0.04:0.04' --range objects.table.height=0.626:0.686 "
+      "--range sim.ground_friction=0.5:1.0 --range demonstration.speed=0.8:1.25 -j 2 --out " +
+      tmp.string();
+  // The sweep exits non-zero when a run failed: what matters is the table.
+  (void)std::system(cmd.c_str());
+  const auto rows = readCsv(tmp / "sweep.csv");
+  ASSERT_EQ(rows.size(), 13u);
+  const auto& header = rows.front();
+  const auto col = [&](const char* name) {
+    return std::find(header.begin(), header.end(), name) - header.begin();
+  };
+  const auto outcome = col("outcome"), reason = col("reason");
+  int successes = 0;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    if (rows[r][outcome] == "success") {
+      ++successes;
+      continue;
+    }
+    EXPECT_EQ(rows[r][outcome], "failure") << r;
+    EXPECT_FALSE(rows[r][reason].empty()) << r;
+    EXPECT_THAT(rows[r][reason], ::testing::Not(::testing::HasSubstr("fell at"))) << r;
+  }
+  std::cout << successes << " of 12 perturbed box lifts succeeded\n";
+  EXPECT_GE(successes, 4);
   fs::remove_all(tmp);
 }
 
