@@ -57,30 +57,17 @@ const mrqp::Binding<Config>& binding() {
                             "inertia from the hands' forces and its motion");
     s.field("object", &Config::object, {.doc = "the free object to estimate", .required = true})
         .field("force_std", &Config::forceStd,
-               {.doc = "noise of one tick's summed hand force, per axis",
-                .unit = "N",
-                .min = 0.0,
-                .exclusiveMin = true})
+               mrqp::positive("noise of one tick's summed hand force, per axis", "N"))
         .field("torque_std", &Config::torqueStd,
-               {.doc = "noise of one tick's hand moment about the object's frame, per axis",
-                .unit = "N m",
-                .min = 0.0,
-                .exclusiveMin = true})
+               mrqp::positive("noise of one tick's hand moment about the object's frame, per axis",
+                              "N m"))
         .field("prior_mass_std", &Config::priorMassStd,
-               {.doc = "how far the controller's mass may be off (prior standard deviation)",
-                .unit = "kg",
-                .min = 0.0,
-                .exclusiveMin = true})
+               mrqp::positive("how far the controller's mass may be off (prior standard deviation)",
+                              "kg"))
         .field("prior_com_std", &Config::priorComStd,
-               {.doc = "how far its centre of mass may be off, per axis",
-                .unit = "m",
-                .min = 0.0,
-                .exclusiveMin = true})
+               mrqp::positive("how far its centre of mass may be off, per axis", "m"))
         .field("prior_inertia_std", &Config::priorInertiaStd,
-               {.doc = "how far each rotational inertia entry may be off",
-                .unit = "kg m^2",
-                .min = 0.0,
-                .exclusiveMin = true})
+               mrqp::positive("how far each rotational inertia entry may be off", "kg m^2"))
         .field(
             "min_samples", &Config::minSamples,
             {.doc = "free-flying observations before the first estimate is published", .min = 1.0})
@@ -114,11 +101,9 @@ const mrqp::Binding<Config>& binding() {
                 .min = 0.0,
                 .exclusiveMin = true})
         .field("probe_period", &Config::probePeriod,
-               {.doc = "how long the object must stay resting meanwhile (a light one comes "
-                       "free within a few ticks)",
-                .unit = "s",
-                .min = 0.0,
-                .exclusiveMin = true});
+               mrqp::positive("how long the object must stay resting meanwhile (a light one comes "
+                              "free within a few ticks)",
+                              "s"));
     return s;
   }();
   return b;
